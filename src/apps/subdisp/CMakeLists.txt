@@ -1,0 +1,7 @@
+file(GLOB SUBDISP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(subdisp ${SUBDISP_CLI_SOURCES})
+target_link_libraries(subdisp PRIVATE subdisp_core CLI11::CLI11 subdisp_warnings)
+if(TARGET subdisp_render)
+  target_link_libraries(subdisp PRIVATE subdisp_render)
+  target_compile_definitions(subdisp PRIVATE SUBDISP_HAVE_RENDER=1)
+endif()

@@ -1,0 +1,20 @@
+// The subcommands of `subdisp`. Each registers its options on a CLI11
+// subcommand and returns the function that runs it (exit code).
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace subdisp::cli {
+
+using Runner = std::function<int()>;
+
+Runner addTessellate(CLI::App& app);
+
+// One line on stderr, "subdisp: message", and the exit code for failures.
+int fail(const std::string& message);
+void warn(const std::string& message);
+
+}  // namespace subdisp::cli

@@ -1,0 +1,46 @@
+// subdisp: adaptive tessellation and displacement of subdivision surfaces.
+// A thin main: parse arguments, run the chosen subcommand from the library.
+#include <cstdio>
+#include <iostream>
+#include <vector>
+
+#include "commands.h"
+
+namespace subdisp::cli {
+
+int fail(const std::string& message) {
+    std::fprintf(stderr, "subdisp: %s\n", message.c_str());
+    return 1;
+}
+
+void warn(const std::string& message) { std::fprintf(stderr, "subdisp: warning: %s\n", message.c_str()); }
+
+}  // namespace subdisp::cli
+
+int main(int argc, char** argv) {
+    using namespace subdisp::cli;
+    CLI::App app{
+        "subdisp - adaptive tessellation and displacement of subdivision surfaces.\n"
+        "OpenSubdiv limit surfaces are tessellated by screen-space error, displaced by height maps,\n"
+        "and rendered so that true displacement can be compared with parallax-only shading.",
+        "subdisp"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "subdisp 0.1.0");
+    std::vector<std::pair<CLI::App*, Runner>> commands;
+    auto* tess = app.add_subcommand("tessellate", "Tessellate a control mesh (uniform or adaptive, with displacement)");
+    commands.push_back({tess, addTessellate(*tess)});
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        return fail(e.what() + std::string(" (see --help)"));
+    }
+    for (auto& [sub, run] : commands)
+        if (sub->parsed()) return run();
+    return fail("no command given (see --help)");
+}

@@ -1,0 +1,18 @@
+# subdisp_core: everything that is not GL. No GL/GLFW/EGL header may appear
+# here (tests/test_layout checks it).
+add_library(subdisp_core STATIC
+  mesh.cpp
+  io_obj.cpp
+  io_mesh.cpp
+  io_write.cpp
+  image.cpp
+  texture.cpp
+  subdivision.cpp
+  displace.cpp
+  tessellate.cpp
+)
+target_include_directories(subdisp_core PUBLIC ${SUBDISP_SOURCE_DIR}/src)
+target_link_libraries(subdisp_core
+  PUBLIC OpenSubdiv::osdCPU glm::glm PkgConfig::OIIO TBB::tbb nlohmann_json::nlohmann_json
+  PRIVATE OpenMeshCore subdisp_warnings subdisp_sanitize)
+target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)

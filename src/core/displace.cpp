@@ -1,0 +1,121 @@
+#include "core/displace.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace subdisp {
+
+double Displacement::minOffset() const {
+    if (!active()) return 0.0;
+    return std::min(scale * (map->minValue() - midlevel), scale * (map->maxValue() - midlevel));
+}
+double Displacement::maxOffset() const {
+    if (!active()) return 0.0;
+    return std::max(scale * (map->minValue() - midlevel), scale * (map->maxValue() - midlevel));
+}
+double Displacement::maxAbsOffset() const { return std::max(std::abs(minOffset()), std::abs(maxOffset())); }
+
+namespace {
+
+glm::dvec3 safeNormalize(const glm::dvec3& v, const glm::dvec3& fallback) {
+    double l = glm::length(v);
+    if (!(l > 0) || !std::isfinite(l)) return fallback;
+    glm::dvec3 r = v / l;
+    return std::isfinite(r.x + r.y + r.z) ? r : fallback;
+}
+
+}  // namespace
+
+glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const glm::dvec2& stDu,
+                        const glm::dvec2& stDv, const glm::dvec3& N) {
+    double det = stDu.x * stDv.y - stDv.x * stDu.y;
+    double scaleJ = std::max({std::abs(stDu.x), std::abs(stDu.y), std::abs(stDv.x), std::abs(stDv.y)});
+    glm::dvec3 T, B;
+    double w = 1.0;
+    bool ok = std::abs(det) > 1e-12 * scaleJ * scaleJ && scaleJ > 0;
+    if (ok) {
+        T = (dSdu * stDv.y - dSdv * stDu.y) / det;
+        B = (-dSdu * stDv.x + dSdv * stDu.x) / det;
+        glm::dvec3 Tp = T - N * glm::dot(N, T);
+        if (glm::length(Tp) <= 1e-12 * glm::length(T) || !std::isfinite(glm::length(Tp))) ok = false;
+        else {
+            T = Tp;
+            w = glm::dot(glm::cross(N, T), B) < 0.0 ? -1.0 : 1.0;
+        }
+    }
+    if (!ok) {
+        T = dSdu - N * glm::dot(N, dSdu);
+        if (!(glm::length(T) > 1e-300)) T = dSdv - N * glm::dot(N, dSdv);
+        w = 1.0;
+    }
+    // Last resort: any unit vector perpendicular to N.
+    glm::dvec3 a = std::abs(N.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    glm::dvec3 Tn = safeNormalize(T, glm::normalize(glm::cross(a, N)));
+    return {Tn, w};
+}
+
+void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement& disp, SurfacePoint& out,
+                 bool frame, SurfaceDerivs* derivs) {
+    LimitSample s;
+    // Second derivatives always: the displaced normal needs them, and the
+    // degenerate-normal fallback must be the same wherever a point is
+    // evaluated (positions of shared points must agree bit for bit).
+    ev.evaluate(u, v, s, true);
+    const Bfr::Parameterization param = ev.parameterization();
+    glm::dvec3 n = limitNormal(s, param, u, v);
+    out.baseP = s.P;
+    out.baseN = n;
+    out.uv = s.uv;
+    glm::dvec3 dSdu = s.Du, dSdv = s.Dv;
+    if (disp.active()) {
+        HeightSample hs = disp.map->sampleGrad(s.uv.x, s.uv.y);
+        double off = disp.scale * (hs.h - disp.midlevel);
+        out.offset = off;
+        out.P = s.P + off * n;
+        if (frame) {
+            double hu = hs.dhds * s.uvDu.x + hs.dhdt * s.uvDu.y;
+            double hv = hs.dhds * s.uvDv.x + hs.dhdt * s.uvDv.y;
+            glm::dvec3 Nr = glm::cross(s.Du, s.Dv);
+            double len = glm::length(Nr);
+            glm::dvec3 nu(0), nv(0);
+            if (len > 0 && std::isfinite(len)) {
+                glm::dvec3 Nu = glm::cross(s.Duu, s.Dv) + glm::cross(s.Du, s.Duv);
+                glm::dvec3 Nv = glm::cross(s.Duv, s.Dv) + glm::cross(s.Du, s.Dvv);
+                nu = (Nu - n * glm::dot(n, Nu)) / len;
+                nv = (Nv - n * glm::dot(n, Nv)) / len;
+            }
+            dSdu = s.Du + disp.scale * hu * n + off * nu;
+            dSdv = s.Dv + disp.scale * hv * n + off * nv;
+        }
+    } else {
+        out.offset = 0;
+        out.P = s.P;
+    }
+    if (!frame) {
+        out.N = n;
+        return;
+    }
+    glm::dvec3 Ns = glm::cross(dSdu, dSdv);
+    double sc = std::max(glm::length(dSdu), glm::length(dSdv));
+    double ln = glm::length(Ns);
+    // Degenerate displaced frame: keep the limit normal (which has its own
+    // fallback), so the result is always a unit vector.
+    out.N = (ln > 1e-12 * sc * sc && std::isfinite(ln)) ? Ns / ln : n;
+    out.T = tangentFrame(dSdu, dSdv, s.uvDu, s.uvDv, out.N);
+    if (derivs) {
+        derivs->dSdu = dSdu;
+        derivs->dSdv = dSdv;
+    }
+}
+
+glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp) {
+    LimitSample s;
+    ev.evaluate(u, v, s, disp.active());
+    if (!disp.active()) return s.P;
+    glm::dvec3 n = limitNormal(s, ev.parameterization(), u, v);
+    return s.P + disp.scale * (disp.map->sample(s.uv.x, s.uv.y) - disp.midlevel) * n;
+}
+
+}  // namespace subdisp

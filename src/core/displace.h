@@ -1,0 +1,71 @@
+// Displacement of the limit surface by a height map, and the frames of the
+// displaced surface:
+//
+//   S(u,v) = P(u,v) + scale * (h(st(u,v)) - midlevel) * n(u,v)
+//
+// with P the limit position, n its unit normal, st the limit UV, and h the
+// bilinear height function of HeightMap (level 0). This one function is "the
+// exact displaced surface" for tessellation, error measurement and the
+// reference; everything else is an approximation of it.
+//
+// Normal of S, analytic:  dS/du = Du + s h_u n + s (h - m) n_u  (same for v),
+//   h_u = dh/ds ds/du + dh/dt dt/du,  n_u = (N_u - n (n . N_u)) / |N|,
+//   N = Du x Dv,  N_u = Duu x Dv + Du x Duv.
+//   N_S = normalize(dS/du x dS/dv), falling back to n where it degenerates.
+//
+// Tangent frame (texture-mapping formulas): with the UV Jacobian
+// J = [ds/du ds/dv; dt/du dt/dv], [T B] = [dS/du dS/dv] J^-1, i.e.
+//   T = ( dS/du dt/dv - dS/dv dt/du) / det J,
+//   B = (-dS/du ds/dv + dS/dv ds/du) / det J,
+// then T is made orthogonal to the shading normal N_S and normalised, and the
+// handedness w = sign((N_S x T) . B). |det J| ~ 0 (zero-area UVs, or no UVs):
+// T = normalize(dS/du) projected, w = +1. Mirrored UVs give w = -1. Never NaN.
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "core/subdivision.h"
+#include "core/texture.h"
+
+namespace subdisp {
+
+struct Displacement {
+    const HeightMap* map = nullptr;  // not owned; null = no displacement
+    double scale = 0.0;              // object units per unit of height
+    double midlevel = 0.0;           // height value that means "no offset"
+    bool active() const { return map != nullptr && !map->empty() && scale != 0.0; }
+    // Offset range s*(h-m) over all heights of the map.
+    double minOffset() const;
+    double maxOffset() const;
+    double maxAbsOffset() const;
+};
+
+struct SurfacePoint {
+    glm::dvec3 P{0};      // displaced position
+    glm::dvec3 N{0, 0, 1};  // unit shading normal of the displaced surface
+    glm::dvec4 T{1, 0, 0, 1};  // unit tangent (xyz) + handedness (w = +-1)
+    glm::dvec2 uv{0};
+    glm::dvec3 baseP{0}, baseN{0, 0, 1};  // undisplaced limit position/normal
+    double offset = 0;   // s * (h - m)
+};
+
+// Derivative-level quantities, for callers that need more than the point.
+struct SurfaceDerivs {
+    glm::dvec3 dSdu{0}, dSdv{0};
+};
+
+// Evaluates the exact displaced surface at (u, v) of the face bound to `ev`.
+// `frame` = false skips the normal/tangent work (positions only; N = baseN).
+void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement& disp, SurfacePoint& out,
+                 bool frame = true, SurfaceDerivs* derivs = nullptr);
+
+// Position only: cheaper (first derivatives only).
+glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp);
+
+// Tangent frame from surface derivatives and the UV Jacobian (see above).
+glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const glm::dvec2& stDu,
+                        const glm::dvec2& stDv, const glm::dvec3& N);
+
+}  // namespace subdisp

@@ -1,0 +1,43 @@
+// Images in memory and their loading through OpenImageIO. No GL here: the
+// renderer uploads these, the core samples height maps from them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+
+namespace subdisp {
+
+// Row-major float texels, `channels` interleaved. Row 0 is the BOTTOM row of
+// the picture (t = 0 in OBJ/OpenGL texture coordinates), i.e. files are
+// flipped on load so that texel (x, y) sits at s = (x+0.5)/width,
+// t = (y+0.5)/height. Values are as stored in the file, converted to float:
+// 8/16-bit integer formats map to [0, 1]; no colour-space conversion.
+struct Image {
+    int width = 0, height = 0, channels = 0;
+    std::vector<float> texels;
+    std::string path;     // for messages
+    int bitsPerChannel = 0;  // of the source file (8, 16, 32, ...)
+    bool isFloat = false;    // source stored floating-point texels
+
+    float at(int x, int y, int c) const {
+        return texels[(static_cast<size_t>(y) * width + x) * channels + c];
+    }
+    bool empty() const { return width <= 0 || height <= 0; }
+};
+
+struct ImageLoadOptions {
+    // Reject NaN/Inf texels (with the position of the first one). Height maps
+    // and every texture the renderer samples want this.
+    bool rejectNonFinite = true;
+};
+
+// PNG (8/16-bit), JPEG, TIFF, EXR, HDR, PFM, ... whatever OpenImageIO reads.
+Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts = {});
+
+// Writes 8-bit PNG (or any format OIIO picks from the extension; .exr keeps
+// floats). Row 0 of `img` is the bottom row (flipped back on write).
+Status saveImage(const Image& img, const std::string& path);
+
+}  // namespace subdisp

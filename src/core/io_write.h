@@ -1,0 +1,27 @@
+// Writing tessellations.
+//
+// PLY: binary little-endian; vertex properties
+//   double x y z; float nx ny nz; float s t; int base_face; double pu pv
+// (s,t the texture coordinates; base_face the control face; pu,pv the Bfr
+// parameter of the vertex in that face, so the exact surface can be
+// re-evaluated), and `list uchar int vertex_indices` triangles. PLY cannot
+// say "same position, different UV", so vertices on a UV seam appear once per
+// side with identical x y z: weld by position to count boundary edges.
+//
+// OBJ: positions welded (one `v` per position id), `vt`/`vn` per vertex, so
+// seams are expressed the OBJ way (f v/vt/vn).
+#pragma once
+
+#include <string>
+
+#include "core/result.h"
+#include "core/tessellate.h"
+
+namespace subdisp {
+
+Status writePly(const TessMesh& mesh, const std::string& path);
+Status writeObj(const TessMesh& mesh, const std::string& path);
+// By extension (.ply or .obj).
+Status writeMesh(const TessMesh& mesh, const std::string& path);
+
+}  // namespace subdisp

@@ -1,0 +1,121 @@
+// Subdivision: the OpenSubdiv view of a ControlMesh. Builds a
+// Far::TopologyRefiner (creases, corners, holes, boundary interpolation and
+// one face-varying channel for UVs) and a thread-safe
+// Bfr::RefinerSurfaceFactory, and evaluates per-face limit surfaces of
+// positions and UVs with first and second derivatives, in double precision
+// (meshes far from the origin keep their digits).
+//
+// Parameterization: (u, v) is Bfr's per-face parameterization: the unit
+// square for quads, the unit triangle for triangles (Loop and Catmark
+// triangles), and quad sub-faces of edge length 0.5 for Catmark n-gons.
+// Derivatives are with respect to those (u, v).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <opensubdiv/bfr/refinerSurfaceFactory.h>
+#include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/bfr/surfaceFactoryCache.h>
+#include <opensubdiv/far/topologyRefiner.h>
+
+#include "core/mesh.h"
+#include "core/result.h"
+
+namespace subdisp {
+
+namespace Bfr = OpenSubdiv::Bfr;
+namespace Far = OpenSubdiv::Far;
+
+// Builds a fresh refiner (base level only) from a mesh. Used by Subdivision
+// and by code that needs to refine independently (Far cross-checks).
+// `warnings` receives OpenSubdiv's topology warnings and ours (crease edges
+// that are not mesh edges, non-manifold edges/vertices, ...).
+Result<std::unique_ptr<Far::TopologyRefiner>> createRefiner(const ControlMesh& mesh,
+                                                            std::vector<std::string>* warnings = nullptr);
+
+struct TopologySummary {
+    int nonManifoldEdges = 0, nonManifoldVertices = 0;
+    int boundaryEdges = 0, holes = 0, facesWithoutLimit = 0;
+    int extraordinaryVertices = 0, maxValence = 0, maxFaceSize = 0;
+    int uvSeamEdges = 0;
+};
+
+class Subdivision {
+public:
+    static Result<std::unique_ptr<Subdivision>> create(const ControlMesh& mesh,
+                                                       std::vector<std::string>* warnings = nullptr);
+    Subdivision(const Subdivision&) = delete;
+    Subdivision& operator=(const Subdivision&) = delete;
+
+    const ControlMesh& mesh() const { return mesh_; }
+    const Far::TopologyRefiner& refiner() const { return *refiner_; }
+    const Far::TopologyLevel& base() const { return refiner_->GetLevel(0); }
+    const Bfr::SurfaceFactory& factory() const { return *factory_; }
+    bool hasUVs() const { return mesh_.hasUVs(); }
+    int numFaces() const { return base().GetNumFaces(); }
+    int numEdges() const { return base().GetNumEdges(); }
+    int numVertices() const { return base().GetNumVertices(); }
+    bool faceHasLimit(int f) const { return hasLimit_[f] != 0; }
+    const TopologySummary& summary() const { return summary_; }
+
+    // Whether the UV values of edge e's two ends are the same on all of its
+    // faces (false on a UV seam). Always true without UVs.
+    bool edgeUVContinuous(int e) const { return uvSeam_.empty() || !uvSeam_[e]; }
+
+    // 3 doubles per control vertex; 2 doubles per UV value.
+    const double* controlPoints() const { return &mesh_.positions[0].x; }
+    const double* uvValues() const { return mesh_.uvs.empty() ? nullptr : &mesh_.uvs[0].x; }
+
+private:
+    Subdivision() = default;
+    ControlMesh mesh_;
+    std::unique_ptr<Far::TopologyRefiner> refiner_;
+    std::unique_ptr<Bfr::SurfaceFactory> factory_;
+    std::vector<uint8_t> hasLimit_, uvSeam_;
+    TopologySummary summary_;
+};
+
+// Everything one evaluation gives: position and derivatives, UV and its
+// first derivatives (zero without UVs).
+struct LimitSample {
+    glm::dvec3 P, Du, Dv, Duu, Duv, Dvv;
+    glm::dvec2 uv, uvDu, uvDv;
+};
+
+// Evaluates one face at a time. Holds the face's Surfaces and patch points;
+// bind() reuses its buffers, so evaluating many faces allocates only when a
+// face needs more patch points than any before. One per thread.
+class FaceEvaluator {
+public:
+    explicit FaceEvaluator(const Subdivision& sd) : sd_(&sd) {}
+    // False when the face has no limit surface (hole, or boundary face with
+    // boundary interpolation "none").
+    bool bind(int face);
+    int face() const { return face_; }
+    Bfr::Parameterization parameterization() const { return pos_.GetParameterization(); }
+    // (u, v) must lie in the face's parameter domain.
+    void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
+    // Control-point bounds of the bound face (the limit surface lies inside).
+    void controlBounds(glm::dvec3& lo, glm::dvec3& hi) const;
+    bool isRegular() const { return pos_.IsRegular(); }
+
+private:
+    const Subdivision* sd_;
+    int face_ = -1;
+    Bfr::Surface<double> pos_, uv_;
+    std::vector<double> posPatch_, uvPatch_;
+    bool haveUV_ = false;
+};
+
+// Unit normal of the limit surface at a sample. Where Du x Dv degenerates
+// (poles, collapsed edges, smooth corners) it uses the first non-degenerate
+// term of the Taylor expansion of the normal toward the face's interior
+// (second derivatives), then any unit vector perpendicular to a non-zero
+// tangent; never NaN.
+glm::dvec3 limitNormal(const LimitSample& s, const Bfr::Parameterization& param, double u, double v);
+
+}  // namespace subdisp

@@ -1,0 +1,81 @@
+// Watertight tessellation of the (displaced) limit surface with per-edge
+// rates, in the manner of Bfr tutorials 2_1 (per-edge rates) and 2_2 (shared
+// edge points):
+//
+// * rates.edge[e] is the number of segments on base edge e; both faces of an
+//   edge use it, so their boundary points coincide.
+// * Every corner and edge point is EVALUATED ONCE, by the first face (in face
+//   order) that uses it, and the other faces index it. Positions shared by
+//   faces are therefore bit-identical and a closed input gives a closed output.
+// * UV seams: where the faces of an edge disagree on UVs, each side gets its
+//   own output vertices for the edge (its own UV, normal and tangent), but
+//   their position is copied from the owner's, so the surface stays closed.
+//   With displacement the owner's height is used for the shared position
+//   (the "owner face" seam rule). posId[] names the welded position.
+// * Output order and values do not depend on the number of threads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "core/displace.h"
+#include "core/subdivision.h"
+
+namespace subdisp {
+
+struct TessRates {
+    std::vector<int32_t> edge;   // per base edge, >= 1
+    // Per face, 2 inner rates (u, v). For non-quads only [0] is used.
+    // 0 lets Bfr infer the inner rate from the edge rates.
+    std::vector<int32_t> inner;
+    std::vector<uint8_t> drop;   // per face: 1 = emit nothing (may be empty)
+};
+
+// Every edge and inner rate = `rate` (uniform level L is rate 2^L).
+TessRates uniformRates(const Subdivision& sd, int rate);
+
+struct TessMesh {
+    // Per output vertex.
+    std::vector<glm::dvec3> P;    // object space (double: far-from-origin meshes)
+    std::vector<glm::vec3> N;     // unit shading normal
+    std::vector<glm::vec4> T;     // unit tangent + handedness sign in w
+    std::vector<glm::vec2> UV;    // texture coordinates (0 without UVs)
+    std::vector<int32_t> face;    // base face the vertex was evaluated in
+    std::vector<glm::vec2> param; // Bfr (u, v) in that face
+    std::vector<int32_t> posId;   // welded position id (seam duplicates share it)
+    std::vector<float> offset;    // displacement s*(h-m) applied (0 undisplaced)
+    // Triangles, counter-clockwise seen from outside.
+    std::vector<uint32_t> indices;
+    // Triangles of base face f are [faceTriStart[f], faceTriStart[f+1]);
+    // vertices it created are [faceVertStart[f], faceVertStart[f+1]).
+    std::vector<uint32_t> faceTriStart, faceVertStart;
+    int32_t numPositions = 0;
+
+    size_t numVertices() const { return P.size(); }
+    size_t numTriangles() const { return indices.size() / 3; }
+};
+
+struct TessOptions {
+    int threads = 0;  // 0 = all hardware threads
+};
+
+struct TessStats {
+    int facesTessellated = 0, facesDropped = 0, facesWithoutLimit = 0;
+    double milliseconds = 0;
+};
+
+// Contract: rates.edge.size() == sd.numEdges(), rates.inner.size() is 0 or
+// 2 * sd.numFaces(), rates.drop.size() is 0 or sd.numFaces(); rates >= 1.
+TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displacement& disp,
+                    const TessOptions& opts = {}, TessStats* stats = nullptr);
+
+// Undirected edges (on welded positions) used by exactly one triangle.
+int64_t countBoundaryEdges(const TessMesh& mesh);
+// Triangles with an index out of range or repeated, or a non-finite attribute.
+bool allFinite(const TessMesh& mesh);
+
+}  // namespace subdisp

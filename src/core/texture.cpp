@@ -1,0 +1,174 @@
+#include "core/texture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace subdisp {
+
+HeightMap HeightMap::fromValues(int width, int height, std::vector<float> values, Wrap wrap) {
+    HeightMap m;
+    m.wrap_ = wrap;
+    Level L0;
+    L0.w = width;
+    L0.h = height;
+    L0.v = std::move(values);
+    L0.lo = L0.v;
+    L0.hi = L0.v;
+    m.levels_.push_back(std::move(L0));
+    // Box-filtered pyramid (odd sizes round up; edge texels repeat).
+    while (m.levels_.back().w > 1 || m.levels_.back().h > 1) {
+        const Level& P = m.levels_.back();
+        Level L;
+        L.w = std::max(1, (P.w + 1) / 2);
+        L.h = std::max(1, (P.h + 1) / 2);
+        L.v.resize(static_cast<size_t>(L.w) * L.h);
+        L.lo.resize(L.v.size());
+        L.hi.resize(L.v.size());
+        for (int y = 0; y < L.h; ++y)
+            for (int x = 0; x < L.w; ++x) {
+                double sum = 0;
+                float lo = 1e30f, hi = -1e30f;
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx) {
+                        int px = std::min(2 * x + dx, P.w - 1), py = std::min(2 * y + dy, P.h - 1);
+                        size_t i = static_cast<size_t>(py) * P.w + px;
+                        sum += P.v[i];
+                        lo = std::min(lo, P.lo[i]);
+                        hi = std::max(hi, P.hi[i]);
+                    }
+                size_t o = static_cast<size_t>(y) * L.w + x;
+                L.v[o] = static_cast<float>(sum * 0.25);
+                L.lo[o] = lo;
+                L.hi[o] = hi;
+            }
+        m.levels_.push_back(std::move(L));
+    }
+    const Level& top = m.levels_.back();
+    m.min_ = top.lo[0];
+    m.max_ = top.hi[0];
+    const Level& B = m.levels_[0];
+    double step = 0;
+    for (int y = 0; y < B.h; ++y)
+        for (int x = 0; x < B.w; ++x) {
+            float c = B.v[static_cast<size_t>(y) * B.w + x];
+            int xn = m.wrapIndex(x + 1, B.w), yn = m.wrapIndex(y + 1, B.h);
+            step = std::max(step, static_cast<double>(std::abs(B.v[static_cast<size_t>(y) * B.w + xn] - c)));
+            step = std::max(step, static_cast<double>(std::abs(B.v[static_cast<size_t>(yn) * B.w + x] - c)));
+        }
+    m.maxStep_ = step;
+    return m;
+}
+
+Result<HeightMap> HeightMap::fromImage(const Image& img, Wrap wrap) {
+    if (img.empty() || img.channels <= 0) return makeError(img.path, "height map is empty");
+    std::vector<float> v(static_cast<size_t>(img.width) * img.height);
+    for (size_t i = 0; i < v.size(); ++i) {
+        const float* t = img.texels.data() + i * img.channels;
+        v[i] = img.channels >= 3 ? 0.2126f * t[0] + 0.7152f * t[1] + 0.0722f * t[2] : t[0];
+    }
+    return fromValues(img.width, img.height, std::move(v), wrap);
+}
+
+int HeightMap::wrapIndex(int i, int n) const {
+    if (wrap_ == Wrap::Clamp) return std::clamp(i, 0, n - 1);
+    int r = i % n;
+    return r < 0 ? r + n : r;
+}
+
+double HeightMap::bilinear(const Level& L, double s, double t) const {
+    double x = s * L.w - 0.5, y = t * L.h - 0.5;
+    double fx0 = std::floor(x), fy0 = std::floor(y);
+    double fx = x - fx0, fy = y - fy0;
+    // Keep the integer conversion in range for absurd coordinates.
+    fx0 = std::clamp(fx0, -1e9, 1e9);
+    fy0 = std::clamp(fy0, -1e9, 1e9);
+    int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    int xa = wrapIndex(x0, L.w), xb = wrapIndex(x0 + 1, L.w);
+    int ya = wrapIndex(y0, L.h), yb = wrapIndex(y0 + 1, L.h);
+    const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
+    const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
+    double a = r0[xa] + (r0[xb] - r0[xa]) * fx;
+    double b = r1[xa] + (r1[xb] - r1[xa]) * fx;
+    return a + (b - a) * fy;
+}
+
+double HeightMap::sample(double s, double t) const {
+    if (levels_.empty()) return 0.0;
+    return bilinear(levels_[0], s, t);
+}
+
+HeightSample HeightMap::sampleGrad(double s, double t) const {
+    HeightSample r;
+    if (levels_.empty()) return r;
+    const Level& L = levels_[0];
+    double x = s * L.w - 0.5, y = t * L.h - 0.5;
+    double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
+    double fx = x - std::floor(x), fy = y - std::floor(y);
+    int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    int xa = wrapIndex(x0, L.w), xb = wrapIndex(x0 + 1, L.w);
+    int ya = wrapIndex(y0, L.h), yb = wrapIndex(y0 + 1, L.h);
+    double h00 = L.v[static_cast<size_t>(ya) * L.w + xa], h10 = L.v[static_cast<size_t>(ya) * L.w + xb];
+    double h01 = L.v[static_cast<size_t>(yb) * L.w + xa], h11 = L.v[static_cast<size_t>(yb) * L.w + xb];
+    double a = h00 + (h10 - h00) * fx, b = h01 + (h11 - h01) * fx;
+    r.h = a + (b - a) * fy;
+    // Clamped borders are flat outside the outermost texel centres.
+    double gx = ((h10 - h00) * (1 - fy) + (h11 - h01) * fy) * L.w;
+    double gy = (b - a) * L.h;
+    if (wrap_ == Wrap::Clamp) {
+        if (x < 0 || x >= L.w - 1) gx = 0;
+        if (y < 0 || y >= L.h - 1) gy = 0;
+    }
+    r.dhds = gx;
+    r.dhdt = gy;
+    return r;
+}
+
+double HeightMap::sampleFiltered(double s, double t, double texels) const {
+    if (levels_.empty()) return 0.0;
+    double lod = texels > 1 ? std::log2(texels) : 0.0;
+    lod = std::min(lod, static_cast<double>(levels_.size() - 1));
+    int l0 = static_cast<int>(std::floor(lod));
+    double f = lod - l0;
+    double a = bilinear(levels_[l0], s, t);
+    if (f <= 0 || l0 + 1 >= numLevels()) return a;
+    return a + (bilinear(levels_[l0 + 1], s, t) - a) * f;
+}
+
+std::pair<double, double> HeightMap::range(double s0, double t0, double s1, double t1) const {
+    if (levels_.empty()) return {0.0, 0.0};
+    const Level& B = levels_[0];
+    // Level-0 texels whose bilinear support touches the rectangle.
+    double x0 = std::floor(std::min(s0, s1) * B.w - 0.5), x1 = std::floor(std::max(s0, s1) * B.w - 0.5) + 1;
+    double y0 = std::floor(std::min(t0, t1) * B.h - 0.5), y1 = std::floor(std::max(t0, t1) * B.h - 0.5) + 1;
+    if (!std::isfinite(x0 + x1 + y0 + y1)) return {min_, max_};
+    if (wrap_ == Wrap::Clamp) {
+        x0 = std::clamp(x0, 0.0, B.w - 1.0); x1 = std::clamp(x1, 0.0, B.w - 1.0);
+        y0 = std::clamp(y0, 0.0, B.h - 1.0); y1 = std::clamp(y1, 0.0, B.h - 1.0);
+    } else if (x1 - x0 + 1 >= B.w || y1 - y0 + 1 >= B.h) {
+        return {min_, max_};  // a whole period in some direction
+    }
+    // Walk the coarsest level where the rectangle spans at most ~4 texels per
+    // axis; with Repeat, only levels whose blocks tile the period exactly.
+    double span = std::max(x1 - x0 + 1, y1 - y0 + 1);
+    int level = std::clamp(static_cast<int>(std::ceil(std::log2(std::max(1.0, span / 4.0)))), 0, numLevels() - 1);
+    if (wrap_ == Wrap::Repeat)
+        while (level > 0 && ((B.w % (1 << level)) != 0 || (B.h % (1 << level)) != 0)) --level;
+    const Level& L = levels_[level];
+    const long long k = 1LL << level;
+    auto fdiv = [](long long a, long long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+    long long lx0 = fdiv(static_cast<long long>(x0), k), lx1 = fdiv(static_cast<long long>(x1), k);
+    long long ly0 = fdiv(static_cast<long long>(y0), k), ly1 = fdiv(static_cast<long long>(y1), k);
+    if ((lx1 - lx0 + 1) * (ly1 - ly0 + 1) > 4096) return {min_, max_};
+    double lo = 1e300, hi = -1e300;
+    for (long long y = ly0; y <= ly1; ++y)
+        for (long long x = lx0; x <= lx1; ++x) {
+            long long ix = ((x % L.w) + L.w) % L.w, iy = ((y % L.h) + L.h) % L.h;
+            if (wrap_ == Wrap::Clamp) { ix = std::clamp<long long>(x, 0, L.w - 1); iy = std::clamp<long long>(y, 0, L.h - 1); }
+            size_t i = static_cast<size_t>(iy) * L.w + static_cast<size_t>(ix);
+            lo = std::min(lo, static_cast<double>(L.lo[i]));
+            hi = std::max(hi, static_cast<double>(L.hi[i]));
+        }
+    return {lo, hi};
+}
+
+}  // namespace subdisp

@@ -1,0 +1,72 @@
+// Height maps: a single-channel view of an Image with bilinear sampling (the
+// exact height function h(s,t) that "the displaced surface" means throughout
+// subdisp), its analytic gradient, a mip pyramid for filtered lookups and a
+// min/max pyramid for conservative range queries.
+//
+// Coordinates: s to the right, t up; t = 0 is the bottom row of the picture.
+// Texel (x, y) has its centre at ((x+0.5)/W, (y+0.5)/H).
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "core/image.h"
+#include "core/result.h"
+
+namespace subdisp {
+
+enum class Wrap { Repeat, Clamp };
+
+struct HeightSample {
+    double h = 0;
+    double dhds = 0, dhdt = 0;  // per unit of s and t (not per texel)
+};
+
+class HeightMap {
+public:
+    HeightMap() = default;
+
+    // Channel choice: images with 1 or 2 channels use channel 0; images with
+    // 3 or more use the Rec. 709 luminance of RGB (grey RGB maps give their
+    // grey value). Fails on an empty image.
+    static Result<HeightMap> fromImage(const Image& img, Wrap wrap = Wrap::Repeat);
+    // A W x H map from row-major values, row 0 at t = 0 (tests, synthetic maps).
+    static HeightMap fromValues(int width, int height, std::vector<float> values, Wrap wrap = Wrap::Repeat);
+
+    bool empty() const { return levels_.empty(); }
+    int width() const { return levels_.empty() ? 0 : levels_[0].w; }
+    int height() const { return levels_.empty() ? 0 : levels_[0].h; }
+    int numLevels() const { return static_cast<int>(levels_.size()); }
+    Wrap wrap() const { return wrap_; }
+    double minValue() const { return min_; }
+    double maxValue() const { return max_; }
+
+    // Bilinear at level 0 (the exact height function).
+    double sample(double s, double t) const;
+    // Bilinear value and its analytic gradient (piecewise constant across
+    // texel cells; one-sided at cell borders, consistently toward +s/+t).
+    HeightSample sampleGrad(double s, double t) const;
+    // Trilinear lookup for a footprint of `texels` level-0 texels across.
+    double sampleFiltered(double s, double t, double texels) const;
+    // Conservative [min, max] of h over the rectangle [s0,s1] x [t0,t1]
+    // (bilinear values never leave the range of the texels they blend).
+    std::pair<double, double> range(double s0, double t0, double s1, double t1) const;
+
+    // Largest |h(x+1) - h(x)| between neighbouring texels at level 0: bounds
+    // the slope of the bilinear function, in height per texel.
+    double maxTexelStep() const { return maxStep_; }
+
+private:
+    struct Level {
+        int w = 0, h = 0;
+        std::vector<float> v, lo, hi;
+    };
+    int wrapIndex(int i, int n) const;
+    double bilinear(const Level& L, double s, double t) const;
+
+    std::vector<Level> levels_;
+    Wrap wrap_ = Wrap::Repeat;
+    double min_ = 0, max_ = 0, maxStep_ = 0;
+};
+
+}  // namespace subdisp
