@@ -2,6 +2,8 @@
 # here (tests/test_layout checks it).
 add_library(subdisp_core STATIC
   mesh.cpp
+  camera.cpp
+  scene.cpp
   io_obj.cpp
   io_mesh.cpp
   io_write.cpp
