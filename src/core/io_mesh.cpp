@@ -160,39 +160,65 @@ std::string lowerExt(const std::string& path) {
     return e;
 }
 
-// The face count a PLY/OFF header declares, so a reader that stops early is
-// caught instead of giving a partial mesh. -1 when it cannot be determined.
-long long declaredFaceCount(const std::string& path, const std::string& ext) {
+// What a PLY/OFF header declares, so that a reader which stops early (or,
+// as OpenMesh's ASCII readers do at end of file, repeats the last record) is
+// caught instead of giving a wrong mesh. count = -1 where unknown.
+struct Declared {
+    long long vertices = -1, faces = -1;
+    bool ascii = false;
+    long long dataLines = 0;  // non-empty lines after the header (ASCII only)
+};
+
+Declared declaredCounts(const std::string& path, const std::string& ext) {
+    Declared d;
     std::ifstream in(path, std::ios::binary);
     std::string line;
+    bool inData = false;
     if (ext == ".ply") {
         while (std::getline(in, line)) {
+            if (inData) {
+                if (line.find_first_not_of(" \t\r") != std::string::npos) ++d.dataLines;
+                continue;
+            }
             std::istringstream ls(line);
             std::string a, b;
             long long n;
             ls >> a;
-            if (a == "element" && (ls >> b >> n) && b == "face") return n;
-            if (a == "end_header") break;
+            if (a == "format" && (ls >> b)) d.ascii = b == "ascii";
+            if (a == "element" && (ls >> b >> n)) {
+                if (b == "vertex") d.vertices = n;
+                if (b == "face") d.faces = n;
+            }
+            if (a == "end_header") {
+                if (!d.ascii) break;
+                inData = true;
+            }
         }
-        return -1;
+        return d;
     }
-    // OFF: optional "OFF"/"COFF"/"NOFF"... header, comments, then "nv nf ne".
+    // OFF: optional "OFF"/"COFF"/"NOFF"... keyword, comments, "nv nf ne", data.
+    d.ascii = true;
     while (std::getline(in, line)) {
         if (size_t h = line.find('#'); h != std::string::npos) line.resize(h);
+        if (inData) {
+            if (line.find_first_not_of(" \t\r") != std::string::npos) ++d.dataLines;
+            continue;
+        }
         std::istringstream ls(line);
         std::string first;
         if (!(ls >> first)) continue;
         if (first.find("OFF") != std::string::npos) {
+            if (first.size() > 3 && first.find("BINARY") != std::string::npos) { d.ascii = false; return d; }
             long long nv, nf;
-            if (ls >> nv >> nf) return nf;
+            if (ls >> nv >> nf) { d.vertices = nv; d.faces = nf; inData = true; }
             continue;
         }
         std::istringstream ls2(line);
         long long nv, nf;
-        if (ls2 >> nv >> nf) return nf;
-        return -1;
+        if (ls2 >> nv >> nf) { d.vertices = nv; d.faces = nf; inData = true; continue; }
+        return d;
     }
-    return -1;
+    return d;
 }
 
 }  // namespace
@@ -211,10 +237,14 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
     // OpenMesh prints its complaints to std::cerr/omerr; our message is the one that counts.
     bool ok = OpenMesh::IO::IOManager().read(path, imp, ropt);
     if (!ok) return makeError(path, "OpenMesh could not parse the file as " + lowerExt(path).substr(1));
-    long long declared = declaredFaceCount(path, lowerExt(path));
-    if (declared >= 0 && declared != out.mesh.numFaces())
-        return makeError(path, "header declares " + std::to_string(declared) + " faces but " +
+    Declared decl = declaredCounts(path, lowerExt(path));
+    if (decl.faces >= 0 && decl.faces != out.mesh.numFaces())
+        return makeError(path, "header declares " + std::to_string(decl.faces) + " faces but " +
                                    std::to_string(out.mesh.numFaces()) + " were read (truncated or malformed file)");
+    if (decl.ascii && decl.vertices >= 0 && decl.faces >= 0 && decl.dataLines < decl.vertices + decl.faces)
+        return makeError(path, "truncated: header declares " + std::to_string(decl.vertices) + " vertices and " +
+                                   std::to_string(decl.faces) + " faces but the file has only " +
+                                   std::to_string(decl.dataLines) + " data lines");
     if (imp.haveFaceUV) {
         for (size_t f = 0; f < imp.faceUV.size(); ++f)
             if (imp.faceUV[f].size() != static_cast<size_t>(out.mesh.faceSizes[f]))

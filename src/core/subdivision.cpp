@@ -138,6 +138,12 @@ Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& mesh
     sd->refiner_ = std::move(refiner.value());
     Bfr::SurfaceFactory::Options fo;
     fo.SetDefaultFVarID(0);
+    // Bfr represents faces around extraordinary vertices by regular patches
+    // down to this level and Gregory patches below it. The default (2) moves
+    // limit positions at refined vertices by up to 1.7e-3 of the diagonal on
+    // the cube; 4 makes them agree with Far's exact limit masks to 1e-15 and
+    // normals to 2e-3 (tests/test_subdivision.cpp), for a few more patch points.
+    fo.SetApproxLevelSmooth(kApproxLevelSmooth);
     sd->factory_ = std::make_unique<Factory>(*sd->refiner_, fo);
 
     const Far::TopologyLevel& L = sd->base();

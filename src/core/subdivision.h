@@ -46,6 +46,7 @@ struct TopologySummary {
 
 class Subdivision {
 public:
+    static constexpr int kApproxLevelSmooth = 4;  // Bfr approximation level near extraordinary vertices
     static Result<std::unique_ptr<Subdivision>> create(const ControlMesh& mesh,
                                                        std::vector<std::string>* warnings = nullptr);
     Subdivision(const Subdivision&) = delete;

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# subdisp quick start. On a fresh Debian 12 machine, as root:
+#   ./quickstart.sh demo   install what is missing, build, run the main job on the default scene (-> out/)
+#   ./quickstart.sh test   install what is missing, build, run the whole test suite (ctest)
+# Other verbs: build (set-up only), bench (full benchmark sweep -> docs/), sanitize (ASan+UBSan test run).
+set -euo pipefail
+cd "$(dirname "$0")"
+verb="${1:-demo}"
+shift || true
+source scripts/setup.sh
+
+case "$verb" in
+  build) subdisp_setup ;;
+  demo)
+    subdisp_setup
+    scripts/demo.sh "$@"
+    ;;
+  test)
+    subdisp_setup
+    cd "$SUBDISP_BUILD"
+    ctest --output-on-failure -j"$(nproc)" "$@"
+    ;;
+  sanitize)
+    SUBDISP_BUILD=build-asan SUBDISP_CMAKE_ARGS="-DSUBDISP_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DSUBDISP_BUILD_BENCHMARKS=OFF" subdisp_setup
+    cd build-asan
+    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" "$@"
+    ;;
+  bench)
+    subdisp_setup
+    scripts/bench.sh "$@"
+    ;;
+  *) echo "usage: $0 demo|test|build|bench|sanitize" >&2; exit 2 ;;
+esac

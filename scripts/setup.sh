@@ -1,0 +1,33 @@
+# Sourced by quickstart.sh: installs missing Debian packages, configures and
+# builds. SUBDISP_BUILD (default build) and SUBDISP_CMAKE_ARGS may be set.
+
+SUBDISP_PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libosd-dev libopenmesh-dev libglm-dev libopenimageio-dev openimageio-tools libtbb-dev libembree-dev
+  libcli11-dev nlohmann-json3-dev
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  xvfb xauth gnuplot-nox python3-matplotlib
+  clang libclang-rt-14-dev
+)
+
+subdisp_install_packages() {
+  local missing=()
+  for p in "${SUBDISP_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "subdisp: installing ${missing[*]}" >&2
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+}
+
+subdisp_setup() {
+  subdisp_install_packages
+  SUBDISP_BUILD="${SUBDISP_BUILD:-build}"
+  cmake -S . -B "$SUBDISP_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo ${SUBDISP_CMAKE_ARGS:-} >/dev/null
+  cmake --build "$SUBDISP_BUILD" -j"$(nproc)"
+}

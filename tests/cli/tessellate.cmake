@@ -1,0 +1,36 @@
+# subdisp tessellate, end to end, and every bad-input class of the reader.
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+set(BAD ${SUBDISP_TEST_DATA}/bad)
+
+function(subdisp_cli_error name regex)
+  add_test(NAME cli.${name} COMMAND ${EXPECT} 1 "${regex}" -- ${ARGN})
+endfunction()
+
+subdisp_cli_error(missing_file "^subdisp: .*nope\\.obj: (cannot open file|no such file)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/nope.obj)
+subdisp_cli_error(unparsable_number "unparsable_number\\.obj:3: unparsable number 'abc'" ${SUBDISP_CLI} tessellate --mesh ${BAD}/unparsable_number.obj)
+subdisp_cli_error(index_out_of_range "index_out_of_range\\.obj:4: vertex index 4 out of range" ${SUBDISP_CLI} tessellate --mesh ${BAD}/index_out_of_range.obj)
+subdisp_cli_error(nan_coordinate "nan_coordinate\\.obj:2: vertex coordinate is not finite" ${SUBDISP_CLI} tessellate --mesh ${BAD}/nan_coordinate.obj)
+subdisp_cli_error(inf_coordinate "inf_coordinate\\.obj:3: vertex coordinate is not finite" ${SUBDISP_CLI} tessellate --mesh ${BAD}/inf_coordinate.obj)
+subdisp_cli_error(empty_mesh "empty\\.obj: empty mesh" ${SUBDISP_CLI} tessellate --mesh ${BAD}/empty.obj)
+subdisp_cli_error(no_faces "no_faces\\.obj: mesh has no faces" ${SUBDISP_CLI} tessellate --mesh ${BAD}/no_faces.obj)
+subdisp_cli_error(two_vertex_face "two_vertex_face\\.obj:5: face has 2 vertices" ${SUBDISP_CLI} tessellate --mesh ${BAD}/two_vertex_face.obj)
+subdisp_cli_error(index_zero "index_zero\\.obj:4: vertex index 0 is invalid" ${SUBDISP_CLI} tessellate --mesh ${BAD}/index_zero.obj)
+subdisp_cli_error(relative_before_first "relative_before_first\\.obj:4: relative vertex index -4" ${SUBDISP_CLI} tessellate --mesh ${BAD}/relative_before_first.obj)
+subdisp_cli_error(uv_out_of_range "uv_out_of_range\\.obj:5: texture coordinate index 2 out of range" ${SUBDISP_CLI} tessellate --mesh ${BAD}/uv_out_of_range.obj)
+subdisp_cli_error(mixed_uv "mixed_uv\\.obj:7: face has no texture coordinates but earlier faces have them" ${SUBDISP_CLI} tessellate --mesh ${BAD}/mixed_uv.obj)
+subdisp_cli_error(tag_out_of_range "tag_out_of_range\\.obj:5: tag vertex index 7 out of range" ${SUBDISP_CLI} tessellate --mesh ${BAD}/tag_out_of_range.obj)
+subdisp_cli_error(bad_tag_counts "bad_tag_counts\\.obj:5: tag 'crease' needs argument counts" ${SUBDISP_CLI} tessellate --mesh ${BAD}/bad_tag_counts.obj)
+subdisp_cli_error(truncated_ply "truncated\\.ply: .*(truncated: header declares 4 vertices and 2 faces but the file has only 5 data lines)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/truncated.ply)
+subdisp_cli_error(off_index_out_of_range "index_out_of_range\\.off: .*(vertex 9 out of range|could not parse|declares)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/index_out_of_range.off)
+subdisp_cli_error(unknown_format "x\\.stl: (no such file|unknown mesh format)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/x.stl)
+subdisp_cli_error(wrong_flag "^subdisp: .*--frobnicate" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --frobnicate)
+subdisp_cli_error(bad_output_ext "x\\.stl: unknown output format" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --out ${CMAKE_BINARY_DIR}/x.stl)
+
+add_test(NAME cli.help COMMAND ${EXPECT} 0 "--uniform" -- ${SUBDISP_CLI} tessellate --help)
+add_test(NAME cli.top_help COMMAND ${EXPECT} 0 "tessellate" -- ${SUBDISP_CLI} --help)
+
+# Must show (issue 2): uniform 3 on a closed model -> watertight, 0 boundary
+# edges, finite; the JSON is checked by a script so the test can fail.
+add_test(NAME cli.tessellate_closed_uniform3
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_tessellate.sh ${SUBDISP_CLI}
+                 ${SUBDISP_MODELS}/spot/spot_control_mesh.obj ${CMAKE_BINARY_DIR}/cli_out)

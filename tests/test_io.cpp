@@ -1,0 +1,177 @@
+// OBJ / PLY / OFF reading: syntax variants, tags, and rejection of bad input.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/io_mesh.h"
+
+using namespace subdisp;
+
+namespace {
+ControlMesh parseOk(const std::string& text) {
+    auto r = parseObj(text, "test.obj");
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return r.ok() ? r.value().mesh : ControlMesh{};
+}
+std::string parseErr(const std::string& text) {
+    auto r = parseObj(text, "test.obj");
+    EXPECT_FALSE(r.ok());
+    return r.ok() ? "" : r.error().message;
+}
+std::string tempFile(const std::string& name, const std::string& content) {
+    auto p = std::filesystem::temp_directory_path() / ("subdisp_test_" + name);
+    std::ofstream(p, std::ios::binary) << content;
+    return p.string();
+}
+}  // namespace
+
+TEST(Obj, FaceIndexForms) {
+    ControlMesh m = parseOk(
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+        "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+        "f 1/1/1 2/2/1 3/3/1 4/4/1\n"
+        "f -4/-4 -3/-3 -1/-1\n");
+    ASSERT_EQ(m.numFaces(), 2);
+    EXPECT_EQ(m.faceSizes[0], 4);
+    EXPECT_EQ(m.faceSizes[1], 3);
+    EXPECT_EQ((std::vector<int32_t>{0, 1, 2, 3, 0, 1, 3}), m.faceVerts);
+    EXPECT_EQ((std::vector<int32_t>{0, 1, 2, 3, 0, 1, 3}), m.faceUVs);
+    EXPECT_EQ(m.faceLines[0], 10);
+    EXPECT_EQ(m.faceLines[1], 11);
+}
+
+TEST(Obj, PositionOnlyAndNormalOnlyForms) {
+    ControlMesh m = parseOk("v 0 0 0\nv 1 0 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1 2 3\n");
+    EXPECT_EQ(m.numFaces(), 2);
+    EXPECT_FALSE(m.hasUVs());
+    EXPECT_TRUE(m.uvs.empty());
+}
+
+TEST(Obj, NgonsCommentsContinuationAndToleratedStatements) {
+    ControlMesh m = parseOk(
+        "# comment\nmtllib x.mtl\no thing\ng group\ns 1\nusemtl m\n"
+        "v 1 0 0 # trailing\nv 0.5 0.866 0\nv -0.5 0.866 0\nv -1 0 0\nv -0.5 -0.866 0\nv 0.5 -0.866 0\r\n"
+        "f 1 2 3 \\\n 4 5 6\n");
+    ASSERT_EQ(m.numFaces(), 1);
+    EXPECT_EQ(m.faceSizes[0], 6);
+    EXPECT_EQ(m.positions[1].y, 0.866);
+}
+
+TEST(Obj, ExponentsSignsAndVertexColours) {
+    ControlMesh m = parseOk("v +1e-3 -2.5E2 .5 1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_DOUBLE_EQ(m.positions[0].x, 1e-3);
+    EXPECT_DOUBLE_EQ(m.positions[0].y, -250.0);
+    EXPECT_DOUBLE_EQ(m.positions[0].z, 0.5);
+}
+
+TEST(Obj, OpenSubdivTags) {
+    ControlMesh m = parseOk(
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+        "f 1 2 3 4\nf 2 5 6 3\n"
+        "t crease 2/1/0 1 2 3.5\n"
+        "t crease 3/2/0 0 1 4 1.0 2.0\n"
+        "t corner 1/1/0 5 10\n"
+        "t hole 1/0/0 1\n"
+        "t interpolateboundary 1/0/0 2\n");
+    ASSERT_EQ(m.creases.size(), 3u);
+    EXPECT_EQ(m.creases[0].v0, 1);
+    EXPECT_EQ(m.creases[0].v1, 2);
+    EXPECT_FLOAT_EQ(m.creases[0].sharpness, 3.5f);
+    EXPECT_EQ(m.creases[1].v0, 0);
+    EXPECT_EQ(m.creases[2].v1, 4);
+    EXPECT_FLOAT_EQ(m.creases[2].sharpness, 2.0f);
+    ASSERT_EQ(m.corners.size(), 1u);
+    EXPECT_EQ(m.corners[0].v, 5);
+    EXPECT_EQ(m.holes, std::vector<int32_t>{1});
+    EXPECT_EQ(m.boundary, BoundaryInterp::EdgeOnly);
+}
+
+TEST(Obj, InterpolateBoundaryCodes) {
+    const std::string base = "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n";
+    EXPECT_EQ(parseOk(base + "t interpolateboundary 1/0/0 0\n").boundary, BoundaryInterp::None);
+    EXPECT_EQ(parseOk(base + "t interpolateboundary 1/0/0 1\n").boundary, BoundaryInterp::EdgeAndCorner);
+    EXPECT_EQ(parseOk(base).boundary, BoundaryInterp::EdgeAndCorner);  // documented default
+}
+
+TEST(Obj, ForwardReferencesAreResolvedAtTheEnd) {
+    ControlMesh m = parseOk("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    EXPECT_EQ(m.numFaces(), 1);
+}
+
+TEST(Obj, BadInputNamesFileAndLine) {
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 x 0\n"), "test.obj:2: unparsable number 'x'");
+    EXPECT_EQ(parseErr("v 0 0\n"), "test.obj:1: vertex needs 3 coordinates");
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 0 0\nf 1 2\n"), "test.obj:3: face has 2 vertices (at least 3 needed)");
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"), "test.obj:4: vertex index 9 out of range (3 vertices)");
+    EXPECT_EQ(parseErr("v nan 0 0\n"), "test.obj:1: vertex coordinate is not finite (nan)");
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n"), "test.obj:4: vertex index 0 is invalid (OBJ indices start at 1)");
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nt corner 1/1/0 3 1\n"),
+              "test.obj:5: tag vertex index 3 out of range (0-based, 3 vertices)");
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nt hole 1/0/0 4\n"),
+              "test.obj:5: hole face index 4 out of range (1 faces)");
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nt crease 2/1/0 0 1 -1\n"),
+              "test.obj:5: crease sharpness is negative");
+    EXPECT_EQ(parseErr(""), "test.obj: empty mesh (no vertices, no faces)");
+    EXPECT_EQ(parseErr("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3/1\n"),
+              "test.obj:5: face gives texture coordinates for only some of its vertices");
+    EXPECT_NE(parseErr("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n").find("unparsable vertex index '3x'"), std::string::npos);
+}
+
+TEST(Obj, LoopNeedsTriangles) {
+    MeshReadOptions o;
+    o.scheme = Scheme::Loop;
+    auto r = parseObj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", "q.obj", o);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().message, "q.obj:5: face has 4 vertices; the Loop scheme needs an all-triangle mesh");
+}
+
+TEST(Obj, MissingFileAndBinaryGarbage) {
+    auto r = readMesh("/nonexistent/dir/x.obj");
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("/nonexistent/dir/x.obj: cannot open file"), std::string::npos);
+    std::string p = tempFile("garbage.obj", std::string("v 1 2 3\n\0\x01\x02", 11));
+    auto g = readMesh(p);
+    ASSERT_FALSE(g.ok());
+    EXPECT_NE(g.error().message.find("NUL bytes"), std::string::npos);
+}
+
+TEST(Obj, RealFilesFromOpenSubdivAndSpot) {
+    auto spot = readMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    ASSERT_TRUE(spot.ok()) << spot.error().message;
+    EXPECT_EQ(spot->mesh.numVertices(), 188);
+    EXPECT_EQ(spot->mesh.numFaces(), 180);
+    EXPECT_TRUE(spot->mesh.hasUVs());
+    auto car = readMesh(SUBDISP_MODELS "/opensubdiv/catmark_car.obj");
+    ASSERT_TRUE(car.ok()) << car.error().message;
+    EXPECT_EQ(car->mesh.numFaces(), 1575);
+    EXPECT_EQ(car->mesh.creases.size(), 314u);
+}
+
+TEST(OpenMeshIo, PlyAndOffKeepEveryFaceEvenNonManifold) {
+    // Three triangles on one edge (0-1): OpenMesh's PolyMesh would refuse the
+    // third; our importer keeps all three.
+    std::string off = "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
+    auto r = readMesh(tempFile("fin.off", off));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->mesh.numFaces(), 3);
+    std::string ply =
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n3 0 2 3\n";
+    auto q = readMesh(tempFile("q.ply", ply));
+    ASSERT_TRUE(q.ok()) << q.error().message;
+    EXPECT_EQ(q->mesh.numFaces(), 2);
+    EXPECT_EQ(q->mesh.faceSizes[0], 4);
+    EXPECT_EQ((std::vector<int32_t>{0, 1, 2, 3, 0, 2, 3}), q->mesh.faceVerts);
+}
+
+TEST(OpenMeshIo, BadPlyAndOff) {
+    auto t = readMesh(SUBDISP_TEST_DATA "/bad/truncated.ply");
+    EXPECT_FALSE(t.ok());
+    auto o = readMesh(SUBDISP_TEST_DATA "/bad/index_out_of_range.off");
+    EXPECT_FALSE(o.ok());
+    auto e = readMesh(tempFile("empty.off", "OFF\n0 0 0\n"));
+    EXPECT_FALSE(e.ok());
+}

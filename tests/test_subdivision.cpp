@@ -1,0 +1,174 @@
+// Bfr limit surfaces against an independent computation: Far uniform
+// refinement + PrimvarRefiner::Limit (limit masks at refined vertices).
+#include <opensubdiv/far/primvarRefiner.h>
+
+#include "core/tessellate.h"
+#include "test_support.h"
+
+using namespace subdisp;
+
+namespace {
+
+struct V3 {
+    double p[3] = {0, 0, 0};
+    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
+    void AddWithWeight(const V3& s, double w) {
+        p[0] += w * s.p[0];
+        p[1] += w * s.p[1];
+        p[2] += w * s.p[2];
+    }
+    glm::dvec3 vec() const { return {p[0], p[1], p[2]}; }
+};
+
+struct FarLimit {
+    std::vector<glm::dvec3> P, N;
+    std::vector<bool> smooth;  // interior vertex with the smooth rule: the normal is unique
+};
+
+// Limit positions and normals of all level-L vertices, by Far.
+FarLimit farLimit(const ControlMesh& mesh, int level) {
+    auto refinerR = createRefiner(mesh);
+    EXPECT_TRUE(refinerR.ok());
+    Far::TopologyRefiner& refiner = *refinerR.value();
+    Far::TopologyRefiner::UniformOptions uo(level);
+    uo.fullTopologyInLastLevel = true;
+    refiner.RefineUniform(uo);
+    std::vector<V3> verts(refiner.GetNumVerticesTotal());
+    for (int i = 0; i < mesh.numVertices(); ++i)
+        for (int k = 0; k < 3; ++k) verts[i].p[k] = mesh.positions[i][k];
+    Far::PrimvarRefinerReal<double> pr(refiner);
+    V3* src = verts.data();
+    for (int l = 1; l <= level; ++l) {
+        V3* dst = src + refiner.GetLevel(l - 1).GetNumVertices();
+        pr.Interpolate(l, src, dst);
+        src = dst;
+    }
+    int n = refiner.GetLevel(level).GetNumVertices();
+    std::vector<V3> lim(n), t1(n), t2(n);
+    pr.Limit(src, lim, t1, t2);
+    FarLimit out;
+    const Far::TopologyLevel& last = refiner.GetLevel(level);
+    for (int i = 0; i < n; ++i) {
+        out.smooth.push_back(!last.IsVertexBoundary(i) && !last.IsVertexNonManifold(i) &&
+                             last.GetVertexRule(i) == OpenSubdiv::Sdc::Crease::RULE_SMOOTH);
+        out.P.push_back(lim[i].vec());
+        glm::dvec3 c = glm::cross(t1[i].vec(), t2[i].vec());
+        out.N.push_back(glm::length(c) > 0 ? glm::normalize(c) : glm::dvec3(0));
+    }
+    return out;
+}
+
+struct Case {
+    const char* path;
+    int level;
+    double relTol;
+};
+
+class BfrVsFar : public ::testing::TestWithParam<Case> {};
+
+struct Divergence {
+    double position = 0, normal = 0;  // worst, relative to the diagonal / as |dn|
+    int unmatched = 0;
+};
+
+Divergence compare(const Case& c) {
+    ControlMesh mesh = test::loadMesh(std::string(SUBDISP_MODELS "/") + c.path);
+    auto sd = test::makeSubdivision(mesh);
+    EXPECT_TRUE(sd);
+    if (!sd) return {1e300, 1e300, 1};
+    TessMesh tm = tessellate(*sd, uniformRates(*sd, 1 << c.level), Displacement{});
+    FarLimit far = farLimit(mesh, c.level);
+    double diag = bounds(mesh).diagonal();
+    double tol = c.relTol * diag;
+    test::PointGrid grid(tm.P, std::max(tol * 50, diag * 1e-3));
+    // Every refined vertex of Far's level L is a point of the rate-2^L
+    // tessellation (quads: the grid points; n-gons: sub-face grid points).
+    double worst = 0, worstN = 0;
+    int matched = 0;
+    for (size_t i = 0; i < far.P.size(); ++i) {
+        int j = -1;
+        double d = grid.nearest(far.P[i], &j);
+        worst = std::max(worst, d);
+        if (d <= tol && j >= 0) {
+            ++matched;
+            if (far.smooth[i] && glm::length(far.N[i]) > 0) worstN = std::max(worstN, glm::length(glm::dvec3(tm.N[j]) - far.N[i]));
+        }
+    }
+    EXPECT_EQ(tm.numPositions, static_cast<int32_t>(far.P.size())) << c.path;
+    return {worst / diag, worstN, static_cast<int>(far.P.size()) - matched};
+}
+
+}  // namespace
+
+TEST_P(BfrVsFar, LimitPositionsAndNormalsAgreeAtSharedPoints) {
+    const Case c = GetParam();
+    Divergence d = compare(c);
+    EXPECT_EQ(d.unmatched, 0) << c.path << ": worst distance " << d.position << " of diagonal";
+    EXPECT_LE(d.position, c.relTol) << c.path;
+    // Normals: Far's limit tangents are exact; Bfr's Gregory patches at
+    // extraordinary vertices are approximations (kApproxLevelSmooth).
+    EXPECT_LE(d.normal, 2.5e-3) << c.path << " normals";
+}
+
+// Cases where Bfr (OpenSubdiv 3.5.0) and Far disagree by more than the
+// tolerance above. They are kept as tests with their measured bound so a
+// change in either direction is noticed; docs/hard_cases.md explains them.
+TEST(BfrVsFarKnown, DivergencesStayBounded) {
+    // Dart vertex next to infinitely sharp creases: 9.8e-5 of the diagonal.
+    Divergence dart = compare({"opensubdiv/catmark_inf_crease0.obj", 3, 1e-3});
+    EXPECT_LE(dart.position, 1.5e-4);
+    // Semi-sharp creases (0.1 and 5) at cube corners: positions exact, normals 6.1e-3.
+    Divergence semi = compare({"opensubdiv/catmark_cube_creases1.obj", 5, 1e-5});
+    EXPECT_LE(semi.position, 1e-5);
+    EXPECT_LE(semi.normal, 1e-2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, BfrVsFar,
+                         ::testing::Values(Case{"opensubdiv/catmark_cube.obj", 3, 1e-5},
+                                           Case{"opensubdiv/catmark_torus.obj", 3, 1e-5},
+                                           Case{"spot/spot_control_mesh.obj", 2, 1e-5},
+                                           // Semi-sharp creases: Far's limit masks are exact only once
+                                           // the sharpness has decayed (level >= sharpness).
+                                           Case{"opensubdiv/catmark_cube_creases0.obj", 3, 1e-5},
+
+                                           Case{"opensubdiv/catmark_torus_creases0.obj", 5, 1e-5},
+                                           Case{"opensubdiv/catmark_smoothtris0.obj", 3, 1e-5},
+                                           Case{"opensubdiv/catmark_nonquads.obj", 2, 1e-5},
+                                           Case{"opensubdiv/catmark_pole64.obj", 2, 1e-5},
+                                           Case{"opensubdiv/catmark_car.obj", 1, 1e-3}),
+                         [](const auto& pinfo) {
+                             std::string s = pinfo.param.path;
+                             s = s.substr(s.find('/') + 1);
+                             s = s.substr(0, s.find('.'));
+                             return s;
+                         });
+
+TEST(Subdivision, TopologySummaryOfRealShapes) {
+    auto sd = test::makeSubdivision(test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_nonman_edges.obj"));
+    ASSERT_TRUE(sd);
+    EXPECT_GT(sd->summary().nonManifoldEdges, 0);
+    auto hole = test::makeSubdivision(test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_hole_test1.obj"));
+    ASSERT_TRUE(hole);
+    EXPECT_EQ(hole->summary().holes, 1);
+    EXPECT_FALSE(hole->faceHasLimit(1));
+    auto cube = test::makeSubdivision(test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_cube.obj"));
+    ASSERT_TRUE(cube);
+    EXPECT_EQ(cube->summary().boundaryEdges, 0);
+    EXPECT_GT(cube->summary().uvSeamEdges, 0);
+}
+
+TEST(Subdivision, DegenerateNormalFallbackIsUnitAndFinite) {
+    // Du = 0 at the sample: the Taylor fallback must give the direction of
+    // (Duu x Dv + ...), never NaN.
+    LimitSample s{};
+    s.Du = {0, 0, 0};
+    s.Dv = {0, 1, 0};
+    s.Duu = {1, 0, 0};
+    Bfr::Parameterization quad(OpenSubdiv::Sdc::SCHEME_CATMARK, 4);
+    glm::dvec3 n = limitNormal(s, quad, 0.0, 0.0);
+    EXPECT_NEAR(glm::length(n), 1.0, 1e-12);
+    EXPECT_NEAR(n.z, 1.0, 1e-12);  // (1,0,0) x (0,1,0)
+    LimitSample z{};
+    glm::dvec3 m = limitNormal(z, quad, 0.3, 0.3);
+    EXPECT_NEAR(glm::length(m), 1.0, 1e-12);
+}

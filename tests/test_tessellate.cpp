@@ -1,0 +1,143 @@
+// Uniform tessellation: exact counts, watertightness, seams, thread invariance.
+#include <map>
+#include <set>
+
+#include "core/tessellate.h"
+#include "test_support.h"
+
+using namespace subdisp;
+
+namespace {
+
+// Expected vertex count computed from the control mesh alone (no Far, no
+// Bfr): one vertex per distinct (base vertex, UV value) corner, per edge one
+// run of r-1 points per distinct UV pair of its faces, (r-1)^2 interior
+// points per quad.
+size_t expectedQuadVertices(const ControlMesh& m, int r) {
+    std::set<std::pair<int, int>> corners;
+    std::map<std::pair<int, int>, std::set<std::pair<int, int>>> edges;
+    size_t k = 0;
+    for (int f = 0; f < m.numFaces(); ++f) {
+        int n = m.faceSizes[f];
+        for (int i = 0; i < n; ++i) {
+            int a = m.faceVerts[k + i], b = m.faceVerts[k + (i + 1) % n];
+            int ua = m.hasUVs() ? m.faceUVs[k + i] : -1, ub = m.hasUVs() ? m.faceUVs[k + (i + 1) % n] : -1;
+            corners.insert({a, ua});
+            if (a > b) { std::swap(a, b); std::swap(ua, ub); }
+            edges[{a, b}].insert({ua, ub});
+        }
+        k += n;
+    }
+    size_t count = corners.size();
+    for (auto& [e, sides] : edges) count += sides.size() * (r - 1);
+    count += static_cast<size_t>(m.numFaces()) * (r - 1) * (r - 1);
+    return count;
+}
+
+}  // namespace
+
+TEST(Tessellate, CubeExactCountsAtEveryLevel) {
+    ControlMesh cube = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_cube.obj");
+    auto sd = test::makeSubdivision(cube);
+    ASSERT_TRUE(sd);
+    for (int L = 0; L <= 5; ++L) {
+        const int r = 1 << L;
+        TessMesh tm = tessellate(*sd, uniformRates(*sd, r), Displacement{});
+        EXPECT_EQ(tm.numTriangles(), 6u * 2 * r * r) << L;
+        // Positions of a closed quad mesh: V - E + F = 2 on the refined grid.
+        EXPECT_EQ(tm.numPositions, 6 * (r - 1) * (r - 1) + 12 * (r - 1) + 8) << L;
+        EXPECT_EQ(tm.numVertices(), expectedQuadVertices(cube, r)) << L;
+        EXPECT_EQ(countBoundaryEdges(tm), 0) << L;
+        EXPECT_TRUE(allFinite(tm));
+    }
+}
+
+TEST(Tessellate, BundledModelsAreWatertightWithSharedBits) {
+    for (const char* p : {"/spot/spot_control_mesh.obj", "/opensubdiv/catmark_torus.obj",
+                          "/opensubdiv/catmark_lefthanded.obj", "/opensubdiv/catmark_smoothtris0.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + p);
+        auto sd = test::makeSubdivision(m);
+        ASSERT_TRUE(sd);
+        for (int L : {1, 3}) {
+            TessMesh tm = tessellate(*sd, uniformRates(*sd, 1 << L), Displacement{});
+            EXPECT_EQ(countBoundaryEdges(tm), 0) << p << " L" << L;
+            EXPECT_TRUE(allFinite(tm)) << p;
+            // Vertices that share a position id carry bit-identical positions.
+            std::vector<int> first(tm.numPositions, -1);
+            for (size_t i = 0; i < tm.numVertices(); ++i) {
+                int& f = first[tm.posId[i]];
+                if (f < 0) f = static_cast<int>(i);
+                else ASSERT_EQ(0, std::memcmp(&tm.P[f], &tm.P[i], sizeof(glm::dvec3))) << p;
+            }
+            // No two distinct position ids at the same place (no duplicate evaluation).
+            std::set<std::tuple<double, double, double>> seen;
+            for (size_t i = 0; i < tm.numVertices(); ++i)
+                if (first[tm.posId[i]] == static_cast<int>(i)) seen.insert({tm.P[i].x, tm.P[i].y, tm.P[i].z});
+            EXPECT_EQ(seen.size(), static_cast<size_t>(tm.numPositions)) << p;
+        }
+    }
+}
+
+TEST(Tessellate, UvSeamsKeepBothSidesUVs) {
+    // catmark_cube.obj has a UV layout with seams: the vertices on a seam
+    // edge exist once per side with different (s,t) and the same position.
+    ControlMesh cube = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_cube.obj");
+    auto sd = test::makeSubdivision(cube);
+    TessMesh tm = tessellate(*sd, uniformRates(*sd, 4), Displacement{});
+    std::map<int, std::set<std::pair<float, float>>> uvsAtPos;
+    for (size_t i = 0; i < tm.numVertices(); ++i) uvsAtPos[tm.posId[i]].insert({tm.UV[i].x, tm.UV[i].y});
+    int seamPositions = 0;
+    for (auto& [p, s] : uvsAtPos) seamPositions += s.size() > 1;
+    EXPECT_GT(seamPositions, 0);
+    EXPECT_EQ(tm.numVertices() - tm.numPositions, expectedQuadVertices(cube, 4) - tm.numPositions);
+    // Within one face, UVs interpolate continuously: every triangle's UV
+    // extent is small (a seam vertex with the other side's UV would jump).
+    for (size_t t = 0; t < tm.numTriangles(); ++t) {
+        glm::vec2 a = tm.UV[tm.indices[3 * t]], b = tm.UV[tm.indices[3 * t + 1]], c = tm.UV[tm.indices[3 * t + 2]];
+        float ext = std::max({glm::length(a - b), glm::length(b - c), glm::length(c - a)});
+        ASSERT_LT(ext, 0.2f) << "triangle " << t;
+    }
+}
+
+TEST(Tessellate, PerEdgeRatesStayWatertight) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    auto sd = test::makeSubdivision(m);
+    TessRates r;
+    r.edge.resize(sd->numEdges());
+    for (int e = 0; e < sd->numEdges(); ++e) r.edge[e] = 1 + (e * 7919) % 13;  // arbitrary 1..13
+    r.inner.resize(2 * sd->numFaces());
+    for (int f = 0; f < sd->numFaces(); ++f) { r.inner[2 * f] = 1 + f % 9; r.inner[2 * f + 1] = 1 + (f * 3) % 11; }
+    TessMesh tm = tessellate(*sd, r, Displacement{});
+    EXPECT_EQ(countBoundaryEdges(tm), 0);
+    EXPECT_TRUE(allFinite(tm));
+}
+
+TEST(Tessellate, SameBitsForOneAndManyThreads) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    auto sd = test::makeSubdivision(m);
+    TessOptions one, many;
+    one.threads = 1;
+    many.threads = 4;
+    TessMesh a = tessellate(*sd, uniformRates(*sd, 8), Displacement{}, one);
+    TessMesh b = tessellate(*sd, uniformRates(*sd, 8), Displacement{}, many);
+    ASSERT_EQ(a.numVertices(), b.numVertices());
+    EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0])));
+    EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0])));
+    EXPECT_EQ(a.indices, b.indices);
+}
+
+TEST(Tessellate, HolesAndDroppedFacesEmitNothing) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_hole_test1.obj");
+    auto sd = test::makeSubdivision(m);
+    TessStats st;
+    TessMesh tm = tessellate(*sd, uniformRates(*sd, 4), Displacement{}, {}, &st);
+    EXPECT_EQ(st.facesWithoutLimit, 1);
+    EXPECT_EQ(tm.faceTriStart[2] - tm.faceTriStart[1], 0u);  // face 1 is the hole
+    EXPECT_EQ(countBoundaryEdges(tm), 4 * 4);                // the hole's rim
+    TessRates r = uniformRates(*sd, 4);
+    r.drop.assign(sd->numFaces(), 0);
+    r.drop[0] = 1;
+    TessMesh d = tessellate(*sd, r, Displacement{}, {}, &st);
+    EXPECT_EQ(st.facesDropped, 1);
+    EXPECT_EQ(d.numTriangles(), tm.numTriangles() - 32);
+}
