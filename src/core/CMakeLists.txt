@@ -4,6 +4,8 @@ add_library(subdisp_core STATIC
   mesh.cpp
   camera.cpp
   scene.cpp
+  pipeline.cpp
+  lod.cpp
   io_obj.cpp
   io_mesh.cpp
   io_write.cpp

@@ -1,0 +1,102 @@
+#include "options.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace subdisp::cli {
+
+void addSceneOptions(CLI::App& app, SceneArgs& a) {
+    app.add_option("--scene", a.scene, "Scene file (JSON; see models/*.json). Flags below override its fields");
+    app.add_option("--mesh", a.mesh, "Control mesh (.obj with vt and OpenSubdiv 't' tags, .ply, .off)");
+    app.add_option("--height", a.height,
+                   "Height map (PNG 8/16-bit, JPEG, TIFF, EXR, HDR, PFM). 1-2 channels: first channel; "
+                   "3+: Rec.709 luminance of RGB. t = 0 is the bottom row");
+    app.add_option("--height-scale", a.heightScale, "Displacement per unit of height, in object units");
+    app.add_option("--midlevel", a.midlevel, "Height value that means no displacement (default 0)");
+    app.add_option("--wrap", a.wrap, "Height map wrap mode")->check(CLI::IsMember({"repeat", "clamp"}));
+    app.add_option("--scheme", a.scheme, "Subdivision scheme (default catmark)")
+        ->check(CLI::IsMember({"catmark", "loop", "bilinear"}));
+    app.add_option("--uv-scale", a.uvScale, "Scale applied to the mesh UVs: S,T (texture tiling)")
+        ->delimiter(',')
+        ->expected(2);
+}
+
+void addCameraOptions(CLI::App& app, CameraArgs& a) {
+    app.add_option("--eye", a.eye, "Camera position x,y,z")->delimiter(',')->expected(3);
+    app.add_option("--target", a.target, "Point looked at x,y,z")->delimiter(',')->expected(3);
+    app.add_option("--up", a.up, "Up direction x,y,z (default 0,1,0)")->delimiter(',')->expected(3);
+    app.add_option("--fov", a.fov, "Vertical field of view in degrees (default 40)");
+    app.add_option("--size", a.size, "Image size WxH in pixels (default 1280x720)");
+}
+
+void addLodOptions(CLI::App& app, LodArgs& a) {
+    app.add_option("--tolerance", a.tolerance,
+                   "Maximum screen-space error in pixels between the triangles and the exact displaced "
+                   "surface (default 1)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--max-rate", a.maxRate, "Cap on every edge/inner tessellation rate (default 64)")
+        ->check(CLI::Range(1, 4096));
+    app.add_option("--cull", a.cull,
+                   "Faces off screen or facing away: reduce (rate 1, default), drop (omit), none (tessellate)")
+        ->check(CLI::IsMember({"reduce", "drop", "none"}));
+    app.add_option("--threads", a.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+    app.add_flag("--no-measure", a.noMeasure, "Skip measuring the error of the result (faster)");
+}
+
+Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
+    Scene scene;
+    if (!s.scene.empty()) {
+        auto r = loadScene(s.scene);
+        if (!r) return r.error();
+        scene = r.value();
+    } else if (s.mesh.empty()) {
+        return Error{"no input: give --scene FILE or --mesh FILE"};
+    }
+    auto abs = [](const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); };
+    if (!s.mesh.empty()) scene.mesh = abs(s.mesh);
+    if (!s.scheme.empty()) scene.scheme = s.scheme;
+    if (!s.height.empty()) scene.height.map = abs(s.height);
+    if (s.heightScale) scene.height.scale = *s.heightScale;
+    if (s.midlevel) scene.height.midlevel = *s.midlevel;
+    if (!s.wrap.empty()) scene.height.wrap = s.wrap == "clamp" ? Wrap::Clamp : Wrap::Repeat;
+    if (s.uvScale.size() == 2) scene.uvScale = {s.uvScale[0], s.uvScale[1]};
+    if (!std::isfinite(scene.height.scale) || !std::isfinite(scene.height.midlevel))
+        return Error{"--height-scale and --midlevel must be finite"};
+    if (!scene.height.map.empty() && scene.height.scale == 0.0 && !s.heightScale && s.scene.empty())
+        scene.height.scale = 0.0;  // explicit: a height map without --height-scale displaces nothing
+    if (c.eye.size() == 3 || c.target.size() == 3 || c.up.size() == 3) {
+        if (c.eye.size() != 3 || c.target.size() != 3)
+            return Error{"camera: give both --eye and --target (and optionally --up)"};
+        scene.camera.given = true;
+        scene.camera.eye = {c.eye[0], c.eye[1], c.eye[2]};
+        scene.camera.target = {c.target[0], c.target[1], c.target[2]};
+        if (c.up.size() == 3) scene.camera.up = {c.up[0], c.up[1], c.up[2]};
+    }
+    if (c.fov) scene.camera.fov = *c.fov;
+    if (!(scene.camera.fov > 0.0 && scene.camera.fov < 180.0))
+        return Error{"camera: field of view " + std::to_string(scene.camera.fov) + " is outside (0, 180) degrees"};
+    if (!c.size.empty()) {
+        int w = 0, h = 0;
+        char x = 0, extra = 0;
+        if (std::sscanf(c.size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+            return Error{"--size '" + c.size + "' is not WxH (e.g. 1280x720)"};
+        if (w <= 0 || h <= 0) return Error{"--size " + c.size + " is empty"};
+        if (w > 16384 || h > 16384) return Error{"--size " + c.size + " exceeds 16384"};
+        scene.width = w;
+        scene.height_px = h;
+    }
+    return scene;
+}
+
+LodOptions lodOptions(const LodArgs& a, const Scene& scene) {
+    LodOptions o;
+    o.tolerancePx = a.tolerance ? *a.tolerance : scene.tolerance;
+    o.maxRate = a.maxRate ? *a.maxRate : scene.maxRate;
+    o.cull = a.cull == "drop" ? CullMode::Drop : a.cull == "none" ? CullMode::None : CullMode::Reduce;
+    o.threads = a.threads;
+    o.measure = !a.noMeasure;
+    return o;
+}
+
+}  // namespace subdisp::cli

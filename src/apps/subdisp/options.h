@@ -1,0 +1,48 @@
+// Option groups shared by the subcommands: what to load (scene file or
+// mesh/height flags), the camera, and the level-of-detail settings. Flags
+// override the scene file field by field.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/lod.h"
+#include "core/result.h"
+#include "core/scene.h"
+
+namespace subdisp::cli {
+
+struct SceneArgs {
+    std::string scene, mesh, height, scheme, wrap;
+    std::optional<double> heightScale, midlevel;
+    std::vector<double> uvScale;
+};
+// --scene --mesh --height --height-scale --midlevel --wrap --scheme --uv-scale
+void addSceneOptions(CLI::App& app, SceneArgs& a);
+
+struct CameraArgs {
+    std::vector<double> eye, target, up;
+    std::optional<double> fov;
+    std::string size;  // "WxH"
+};
+// --eye x,y,z --target x,y,z --up x,y,z --fov DEG --size WxH
+void addCameraOptions(CLI::App& app, CameraArgs& a);
+
+struct LodArgs {
+    std::optional<double> tolerance;
+    std::optional<int> maxRate;
+    std::string cull = "reduce";
+    int threads = 0;
+    bool noMeasure = false;
+};
+// --tolerance PX --max-rate N --cull reduce|drop|none --threads N --no-measure
+void addLodOptions(CLI::App& app, LodArgs& a);
+
+// Scene file (if any) + overrides. Needs --scene or --mesh.
+Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c);
+LodOptions lodOptions(const LodArgs& a, const Scene& scene);
+
+}  // namespace subdisp::cli

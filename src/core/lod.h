@@ -1,0 +1,66 @@
+// Level of detail: tessellation rates from a camera and a screen-space
+// tolerance, and the adaptive tessellation they give.
+//
+// Contract: the tolerance is the maximum screen-space distance, in pixels,
+// between the tessellated triangles and the exact displaced limit surface
+// (displace.h), measured parametrically: for a point (u,v) inside a
+// triangle, |proj(S(u,v)) - proj(linear interpolant of the triangle's
+// vertices at (u,v))|. Only points that land in the image count. See lod.cpp
+// for the estimator and the refinement loop; accuracy.h for the measurement.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/displace.h"
+#include "core/subdivision.h"
+#include "core/tessellate.h"
+
+namespace subdisp {
+
+enum class CullMode {
+    None,    // every face is tessellated for the tolerance
+    Reduce,  // off-screen / back-facing faces get rate 1 (default)
+    Drop     // off-screen / back-facing faces emit nothing
+};
+const char* cullModeName(CullMode m);
+
+struct LodOptions {
+    double tolerancePx = 1.0;
+    int maxRate = 64;         // cap per edge/inner rate; faces that need more are counted
+    CullMode cull = CullMode::Reduce;
+    int threads = 0;          // 0 = all cores
+    int maxIterations = 6;    // refinement passes after the estimate
+    bool measure = true;      // measure the final error (needed for the refinement loop)
+};
+
+struct ErrorStats {
+    double maxPx = 0, meanPx = 0, p99Px = 0;  // away from UV seams, in the image
+    double seamMaxPx = 0;                     // triangles touching a UV seam
+    int64_t samples = 0;                      // surface points that counted
+    int64_t trianglesOverTolerance = 0;
+};
+
+struct LodStats {
+    int facesVisible = 0;
+    int facesCulledFrustum = 0, facesCulledBackfacing = 0;
+    int facesAtMaxRate = 0;   // where the tolerance cannot be promised
+    int iterations = 0;       // refinement passes that raised rates
+    double rateMs = 0, tessellateMs = 0, measureMs = 0;
+};
+
+struct AdaptiveResult {
+    TessRates rates;
+    TessMesh mesh;
+    LodStats lod;
+    ErrorStats error;
+    std::vector<float> faceErrorPx;    // per base face, measured max (0 if culled)
+    std::vector<uint8_t> faceCulled;   // per base face: 0 visible, 1 frustum, 2 back-facing
+};
+
+AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& disp, const Camera& cam,
+                                  const LodOptions& opts);
+
+}  // namespace subdisp

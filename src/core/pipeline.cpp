@@ -1,0 +1,55 @@
+#include "core/pipeline.h"
+
+#include "core/io_mesh.h"
+
+namespace subdisp {
+
+Result<PreparedScene> prepareScene(const Scene& scene) {
+    PreparedScene ps;
+    ps.scene = scene;
+    MeshReadOptions ro;
+    ro.scheme = scene.scheme == "loop" ? Scheme::Loop : scene.scheme == "bilinear" ? Scheme::Bilinear : Scheme::Catmark;
+    auto loaded = readMesh(scene.mesh, ro);
+    if (!loaded) return loaded.error();
+    ps.warnings = loaded->warnings;
+    ControlMesh& mesh = loaded->mesh;
+    if (scene.uvScale != glm::dvec2(1.0) || scene.uvOffset != glm::dvec2(0.0))
+        for (glm::dvec2& uv : mesh.uvs) uv = uv * scene.uvScale + scene.uvOffset;
+    if (!scene.height.map.empty()) {
+        if (!mesh.hasUVs())
+            return makeError(scene.mesh, "mesh has no texture coordinates (vt), so the height map " +
+                                             scene.height.map + " cannot be applied");
+        auto img = loadImage(scene.height.map);
+        if (!img) return img.error();
+        auto hm = HeightMap::fromImage(img.value(), scene.height.wrap);
+        if (!hm) return hm.error();
+        ps.height = std::make_unique<HeightMap>(std::move(hm.value()));
+    }
+    auto sd = Subdivision::create(mesh, &ps.warnings);
+    if (!sd) return sd.error();
+    ps.subdivision = std::move(sd.value());
+    ps.controlBounds = bounds(ps.subdivision->mesh());
+    ps.displacedBounds = ps.controlBounds;
+    double off = ps.displacement().maxAbsOffset();
+    ps.displacedBounds.lo -= glm::dvec3(off);
+    ps.displacedBounds.hi += glm::dvec3(off);
+    return ps;
+}
+
+Result<Camera> sceneCamera(const PreparedScene& ps) {
+    const Scene& s = ps.scene;
+    Camera cam;
+    if (s.camera.given) {
+        auto c = Camera::make(s.camera.eye, s.camera.target, s.camera.up, s.camera.fov, s.width, s.height_px);
+        if (!c) return makeError(s.path.empty() ? "camera" : s.path, c.error().message);
+        cam = c.value();
+    } else {
+        if (!(s.camera.fov > 0 && s.camera.fov < 180)) return makeError("camera", "field of view must be in (0, 180)");
+        if (s.width <= 0 || s.height_px <= 0) return makeError("camera", "image size is empty");
+        cam = Camera::frame(ps.displacedBounds, s.camera.fov, s.width, s.height_px);
+    }
+    cam.fitClipPlanes(ps.displacedBounds);
+    return cam;
+}
+
+}  // namespace subdisp

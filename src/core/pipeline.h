@@ -1,0 +1,46 @@
+// The steps every tool takes before tessellating: a Scene (from a file or
+// from flags) becomes a PreparedScene with the control mesh read, the UV
+// transform applied, OpenSubdiv's topology built and the height map loaded.
+// Material and environment maps are left to the renderer.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/displace.h"
+#include "core/mesh.h"
+#include "core/scene.h"
+#include "core/subdivision.h"
+#include "core/texture.h"
+
+namespace subdisp {
+
+struct PreparedScene {
+    Scene scene;
+    std::unique_ptr<Subdivision> subdivision;
+    std::unique_ptr<HeightMap> height;  // null when the scene has no height map
+    std::vector<std::string> warnings;  // "FILE:LINE: ..." lines for the user
+    Bounds3 controlBounds;              // of the control points
+    Bounds3 displacedBounds;            // controlBounds grown by the largest offset
+
+    Displacement displacement() const {
+        Displacement d;
+        d.map = height.get();
+        d.scale = scene.height.scale;
+        d.midlevel = scene.height.midlevel;
+        return d;
+    }
+};
+
+// Fails (one message) on an unreadable mesh or height map, a mesh without
+// UVs when a height map is given, or a topology OpenSubdiv rejects.
+Result<PreparedScene> prepareScene(const Scene& scene);
+
+// The scene's camera if it has one, else Camera::frame() of the displaced
+// bounds; size from the scene. Clip planes fitted to the displaced bounds.
+Result<Camera> sceneCamera(const PreparedScene& ps);
+
+}  // namespace subdisp
