@@ -5,6 +5,8 @@ add_library(subdisp_core STATIC
   camera.cpp
   scene.cpp
   pipeline.cpp
+  param_space.cpp
+  accuracy.cpp
   lod.cpp
   io_obj.cpp
   io_mesh.cpp

@@ -112,9 +112,18 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
 
 glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp) {
     LimitSample s;
-    ev.evaluate(u, v, s, disp.active());
+    ev.evaluate(u, v, s, false);
     if (!disp.active()) return s.P;
-    glm::dvec3 n = limitNormal(s, ev.parameterization(), u, v);
+    glm::dvec3 N = glm::cross(s.Du, s.Dv);
+    double sc = std::max(glm::length(s.Du), glm::length(s.Dv));
+    double len = glm::length(N);
+    glm::dvec3 n;
+    if (std::isfinite(len) && len > 1e-12 * sc * sc && len > 0) {
+        n = N / len;  // the same value limitNormal() returns in this case
+    } else {
+        ev.evaluate(u, v, s, true);  // degenerate: the fallback needs second derivatives
+        n = limitNormal(s, ev.parameterization(), u, v);
+    }
     return s.P + disp.scale * (disp.map->sample(s.uv.x, s.uv.y) - disp.midlevel) * n;
 }
 

@@ -1,5 +1,29 @@
-// PLACEHOLDER rule (replaced by the error-driven estimator in the adaptive
-// tessellation work): rate = projected control-edge length / (4 * tolerance).
+// Error-driven adaptive rates.
+//
+// 1. Visibility, per base face, from conservative bounds: the face's limit
+//    surface lies in the box of its patch points; displacement grows it by
+//    the largest |offset| the height map takes over the face's UV box (min/
+//    max pyramid). Faces whose displaced box is outside the view frustum are
+//    "frustum culled". A face is "back-facing" when the cone of its limit
+//    normals (sampled on a 5x5 grid, widened by half its spread plus 2
+//    degrees) tilted by the largest normal deviation the displacement can
+//    cause (atan(|scale| * max height step per texel * texels per unit
+//    length)) faces away from every point of the displaced box.
+// 2. Initial rates from the projected size: inner rates from the largest
+//    pixel-space parameter derivatives |d px/du|, |d px/dv| on the sample
+//    grid (so foreshortened directions get fewer segments), edge rates from
+//    the projected length of the edge curve, both aiming at segments of
+//    16*sqrt(tolerance) px -- deliberately coarse; the loop refines.
+// 3. Estimate-and-raise loop: tessellate, ESTIMATE the screen-space error of
+//    every triangle with sparse sampling (accuracy.h with 3..8 subdivisions),
+//    and where a face's interior triangles or the triangles along one of its
+//    edges exceed 0.9 * tolerance, multiply that rate by
+//    clamp(1.15*sqrt(err/target), 1.5, 4) (chord error falls as 1/rate^2).
+//    Shared edges take the largest rate their faces ask for.
+// 4. Verify-and-raise: the independent measurement (accuracy.h at full
+//    density) of every visible face; faces over the tolerance continue the
+//    same loop with the full measurement until none is over or the rates hit
+//    max_rate (those faces are counted: there the bound is not promised).
 #include "core/lod.h"
 
 #include <algorithm>
@@ -7,6 +31,13 @@
 #include <cmath>
 
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <opensubdiv/bfr/tessellation.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/accuracy.h"
 
 namespace subdisp {
 
@@ -19,31 +50,289 @@ const char* cullModeName(CullMode m) {
     return "?";
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+struct FaceInfo {
+    uint8_t culled = 0;      // 0 visible, 1 frustum, 2 back-facing
+    int innerU = 1, innerV = 1;
+    std::vector<int> edgeRequest;  // per face edge
+};
+
+// Box entirely outside the frustum (with a one-pixel margin)?
+bool outsideFrustum(const glm::dvec3& lo, const glm::dvec3& hi, const Projector& P) {
+    const double tanY = 0.5 * P.height / P.focal * (1.0 + 2.0 / P.height);
+    const double tanX = 0.5 * P.width / P.focal * (1.0 + 2.0 / P.width);
+    int behind = 0, left = 0, right = 0, below = 0, above = 0;
+    for (int k = 0; k < 8; ++k) {
+        glm::dvec3 q((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+        q -= P.eye;
+        double z = glm::dot(q, P.fwd), x = glm::dot(q, P.right), y = glm::dot(q, P.upv);
+        behind += z <= 0;
+        left += x < -tanX * z;
+        right += x > tanX * z;
+        below += y < -tanY * z;
+        above += y > tanY * z;
+    }
+    return behind == 8 || left == 8 || right == 8 || below == 8 || above == 8;
+}
+
+double angleBetween(const glm::dvec3& a, const glm::dvec3& b) {
+    return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+}
+
+struct Worker {
+    explicit Worker(const Subdivision& sd) : ev(sd) {}
+    FaceEvaluator ev;
+    std::vector<double> coords;
+};
+
+double raiseFactor(double err, double target) {
+    return std::clamp(1.15 * std::sqrt(err / target), 1.5, 4.0);
+}
+
+}  // namespace
+
 AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& disp, const Camera& cam,
                                   const LodOptions& opts) {
-    AdaptiveResult r;
-    auto t0 = std::chrono::steady_clock::now();
+    AdaptiveResult R;
+    const auto tStart = Clock::now();
     const Far::TopologyLevel& L = sd.base();
-    Projector proj(cam);
-    r.rates.edge.assign(sd.numEdges(), 1);
-    for (int e = 0; e < sd.numEdges(); ++e) {
-        auto ev = L.GetEdgeVertices(e);
-        glm::dvec2 a, b;
-        const auto& P = sd.mesh().positions;
-        if (!proj.project(P[ev[0]], a) || !proj.project(P[ev[1]], b)) { r.rates.edge[e] = 1; continue; }
-        double len = glm::length(a - b);
-        r.rates.edge[e] = std::clamp(static_cast<int>(std::ceil(len / (4.0 * opts.tolerancePx))), 1, opts.maxRate);
+    const int nF = sd.numFaces(), nE = sd.numEdges();
+    const Projector proj(cam);
+    const double tol = opts.tolerancePx;
+    const int maxRate = std::max(1, opts.maxRate);
+    const double s0 = std::max(1.0, 16.0 * std::sqrt(tol));
+    const double maxStep = disp.active() ? disp.map->maxTexelStep() : 0.0;
+    const int texMax = disp.active() ? std::max(disp.map->width(), disp.map->height()) : 0;
+    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+
+    // ---- 1 + 2: visibility and initial rates, per face (parallel) ----
+    std::vector<FaceInfo> info(nF);
+    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(sd); });
+    auto prepareFace = [&](int f) {
+        FaceInfo& fi = info[f];
+        const int n = L.GetFaceEdges(f).size();
+        fi.edgeRequest.assign(n, 1);
+        Worker& w = workers.local();
+        if (!w.ev.bind(f)) { fi.culled = 1; return; }
+        glm::dvec3 lo, hi;
+        w.ev.controlBounds(lo, hi);
+        double D = 0;
+        glm::dvec2 uvLo, uvHi;
+        if (disp.active() && w.ev.uvBounds(uvLo, uvHi)) {
+            auto [h0, h1] = disp.map->range(uvLo.x, uvLo.y, uvHi.x, uvHi.y);
+            D = std::max(std::abs(disp.scale * (h0 - disp.midlevel)), std::abs(disp.scale * (h1 - disp.midlevel)));
+        } else if (disp.active()) {
+            D = disp.maxAbsOffset();
+        }
+        lo -= glm::dvec3(D);
+        hi += glm::dvec3(D);
+        if (opts.cull != CullMode::None && outsideFrustum(lo, hi, proj)) { fi.culled = 1; return; }
+
+        // Sample grid: Bfr's own uniform tessellation coordinates (any face type).
+        const Bfr::Parameterization param = w.ev.parameterization();
+        Bfr::Tessellation grid(param, 4, Bfr::Tessellation::Options());
+        w.coords.resize(2 * static_cast<size_t>(grid.GetNumCoords()));
+        grid.GetCoords(w.coords.data());
+        glm::dvec3 axis(0);
+        std::vector<glm::dvec3> normals;
+        normals.reserve(grid.GetNumCoords());
+        double dpu = 0, dpv = 0, texelsPerLength = 0;
+        for (int c = 0; c < grid.GetNumCoords(); ++c) {
+            double u = w.coords[2 * c], v = w.coords[2 * c + 1];
+            LimitSample s;
+            w.ev.evaluate(u, v, s, true);
+            glm::dvec3 nrm = limitNormal(s, param, u, v);
+            normals.push_back(nrm);
+            axis += nrm;
+            glm::dvec2 p0, pu, pv;
+            // Pixel-space derivatives by projecting a small step (perspective-exact to first order).
+            double hstep = 1e-3;
+            if (proj.project(s.P, p0) && proj.project(s.P + hstep * s.Du, pu) && proj.project(s.P + hstep * s.Dv, pv)) {
+                dpu = std::max(dpu, glm::length(pu - p0) / hstep);
+                dpv = std::max(dpv, glm::length(pv - p0) / hstep);
+            }
+            if (texMax > 0) {
+                double lu = glm::length(s.Du), lv = glm::length(s.Dv);
+                if (lu > 0) texelsPerLength = std::max(texelsPerLength, texMax * glm::length(s.uvDu) / lu);
+                if (lv > 0) texelsPerLength = std::max(texelsPerLength, texMax * glm::length(s.uvDv) / lv);
+            }
+        }
+        if (opts.cull != CullMode::None && glm::length(axis) > 0) {
+            axis = glm::normalize(axis);
+            double spread = 0;
+            for (const glm::dvec3& nrm : normals) spread = std::max(spread, angleBetween(nrm, axis));
+            double alpha = spread * 1.5 + glm::radians(2.0);
+            if (disp.active()) alpha += std::atan(std::abs(disp.scale) * maxStep * texelsPerLength);
+            glm::dvec3 c = 0.5 * (lo + hi);
+            double r = 0.5 * glm::length(hi - lo);
+            glm::dvec3 toEye = proj.eye - c;
+            double d = glm::length(toEye);
+            if (alpha < M_PI / 2 && d > r * 1.000001) {
+                double minAngle = angleBetween(axis, toEye) - std::asin(std::min(1.0, r / d));
+                if (minAngle > M_PI / 2 + alpha) { fi.culled = 2; return; }
+            }
+        }
+        fi.innerU = std::clamp(static_cast<int>(std::ceil(dpu / s0)), 1, maxRate);
+        fi.innerV = std::clamp(static_cast<int>(std::ceil(dpv / s0)), 1, maxRate);
+        if (param.GetType() != Bfr::Parameterization::QUAD) fi.innerU = fi.innerV = std::max(fi.innerU, fi.innerV);
+        for (int i = 0; i < n; ++i) {
+            double len = 0;
+            glm::dvec2 prev;
+            bool havePrev = false;
+            for (int k = 0; k <= 8; ++k) {
+                double uv[2];
+                param.GetEdgeCoord(i, k / 8.0, uv);
+                glm::dvec2 px;
+                if (!proj.project(evalSurfacePosition(w.ev, uv[0], uv[1], Displacement{}), px)) { havePrev = false; continue; }
+                if (havePrev) len += glm::length(px - prev);
+                prev = px;
+                havePrev = true;
+            }
+            fi.edgeRequest[i] = std::clamp(static_cast<int>(std::ceil(len / s0)), 1, maxRate);
+        }
+    };
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 1), [&](const tbb::blocked_range<int>& r) {
+            for (int f = r.begin(); f != r.end(); ++f) prepareFace(f);
+        });
+    });
+
+    R.faceCulled.resize(nF);
+    R.rates.edge.assign(nE, 1);
+    R.rates.inner.assign(2 * static_cast<size_t>(nF), 1);
+    if (opts.cull == CullMode::Drop) R.rates.drop.assign(nF, 0);
+    std::vector<uint8_t> visible(nF, 0);
+    for (int f = 0; f < nF; ++f) {
+        const FaceInfo& fi = info[f];
+        R.faceCulled[f] = fi.culled;
+        if (!sd.faceHasLimit(f)) continue;
+        if (fi.culled == 1) ++R.lod.facesCulledFrustum;
+        if (fi.culled == 2) ++R.lod.facesCulledBackfacing;
+        if (fi.culled) {
+            if (opts.cull == CullMode::Drop) R.rates.drop[f] = 1;
+            continue;
+        }
+        visible[f] = 1;
+        ++R.lod.facesVisible;
+        R.rates.inner[2 * f] = fi.innerU;
+        R.rates.inner[2 * f + 1] = fi.innerV;
+        auto fe = L.GetFaceEdges(f);
+        for (int i = 0; i < fe.size(); ++i) R.rates.edge[fe[i]] = std::max(R.rates.edge[fe[i]], fi.edgeRequest[i]);
     }
-    r.faceErrorPx.assign(sd.numFaces(), 0.f);
-    r.faceCulled.assign(sd.numFaces(), 0);
-    r.lod.rateMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    R.lod.rateMs = msSince(tStart);
+
+    // ---- 3 + 4: estimate / verify loops ----
+    const std::vector<uint32_t> edgeOff = faceEdgeOffsets(sd);
+    std::vector<FaceError> faceErr(nF);
+    std::vector<float> edgeErr(edgeOff.back(), 0.f);
+    std::vector<int> dirty;
+    std::vector<std::vector<float>> faceSamples;
+    for (int f = 0; f < nF; ++f)
+        if (visible[f]) dirty.push_back(f);
     TessOptions to;
     to.threads = opts.threads;
-    TessStats ts;
-    r.mesh = tessellate(sd, r.rates, disp, to, &ts);
-    r.lod.tessellateMs = ts.milliseconds;
-    r.lod.facesVisible = ts.facesTessellated;
-    return r;
+    double tessMs = 0, measureMs = 0;
+
+    auto retessellate = [&] {
+        TessStats ts;
+        R.mesh = tessellate(sd, R.rates, disp, to, &ts);
+        tessMs += ts.milliseconds;
+    };
+    auto measure = [&](bool full, double target) {
+        auto t0 = Clock::now();
+        MeasureOptions mo;
+        mo.threads = opts.threads;
+        mo.tolerancePx = target;
+        if (!full) { mo.minSubdiv = 3; mo.maxSubdiv = 6; }
+        std::vector<uint8_t> seam = seamVertices(R.mesh);
+        measureFaces(sd, disp, cam, R.mesh, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
+                     full ? &faceSamples : nullptr);
+        measureMs += msSince(t0);
+    };
+    // One raise pass; returns the faces to re-measure (those whose rates changed).
+    auto raise = [&](double target) {
+        std::vector<int> edgeNew(R.rates.edge);
+        std::vector<uint8_t> faceDirty(nF, 0);
+        for (int f = 0; f < nF; ++f) {
+            if (!visible[f] || faceErr[f].maxPx <= target) continue;
+            const FaceError& e = faceErr[f];
+            if (e.interiorPx > target) {
+                double k = raiseFactor(e.interiorPx, target);
+                for (int j = 0; j < 2; ++j) {
+                    int& r = R.rates.inner[2 * f + j];
+                    int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * k))));
+                    if (nr != r) { r = nr; faceDirty[f] = 1; }
+                }
+            }
+            auto fe = L.GetFaceEdges(f);
+            for (int i = 0; i < fe.size(); ++i) {
+                float ee = edgeErr[edgeOff[f] + i];
+                if (ee <= target) continue;
+                int r = R.rates.edge[fe[i]];
+                int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * raiseFactor(ee, target)))));
+                edgeNew[fe[i]] = std::max(edgeNew[fe[i]], nr);
+            }
+        }
+        for (int e = 0; e < nE; ++e)
+            if (edgeNew[e] != R.rates.edge[e]) {
+                R.rates.edge[e] = edgeNew[e];
+                for (int f : L.GetEdgeFaces(e)) faceDirty[f] = 1;
+            }
+        std::vector<int> out;
+        for (int f = 0; f < nF; ++f)
+            if (faceDirty[f] && visible[f]) out.push_back(f);
+        return out;
+    };
+
+    arena.execute([&] {
+        retessellate();
+        if (!opts.measure && opts.maxIterations <= 0) return;
+        const double estTarget = 0.9 * tol;
+        measure(false, estTarget);
+        for (int it = 0; it < opts.maxIterations; ++it) {
+            dirty = raise(estTarget);
+            if (dirty.empty()) break;
+            ++R.lod.iterations;
+            retessellate();
+            measure(false, estTarget);
+        }
+        if (!opts.measure) return;
+        // Verify with the full measurement; continue raising where it disagrees.
+        dirty.clear();
+        for (int f = 0; f < nF; ++f)
+            if (visible[f]) dirty.push_back(f);
+        measure(true, tol);
+        for (int it = 0; it < opts.maxIterations; ++it) {
+            std::vector<int> changed = raise(tol);
+            if (changed.empty()) break;
+            ++R.lod.iterations;
+            retessellate();
+            dirty = changed;
+            measure(true, tol);
+        }
+    });
+
+    // ---- results ----
+    R.faceErrorPx.assign(nF, 0.f);
+    for (int f = 0; f < nF; ++f) {
+        if (!visible[f]) continue;
+        R.faceErrorPx[f] = faceErr[f].maxPx;
+        if (faceErr[f].maxPx > tol) {
+            bool atCap = R.rates.inner[2 * f] >= maxRate || R.rates.inner[2 * f + 1] >= maxRate;
+            for (int e : L.GetFaceEdges(f)) atCap |= R.rates.edge[e] >= maxRate;
+            if (atCap) ++R.lod.facesAtMaxRate;
+        }
+    }
+    // The verify loop measured every visible face with its final rates.
+    if (opts.measure) R.error = summarize(faceErr, visible, &faceSamples);
+    R.lod.tessellateMs = tessMs;
+    R.lod.measureMs = measureMs;
+    return R;
 }
 
 }  // namespace subdisp

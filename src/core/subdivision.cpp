@@ -237,12 +237,25 @@ void FaceEvaluator::controlBounds(glm::dvec3& lo, glm::dvec3& hi) const {
     pos_.BoundControlPoints(posPatch_.data(), 3, &lo.x, &hi.x);
 }
 
+bool FaceEvaluator::uvBounds(glm::dvec2& lo, glm::dvec2& hi) const {
+    if (!haveUV_) return false;
+    lo = glm::dvec2(1e300);
+    hi = glm::dvec2(-1e300);
+    for (size_t i = 0; i + 1 < uvPatch_.size(); i += 2) {
+        lo = glm::min(lo, glm::dvec2(uvPatch_[i], uvPatch_[i + 1]));
+        hi = glm::max(hi, glm::dvec2(uvPatch_[i], uvPatch_[i + 1]));
+    }
+    return true;
+}
+
 glm::dvec3 limitNormal(const LimitSample& s, const Bfr::Parameterization& param, double u, double v) {
     glm::dvec3 N = glm::cross(s.Du, s.Dv);
-    double scale = std::max({glm::length(s.Du), glm::length(s.Dv), glm::length(s.Duu), glm::length(s.Duv),
-                             glm::length(s.Dvv)});
+    // The regular test uses first derivatives only, so that callers holding
+    // only first derivatives (evalSurfacePosition) decide the same way.
+    double scale1 = std::max(glm::length(s.Du), glm::length(s.Dv));
     double len = glm::length(N);
-    if (std::isfinite(len) && len > 1e-12 * scale * scale && len > 0) return N / len;
+    if (std::isfinite(len) && len > 1e-12 * scale1 * scale1 && len > 0) return N / len;
+    double scale = std::max({scale1, glm::length(s.Duu), glm::length(s.Duv), glm::length(s.Dvv)});
     // Taylor expansion of N(u + t dx, v + t dy) toward the interior:
     // N = Du x Dv + t (A x Dv + Du x B) + t^2 (A x B), A = Duu dx + Duv dy,
     // B = Duv dx + Dvv dy.

@@ -102,6 +102,9 @@ public:
     void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
     // Control-point bounds of the bound face (the limit surface lies inside).
     void controlBounds(glm::dvec3& lo, glm::dvec3& hi) const;
+    // Bounds of the UV patch points (the limit UVs of the face lie inside);
+    // false without UVs.
+    bool uvBounds(glm::dvec2& lo, glm::dvec2& hi) const;
     bool isRegular() const { return pos_.IsRegular(); }
 
 private:
@@ -112,7 +115,8 @@ private:
     bool haveUV_ = false;
 };
 
-// Unit normal of the limit surface at a sample. Where Du x Dv degenerates
+// Unit normal of the limit surface at a sample. Regular when
+// |Du x Dv| > 1e-12 max(|Du|,|Dv|)^2 (then exactly (Du x Dv)/|Du x Dv|). Where Du x Dv degenerates
 // (poles, collapsed edges, smooth corners) it uses the first non-degenerate
 // term of the Taylor expansion of the normal toward the face's interior
 // (second derivatives), then any unit vector perpendicular to a non-zero

@@ -1,4 +1,5 @@
-// subdisp tessellate: control mesh -> (displaced) tessellation + stats.
+// subdisp tessellate: control mesh (+ height map, camera) -> watertight
+// (displaced) tessellation, uniform or adaptive, with statistics.
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -6,83 +7,147 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "core/io_mesh.h"
+#include "core/accuracy.h"
 #include "core/io_write.h"
-#include "core/subdivision.h"
-#include "core/tessellate.h"
+#include "core/lod.h"
+#include "core/pipeline.h"
+#include "options.h"
 
 namespace subdisp::cli {
 
 namespace {
 struct TessellateArgs {
-    std::string mesh, out, stats, scheme = "catmark";
+    SceneArgs scene;
+    CameraArgs camera;
+    LodArgs lod;
+    std::string out, stats;
     int uniform = -1;
-    int threads = 0;
 };
+
+nlohmann::json vec3(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 }  // namespace
 
 Runner addTessellate(CLI::App& app) {
     auto a = std::make_shared<TessellateArgs>();
-    app.add_option("--mesh", a->mesh, "Control mesh (.obj with vt and OpenSubdiv 't' tags, .ply, .off)")
-        ->required();
-    app.add_option("--uniform", a->uniform, "Uniform tessellation: every edge gets rate 2^L")
+    app.description(
+        "Tessellate a control mesh: adaptive by screen-space error (default) or uniform, displaced by a height map.\n"
+        "Without --height the limit surface itself is tessellated. Without camera flags a camera frames the\n"
+        "model's bounding box from the front (+Z) with a 10% margin.");
+    addSceneOptions(app, a->scene);
+    addCameraOptions(app, a->camera);
+    addLodOptions(app, a->lod);
+    app.add_option("--uniform", a->uniform,
+                   "Uniform tessellation instead of adaptive: every edge and inner rate is 2^L")
         ->check(CLI::Range(0, 10));
-    app.add_option("--out", a->out, "Write the tessellation (.ply binary, or .obj)");
+    app.add_option("--out", a->out, "Write the tessellation (.ply binary little-endian, or .obj)");
     app.add_option("--stats", a->stats, "Write statistics as JSON");
-    app.add_option("--scheme", a->scheme, "Subdivision scheme")
-        ->check(CLI::IsMember({"catmark", "loop", "bilinear"}))
-        ->capture_default_str();
-    app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
     return [a]() -> int {
-        MeshReadOptions ro;
-        ro.scheme = a->scheme == "loop" ? Scheme::Loop : a->scheme == "bilinear" ? Scheme::Bilinear : Scheme::Catmark;
-        auto loaded = readMesh(a->mesh, ro);
-        if (!loaded) return fail(loaded.error().message);
-        for (const auto& w : loaded->warnings) warn(w);
-        std::vector<std::string> warnings;
-        auto sd = Subdivision::create(loaded->mesh, &warnings);
-        for (const auto& w : warnings) warn(w);
-        if (!sd) return fail(sd.error().message);
-        int level = a->uniform < 0 ? 3 : a->uniform;
-        TessRates rates = uniformRates(**sd, 1 << level);
-        TessOptions to;
-        to.threads = a->threads;
-        TessStats ts;
-        TessMesh tm = tessellate(**sd, rates, Displacement{}, to, &ts);
+        auto scene = buildScene(a->scene, a->camera);
+        if (!scene) return fail(scene.error().message);
+        auto ps = prepareScene(scene.value());
+        if (!ps) return fail(ps.error().message);
+        for (const auto& w : ps->warnings) warn(w);
+        auto cam = sceneCamera(ps.value());
+        if (!cam) return fail(cam.error().message);
+        const Subdivision& sd = *ps->subdivision;
+        const Displacement disp = ps->displacement();
+        LodOptions lo = lodOptions(a->lod, ps->scene);
+
+        AdaptiveResult res;
+        bool uniform = a->uniform >= 0;
+        auto t0 = std::chrono::steady_clock::now();
+        if (uniform) {
+            res.rates = uniformRates(sd, 1 << a->uniform);
+            TessOptions to;
+            to.threads = lo.threads;
+            TessStats ts;
+            res.mesh = tessellate(sd, res.rates, disp, to, &ts);
+            res.lod.tessellateMs = ts.milliseconds;
+            res.lod.facesVisible = ts.facesTessellated;
+            if (lo.measure) {
+                auto tm = std::chrono::steady_clock::now();
+                MeasureOptions mo;
+                mo.threads = lo.threads;
+                mo.tolerancePx = lo.tolerancePx;
+                res.error = measureError(sd, disp, cam.value(), res.mesh, res.rates, mo, &res.faceErrorPx);
+                res.lod.measureMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tm).count();
+            }
+        } else {
+            res = tessellateAdaptive(sd, disp, cam.value(), lo);
+        }
+        double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const TessMesh& tm = res.mesh;
         int64_t boundary = countBoundaryEdges(tm);
         bool finite = allFinite(tm);
-        if (!finite) return fail(a->mesh + ": tessellation produced non-finite values (please report this mesh)");
+        if (!finite) return fail(ps->scene.mesh + ": tessellation produced non-finite values (please report this input)");
         if (!a->out.empty()) {
             Status s = writeMesh(tm, a->out);
             if (!s) return fail(s.error().message);
         }
+        const Camera& c = cam.value();
         nlohmann::json j;
-        j["mesh"] = a->mesh;
-        j["scheme"] = schemeName(loaded->mesh.scheme);
-        j["mode"] = "uniform";
-        j["uniform_level"] = level;
-        j["base_faces"] = (*sd)->numFaces();
+        j["mesh"] = ps->scene.mesh;
+        j["scheme"] = schemeName(sd.mesh().scheme);
+        j["mode"] = uniform ? "uniform" : "adaptive";
+        if (uniform) j["uniform_level"] = a->uniform;
+        j["base_faces"] = sd.numFaces();
         j["vertices"] = tm.numVertices();
         j["positions"] = tm.numPositions;
         j["triangles"] = tm.numTriangles();
         j["boundary_edges"] = boundary;
         j["watertight"] = boundary == 0;
         j["finite"] = finite;
-        j["faces_without_limit"] = ts.facesWithoutLimit;
-        j["tessellate_ms"] = ts.milliseconds;
-        const TopologySummary& S = (*sd)->summary();
-        j["control"] = {{"vertices", (*sd)->numVertices()}, {"edges", (*sd)->numEdges()},
+        j["tessellate_ms"] = res.lod.tessellateMs;
+        j["rate_ms"] = res.lod.rateMs;
+        j["measure_ms"] = res.lod.measureMs;
+        j["total_ms"] = totalMs;
+        j["threads"] = lo.threads;
+        j["tolerance_px"] = lo.tolerancePx;
+        j["max_rate"] = lo.maxRate;
+        j["cull"] = cullModeName(lo.cull);
+        j["faces_visible"] = res.lod.facesVisible;
+        j["faces_culled"] = res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing;
+        j["faces_culled_frustum"] = res.lod.facesCulledFrustum;
+        j["faces_culled_backfacing"] = res.lod.facesCulledBackfacing;
+        j["faces_at_max_rate"] = res.lod.facesAtMaxRate;
+        j["refine_iterations"] = res.lod.iterations;
+        j["measured"] = lo.measure;
+        if (lo.measure) {
+            j["max_error_px"] = res.error.maxPx;
+            j["mean_error_px"] = res.error.meanPx;
+            j["p99_error_px"] = res.error.p99Px;
+            j["seam_max_error_px"] = res.error.seamMaxPx;
+            j["error_samples"] = res.error.samples;
+            j["triangles_over_tolerance"] = res.error.trianglesOverTolerance;
+        }
+        int maxEdge = 0;
+        for (int r : res.rates.edge) maxEdge = std::max(maxEdge, r);
+        j["max_edge_rate"] = maxEdge;
+        j["camera"] = {{"eye", vec3(c.eye)}, {"target", vec3(c.target)}, {"up", vec3(c.up)}, {"fov", c.fovyDeg},
+                       {"size", {c.width, c.height}}};
+        if (disp.active())
+            j["displacement"] = {{"height", ps->scene.height.map}, {"scale", disp.scale}, {"midlevel", disp.midlevel},
+                                 {"min_offset", disp.minOffset()}, {"max_offset", disp.maxOffset()}};
+        const TopologySummary& S = sd.summary();
+        j["control"] = {{"vertices", sd.numVertices()}, {"edges", sd.numEdges()},
                         {"boundary_edges", S.boundaryEdges}, {"non_manifold_edges", S.nonManifoldEdges},
                         {"non_manifold_vertices", S.nonManifoldVertices}, {"holes", S.holes},
-                        {"uv_seam_edges", S.uvSeamEdges}, {"max_valence", S.maxValence}};
+                        {"faces_without_limit", S.facesWithoutLimit}, {"uv_seam_edges", S.uvSeamEdges},
+                        {"max_valence", S.maxValence}};
         if (!a->stats.empty()) {
             std::ofstream f(a->stats);
             if (!f) return fail(a->stats + ": cannot create file");
             f << j.dump(2) << "\n";
+            if (!f) return fail(a->stats + ": write failed");
         }
-        std::printf("%s: %zu vertices, %zu triangles, %lld boundary edges (%s), %.1f ms\n", a->mesh.c_str(),
-                    tm.numVertices(), tm.numTriangles(), static_cast<long long>(boundary),
-                    boundary == 0 ? "watertight" : "open", ts.milliseconds);
+        std::printf("%s: %s, %zu vertices, %zu triangles, %lld boundary edges (%s)", ps->scene.mesh.c_str(),
+                    uniform ? ("uniform L" + std::to_string(a->uniform)).c_str() : "adaptive", tm.numVertices(),
+                    tm.numTriangles(), static_cast<long long>(boundary), boundary == 0 ? "watertight" : "open");
+        if (lo.measure)
+            std::printf(", max error %.3f px (mean %.3f, p99 %.3f, seams %.3f)", res.error.maxPx, res.error.meanPx,
+                        res.error.p99Px, res.error.seamMaxPx);
+        std::printf(", %d faces culled, %d at max rate, %.1f ms\n",
+                    res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing, res.lod.facesAtMaxRate, totalMs);
         return 0;
     };
 }
