@@ -122,7 +122,8 @@ Result<Scene> loadScene(const std::string& path) {
     if (j.contains("material") &&
         r.keys(j["material"], "material",
                {"albedo", "specular", "specular_kind", "normal", "normal_y", "normal_strength", "ao", "ao_strength",
-                "ao_diffuse", "ka", "kd", "ks", "shininess", "shininess_max", "reflectivity", "base_color"})) {
+                "ao_diffuse", "ka", "kd", "ks", "shininess", "shininess_max", "reflectivity", "base_color",
+                "specular_scales_ks"})) {
         const json& m = j["material"];
         SceneMaterial& M = s.material;
         const std::string w = "material.";
@@ -147,6 +148,7 @@ Result<Scene> loadScene(const std::string& path) {
         r.number(m, "shininess_max", M.shininessMax, w);
         r.number(m, "reflectivity", M.reflectivity, w);
         r.vec<3>(m, "base_color", M.baseColor, w);
+        r.boolean(m, "specular_scales_ks", M.specularScalesKs, w);
     }
     if (j.contains("environment") &&
         r.keys(j["environment"], "environment", {"type", "file", "files", "intensity", "background"})) {
@@ -195,7 +197,9 @@ Result<Scene> loadScene(const std::string& path) {
         r.vec<3>(c, "up", s.camera.up, "camera.");
         r.number(c, "fov", s.camera.fov, "camera.");
     }
-    if (j.contains("render") && r.keys(j["render"], "render", {"size", "tolerance", "mode", "msaa", "max_rate"})) {
+    if (j.contains("render") && r.keys(j["render"], "render",
+                                           {"size", "tolerance", "mode", "msaa", "max_rate", "parallax", "normal_map",
+                                            "parallax_shadows", "exposure"})) {
         const json& rr = j["render"];
         if (rr.contains("size")) {
             const json& z = rr["size"];
@@ -212,6 +216,15 @@ Result<Scene> loadScene(const std::string& path) {
         r.string(rr, "mode", s.mode, "render.");
         r.integer(rr, "msaa", s.msaa, "render.");
         r.integer(rr, "max_rate", s.maxRate, "render.");
+        r.string(rr, "parallax", s.parallax, "render.");
+        if (s.parallax != "offset" && s.parallax != "steep" && s.parallax != "pom")
+            r.fail("'render.parallax' must be offset, steep or pom");
+        r.string(rr, "normal_map", s.normalMap, "render.");
+        if (s.normalMap != "auto" && s.normalMap != "on" && s.normalMap != "off")
+            r.fail("'render.normal_map' must be auto, on or off");
+        r.boolean(rr, "parallax_shadows", s.parallaxShadows, "render.");
+        r.number(rr, "exposure", s.exposure, "render.");
+        if (!(s.exposure > 0)) r.fail("'render.exposure' must be > 0");
     }
     return done();
 }

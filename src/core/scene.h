@@ -12,7 +12,7 @@
 //                "normal": "...", "normal_y": "+Y", "normal_strength": 1.0,
 //                "ao": "...", "ao_strength": 1.0, "ao_diffuse": false,
 //                "ka": 1.0, "kd": 1.0, "ks": 0.3, "shininess": 32, "shininess_max": 256,
-//                "reflectivity": 0.1, "base_color": [1, 1, 1]},
+//                "reflectivity": 0.1, "base_color": [1, 1, 1], "specular_scales_ks": false},
 //   "environment": {"type": "cube", "files": ["px.jpg","nx.jpg","py.jpg","ny.jpg","pz.jpg","nz.jpg"],
 //                   "intensity": 1.0, "background": true},      // or "type": "sphere"/"equirect", "file": "..."
 //   "light": {"direction": [-0.4, 0.6, 0.7], "color": [1, 1, 1], "intensity": 1.0,
@@ -20,7 +20,8 @@
 //             "point": {"position": [2, 2, 2], "color": [1, 1, 1], "intensity": 0}},
 //   "camera": {"eye": [0, 0.8, 4], "target": [0, 0, 0], "up": [0, 1, 0], "fov": 40},
 //   "render": {"size": [1280, 720], "tolerance": 1.0, "mode": "displaced", "msaa": 4,
-//              "max_rate": 64}
+//              "max_rate": 64, "parallax": "pom", "normal_map": "auto", "parallax_shadows": true,
+//              "exposure": 1.0}
 // }
 #pragma once
 
@@ -52,6 +53,7 @@ struct SceneMaterial {
     double ka = 1.0, kd = 1.0, ks = 0.3, shininess = 32.0, shininessMax = 256.0;
     double reflectivity = 0.0;
     glm::dvec3 baseColor{0.8, 0.8, 0.8};
+    bool specularScalesKs = false;             // ks *= 1 - roughness from the specular map
 };
 
 struct SceneEnvironment {
@@ -93,6 +95,13 @@ struct Scene {
     int maxRate = 64;
     int msaa = 4;
     std::string mode = "displaced";
+    // Renderer settings (docs/renderer.md): parallax variant offset|steep|pom;
+    // normal map auto (the mode's default) | on | off; POM self-shadowing;
+    // exposure multiplies the linear result before sRGB encoding.
+    std::string parallax = "pom";
+    std::string normalMap = "auto";
+    bool parallaxShadows = true;
+    double exposure = 1.0;
 };
 
 Result<Scene> loadScene(const std::string& path);

@@ -1,0 +1,63 @@
+// A TessMesh on the GPU: one interleaved vertex buffer, one index buffer,
+// and an optional per-triangle value buffer (SSBO, binding 0) that debug
+// views colour by (rate heatmap, per-face error).
+//
+// Positions are stored as floats RELATIVE TO origin() (the centre of the
+// mesh's bounds, kept in double), so meshes far from the world origin keep
+// their precision; the renderer folds origin into the view matrix.
+//
+// Vertex layout (locations in shaders/surface.vert):
+//   0 position vec3, 1 normal vec3, 2 tangent vec4 (xyz + handedness w),
+//   3 uv vec2, 4 uvScale vec2 (object units per unit of s and of t, see
+//   uvScales), 5 offset float (displacement applied).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "core/result.h"
+#include "core/tessellate.h"
+#include "render/gl_objects.h"
+
+namespace subdisp {
+
+// Per vertex, |dP/ds| and |dP/dt|: object-space length per unit of texture
+// coordinate along the tangent and bitangent, from the triangles around the
+// vertex (area-weighted; triangles with degenerate UVs are skipped; vertices
+// without any valid triangle get the mesh average, or 1). This is what turns
+// a parallax offset in object units into a UV offset.
+std::vector<glm::vec2> uvScales(const TessMesh& mesh);
+
+class GpuMesh {
+public:
+    GpuMesh() = default;
+    // Fails on a GL allocation error. An empty mesh uploads and draws nothing.
+    static Result<GpuMesh> upload(const TessMesh& mesh);
+
+    // Values per triangle (size numTriangles(); empty clears). Shaders read
+    // them by gl_PrimitiveID.
+    Status setTriangleValues(std::span<const float> values);
+    bool hasTriangleValues() const { return static_cast<bool>(triValues_); }
+
+    // Binds the VAO (and the SSBO at binding 0) and draws every triangle.
+    void draw() const;
+
+    glm::dvec3 origin() const { return origin_; }
+    size_t numTriangles() const { return numTriangles_; }
+    size_t numVertices() const { return numVertices_; }
+    const gl::Buffer& triangleValues() const { return triValues_; }
+
+private:
+    gl::VertexArray vao_;
+    gl::Buffer vertices_, indices_, triValues_;
+    glm::dvec3 origin_{0};
+    size_t numTriangles_ = 0, numVertices_ = 0;
+};
+
+// Per-triangle values from per-base-face values (faceTriStart ranges).
+std::vector<float> perTriangle(const TessMesh& mesh, std::span<const float> perFace);
+
+}  // namespace subdisp
