@@ -172,3 +172,41 @@ TEST(Subdivision, DegenerateNormalFallbackIsUnitAndFinite) {
     glm::dvec3 m = limitNormal(z, quad, 0.3, 0.3);
     EXPECT_NEAR(glm::length(m), 1.0, 1e-12);
 }
+
+// A refined cage describes the same limit surface: evaluating refined face f
+// at (u,v) and its base face at toBaseParam(f,(u,v)) gives the same point.
+TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
+    struct C { const char* path; int level; double tol; };
+    for (C c : {C{"/opensubdiv/catmark_torus.obj", 2, 1e-12}, C{"/spot/spot_control_mesh.obj", 1, 1e-4},
+                C{"/opensubdiv/catmark_nonquads.obj", 2, 1e-4}, C{"/opensubdiv/catmark_cube_creases0.obj", 2, 1e-4},
+                C{"/opensubdiv/catmark_hole_test1.obj", 1, 1e-4}}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + c.path);
+        auto base = test::makeSubdivision(m);
+        ASSERT_TRUE(base);
+        auto ref = Subdivision::refined(*base, c.level);
+        ASSERT_TRUE(ref.ok()) << ref.error().message;
+        const Subdivision& R = *ref.value();
+        EXPECT_EQ(R.numBaseFaces(), base->numFaces());
+        FaceEvaluator er(R), eb(*base);
+        double diag = bounds(m).diagonal(), worst = 0, worstUV = 0;
+        for (int f = 0; f < R.numFaces(); ++f) {
+            if (!er.bind(f)) continue;
+            ASSERT_TRUE(eb.bind(R.baseFaceOf(f))) << c.path << " face " << f;
+            for (double u : {0.1, 0.5, 0.9})
+                for (double v : {0.2, 0.7}) {
+                    if (er.parameterization().GetType() == Bfr::Parameterization::TRI && u + v > 1) continue;
+                    LimitSample a, b;
+                    er.evaluate(u, v, a, false);
+                    glm::dvec2 bu = R.toBaseParam(f, {u, v});
+                    eb.evaluate(bu.x, bu.y, b, false);
+                    worst = std::max(worst, glm::length(a.P - b.P) / diag);
+                    if (m.hasUVs()) worstUV = std::max(worstUV, glm::length(a.uv - b.uv));
+                }
+        }
+        // Exact where Bfr's patches are exact (regular regions, the torus);
+        // around extraordinary vertices both cages carry Gregory
+        // approximations of different depth.
+        EXPECT_LE(worst, c.tol) << c.path;
+        EXPECT_LE(worstUV, 1e-3) << c.path;
+    }
+}

@@ -13,11 +13,24 @@
 
 namespace subdisp {
 
-std::vector<uint8_t> seamVertices(const TessMesh& m) {
+std::vector<uint8_t> seamVertices(const TessMesh& m, const Displacement& disp) {
+    std::vector<uint8_t> seam(m.numVertices(), 0);
+    if (!disp.active()) return seam;
+    // Height range of the vertices sharing each position.
+    std::vector<float> lo(m.numPositions, 1e30f), hi(m.numPositions, -1e30f);
     std::vector<uint32_t> count(m.numPositions, 0);
-    for (int32_t p : m.posId) ++count[p];
-    std::vector<uint8_t> seam(m.numVertices());
-    for (size_t i = 0; i < m.numVertices(); ++i) seam[i] = count[m.posId[i]] > 1;
+    for (size_t i = 0; i < m.numVertices(); ++i) {
+        int32_t p = m.posId[i];
+        ++count[p];
+        float h = static_cast<float>(disp.map->sample(m.UV[i].x, m.UV[i].y));
+        lo[p] = std::min(lo[p], h);
+        hi[p] = std::max(hi[p], h);
+    }
+    const float eps = 1e-4f * static_cast<float>(std::max(1e-30, disp.map->maxValue() - disp.map->minValue()));
+    for (size_t i = 0; i < m.numVertices(); ++i) {
+        int32_t p = m.posId[i];
+        seam[i] = count[p] > 1 && hi[p] - lo[p] > eps;
+    }
     return seam;
 }
 
@@ -212,7 +225,7 @@ ErrorStats measureError(const Subdivision& sd, const Displacement& disp, const C
     std::vector<uint32_t> off = faceEdgeOffsets(sd);
     std::vector<float> edges;
     std::vector<std::vector<float>> samples;
-    std::vector<uint8_t> seam = seamVertices(mesh);
+    std::vector<uint8_t> seam = seamVertices(mesh, disp);
     measureFaces(sd, disp, cam, mesh, rates, seam, opts, nullptr, faces, off, edges, &samples);
     if (faceMaxPx) {
         faceMaxPx->assign(sd.numFaces(), 0.f);

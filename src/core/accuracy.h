@@ -12,10 +12,12 @@
 // between triangle points and surface points is linear in the face's
 // ParamSpace (param_space.h).
 //
-// UV seams: a triangle with a vertex on a UV seam (a position shared by
-// output vertices with different UVs) is a seam triangle; its error is
-// reported separately (seamMaxPx), because with the owner-face rule the
-// shared position carries the other side's height.
+// UV seams: a triangle with a vertex on a UV seam across which the height
+// jumps (a position shared by output vertices whose UVs give heights that
+// differ by more than 1e-4 of the map's range) is a seam triangle; its error
+// is reported separately (seamMaxPx), because with the owner-face rule the
+// shared position carries the other side's height. Seams where the texture
+// wraps continuously (e.g. a tiling map over a torus) are ordinary.
 #pragma once
 
 #include <cstdint>
@@ -44,8 +46,10 @@ struct MeasureOptions {
     double tolerancePx = 1.0;   // for trianglesOver / edge flags
 };
 
-// Per-vertex flag: the vertex shares its position with a vertex of another UV.
-std::vector<uint8_t> seamVertices(const TessMesh& mesh);
+// Per-vertex flag: the vertex shares its position with a vertex whose UV
+// gives a different height (a discontinuous seam; see above). Without
+// displacement no vertex is flagged.
+std::vector<uint8_t> seamVertices(const TessMesh& mesh, const Displacement& disp);
 
 // Measures the faces listed (all faces with triangles when `faces` is null).
 // faceOut[f] and, for each face edge k, edgeOut[edgeOffset[f] + k] (max

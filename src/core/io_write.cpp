@@ -27,7 +27,7 @@ Status writeFile(const std::string& path, const std::string& data) {
 
 }  // namespace
 
-Status writePly(const TessMesh& m, const std::string& path) {
+Status writePly(const TessMesh& m, const std::string& path, const Subdivision* sd) {
     static_assert(std::endian::native == std::endian::little, "PLY writer assumes a little-endian host");
     std::string buf;
     buf.reserve(256 + m.numVertices() * 60 + m.numTriangles() * 13);
@@ -43,8 +43,14 @@ Status writePly(const TessMesh& m, const std::string& path) {
         put(buf, m.P[i].x); put(buf, m.P[i].y); put(buf, m.P[i].z);
         put(buf, m.N[i].x); put(buf, m.N[i].y); put(buf, m.N[i].z);
         put(buf, m.UV[i].x); put(buf, m.UV[i].y);
-        put(buf, static_cast<int32_t>(m.face[i]));
-        put(buf, static_cast<double>(m.param[i].x)); put(buf, static_cast<double>(m.param[i].y));
+        int32_t f = m.face[i];
+        glm::dvec2 uv(m.param[i]);
+        if (sd && sd->patchLevel() > 0) {
+            uv = sd->toBaseParam(f, uv);
+            f = sd->baseFaceOf(f);
+        }
+        put(buf, f);
+        put(buf, uv.x); put(buf, uv.y);
     }
     for (size_t t = 0; t < m.numTriangles(); ++t) {
         put(buf, static_cast<uint8_t>(3));
@@ -85,10 +91,10 @@ Status writeObj(const TessMesh& m, const std::string& path) {
     return writeFile(path, buf);
 }
 
-Status writeMesh(const TessMesh& m, const std::string& path) {
+Status writeMesh(const TessMesh& m, const std::string& path, const Subdivision* sd) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".ply") return writePly(m, path);
+    if (ext == ".ply") return writePly(m, path, sd);
     if (ext == ".obj") return writeObj(m, path);
     return makeError(path, "unknown output format '" + ext + "' (expected .ply or .obj)");
 }

@@ -19,9 +19,11 @@
 
 namespace subdisp {
 
-Status writePly(const TessMesh& mesh, const std::string& path);
+// `sd` is the Subdivision the mesh was tessellated from: base_face/pu/pv are
+// mapped back to the user's control mesh when it is a refined cage.
+Status writePly(const TessMesh& mesh, const std::string& path, const Subdivision* sd = nullptr);
 Status writeObj(const TessMesh& mesh, const std::string& path);
 // By extension (.ply or .obj).
-Status writeMesh(const TessMesh& mesh, const std::string& path);
+Status writeMesh(const TessMesh& mesh, const std::string& path, const Subdivision* sd = nullptr);
 
 }  // namespace subdisp

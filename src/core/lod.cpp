@@ -15,11 +15,13 @@
 //    the projected length of the edge curve, both aiming at segments of
 //    16*sqrt(tolerance) px -- deliberately coarse; the loop refines.
 // 3. Estimate-and-raise loop: tessellate, ESTIMATE the screen-space error of
-//    every triangle with sparse sampling (accuracy.h with 3..8 subdivisions),
-//    and where a face's interior triangles or the triangles along one of its
-//    edges exceed 0.9 * tolerance, multiply that rate by
+//    every triangle with sparse sampling (accuracy.h with 3..6 subdivisions).
+//    Where a face's error exceeds 0.9 * tolerance its inner rates, and the
+//    rate of each edge whose adjacent triangles exceed it, are multiplied by
 //    clamp(1.15*sqrt(err/target), 1.5, 4) (chord error falls as 1/rate^2).
 //    Shared edges take the largest rate their faces ask for.
+//    Triangles touching a UV seam across which the height jumps (accuracy.h)
+//    do not drive rates: refinement cannot remove a discontinuity.
 // 4. Verify-and-raise: the independent measurement (accuracy.h at full
 //    density) of every visible face; faces over the tolerance continue the
 //    same loop with the full measurement until none is over or the rates hit
@@ -249,7 +251,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         mo.threads = opts.threads;
         mo.tolerancePx = target;
         if (!full) { mo.minSubdiv = 3; mo.maxSubdiv = 6; }
-        std::vector<uint8_t> seam = seamVertices(R.mesh);
+        std::vector<uint8_t> seam = seamVertices(R.mesh, disp);
         measureFaces(sd, disp, cam, R.mesh, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
                      full ? &faceSamples : nullptr);
         measureMs += msSince(t0);
@@ -259,15 +261,18 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         std::vector<int> edgeNew(R.rates.edge);
         std::vector<uint8_t> faceDirty(nF, 0);
         for (int f = 0; f < nF; ++f) {
-            if (!visible[f] || faceErr[f].maxPx <= target) continue;
+            if (!visible[f]) continue;
             const FaceError& e = faceErr[f];
-            if (e.interiorPx > target) {
-                double k = raiseFactor(e.interiorPx, target);
-                for (int j = 0; j < 2; ++j) {
-                    int& r = R.rates.inner[2 * f + j];
-                    int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * k))));
-                    if (nr != r) { r = nr; faceDirty[f] = 1; }
-                }
+            const double err = e.maxPx;
+            if (err <= target) continue;
+            // Inner rates follow every error of the face: the triangles along
+            // an edge are transition triangles whose size is set by the edge
+            // rate AND the inner rates.
+            double k = raiseFactor(err, target);
+            for (int j = 0; j < 2; ++j) {
+                int& r = R.rates.inner[2 * f + j];
+                int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * k))));
+                if (nr != r) { r = nr; faceDirty[f] = 1; }
             }
             auto fe = L.GetFaceEdges(f);
             for (int i = 0; i < fe.size(); ++i) {

@@ -33,7 +33,8 @@ struct LodOptions {
     CullMode cull = CullMode::Reduce;
     int threads = 0;          // 0 = all cores
     int maxIterations = 6;    // refinement passes after the estimate
-    bool measure = true;      // measure the final error (needed for the refinement loop)
+    bool measure = true;      // verify with the independent measurement (and report it)
+    int patchLevel = -1;      // cage refinement for per-patch rates; -1 = autoPatchLevel()
 };
 
 struct ErrorStats {

@@ -36,6 +36,27 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
     return ps;
 }
 
+Result<const Subdivision*> PreparedScene::patches(int level) const {
+    if (level <= 0) return subdivision.get();
+    if (refinedCages.size() < static_cast<size_t>(level)) refinedCages.resize(level);
+    if (!refinedCages[level - 1]) {
+        auto r = Subdivision::refined(*subdivision, level);
+        if (!r) return r.error();
+        refinedCages[level - 1] = std::move(r.value());
+    }
+    return refinedCages[level - 1].get();
+}
+
+int autoPatchLevel(const Subdivision& sd) {
+    int level = 0;
+    long long faces = sd.numFaces();
+    while (level < 3 && faces < 2048) {
+        faces *= 4;
+        ++level;
+    }
+    return level;
+}
+
 Result<Camera> sceneCamera(const PreparedScene& ps) {
     const Scene& s = ps.scene;
     Camera cam;

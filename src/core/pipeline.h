@@ -25,6 +25,11 @@ struct PreparedScene {
     std::vector<std::string> warnings;  // "FILE:LINE: ..." lines for the user
     Bounds3 controlBounds;              // of the control points
     Bounds3 displacedBounds;            // controlBounds grown by the largest offset
+    mutable std::vector<std::unique_ptr<Subdivision>> refinedCages;  // index level-1
+
+    // The same surface over a cage refined `level` times (patches for the
+    // adaptive rule; level 0 is `subdivision` itself). Built on first use.
+    Result<const Subdivision*> patches(int level) const;
 
     Displacement displacement() const {
         Displacement d;
@@ -38,6 +43,11 @@ struct PreparedScene {
 // Fails (one message) on an unreadable mesh or height map, a mesh without
 // UVs when a height map is given, or a topology OpenSubdiv rejects.
 Result<PreparedScene> prepareScene(const Scene& scene);
+
+// Patch level for the adaptive rule when none is asked for: the smallest
+// level (at most 3) at which the cage has >= 2048 faces, so that per-patch
+// rates can follow detail that varies inside a control face.
+int autoPatchLevel(const Subdivision& sd);
 
 // The scene's camera if it has one, else Camera::frame() of the displaced
 // bounds; size from the scene. Clip planes fitted to the displaced bounds.

@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 #include <opensubdiv/far/error.h>
+#include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 #include <opensubdiv/sdc/options.h>
@@ -199,6 +200,203 @@ Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& mesh
             warnings->push_back(makeError(p, std::to_string(noLimit) +
                                                  " boundary faces have no limit surface (boundary interpolation 'none')").message);
     }
+    return sd;
+}
+
+glm::dvec2 Subdivision::toBaseParam(int f, glm::dvec2 uv) const {
+    if (!patchMap_.level) return uv;
+    const glm::dvec2* c = &patchMap_.corners[4 * static_cast<size_t>(f)];
+    if (patchMap_.numCorners[f] == 3) return c[0] + uv.x * (c[1] - c[0]) + uv.y * (c[2] - c[0]);
+    return (1 - uv.x) * (1 - uv.y) * c[0] + uv.x * (1 - uv.y) * c[1] + uv.x * uv.y * c[2] + (1 - uv.x) * uv.y * c[3];
+}
+
+namespace {
+
+struct PrimD {
+    double v[3] = {0, 0, 0};
+    void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0; }
+    void AddWithWeight(const PrimD& s, double w) {
+        v[0] += w * s.v[0];
+        v[1] += w * s.v[1];
+        v[2] += w * s.v[2];
+    }
+};
+
+// Local parameter of a corner / edge midpoint / centre of a refined quad or
+// triangle face (level >= 1), in that face's own Bfr parameterization.
+glm::dvec2 localCorner(int n, int i) {
+    static const glm::dvec2 quad[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    static const glm::dvec2 tri[3] = {{0, 0}, {1, 0}, {0, 1}};
+    return n == 3 ? tri[i % 3] : quad[i % 4];
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& base, int level) {
+    if (level <= 0) return makeError(base.mesh().sourcePath, "refined(): level must be >= 1");
+    const ControlMesh& bm = base.mesh();
+    auto rr = createRefiner(bm);
+    if (!rr) return rr.error();
+    Far::TopologyRefiner& R = *rr.value();
+    Far::TopologyRefiner::UniformOptions uo(level);
+    uo.fullTopologyInLastLevel = true;
+    R.RefineUniform(uo);
+
+    // Positions and UVs through every level, in double.
+    std::vector<PrimD> pos(R.GetNumVerticesTotal());
+    for (int i = 0; i < bm.numVertices(); ++i)
+        for (int k = 0; k < 3; ++k) pos[i].v[k] = bm.positions[i][k];
+    std::vector<PrimD> uv;
+    if (bm.hasUVs()) {
+        uv.resize(R.GetNumFVarValuesTotal(0));
+        for (size_t i = 0; i < bm.uvs.size(); ++i) { uv[i].v[0] = bm.uvs[i].x; uv[i].v[1] = bm.uvs[i].y; }
+    }
+    Far::PrimvarRefinerReal<double> pr(R);
+    PrimD* src = pos.data();
+    PrimD* usrc = uv.empty() ? nullptr : uv.data();
+    for (int l = 1; l <= level; ++l) {
+        PrimD* dst = src + R.GetLevel(l - 1).GetNumVertices();
+        pr.Interpolate(l, src, dst);
+        src = dst;
+        if (usrc) {
+            PrimD* udst = usrc + R.GetLevel(l - 1).GetNumFVarValues(0);
+            pr.InterpolateFaceVarying(l, usrc, udst, 0);
+            usrc = udst;
+        }
+    }
+
+    // Where each face of every level lies in its base face.
+    const Far::TopologyLevel& L0 = R.GetLevel(0);
+    std::vector<int32_t> faceBase(L0.GetNumFaces());
+    std::vector<glm::dvec2> faceCorners(4 * static_cast<size_t>(L0.GetNumFaces()));
+    std::vector<uint8_t> faceN(L0.GetNumFaces());
+    for (int f = 0; f < L0.GetNumFaces(); ++f) faceBase[f] = f;
+    for (int l = 1; l <= level; ++l) {
+        const Far::TopologyLevel& P = R.GetLevel(l - 1);
+        const Far::TopologyLevel& C = R.GetLevel(l);
+        // What each child vertex is the child of: 0 vertex, 1 edge, 2 face.
+        std::vector<int8_t> kind(C.GetNumVertices(), -1);
+        std::vector<int32_t> parent(C.GetNumVertices(), -1);
+        for (int v = 0; v < P.GetNumVertices(); ++v) {
+            int c = P.GetVertexChildVertex(v);
+            if (c >= 0) { kind[c] = 0; parent[c] = v; }
+        }
+        for (int e = 0; e < P.GetNumEdges(); ++e) {
+            int c = P.GetEdgeChildVertex(e);
+            if (c >= 0) { kind[c] = 1; parent[c] = e; }
+        }
+        for (int f = 0; f < P.GetNumFaces(); ++f) {
+            int c = P.GetFaceChildVertex(f);
+            if (c >= 0) { kind[c] = 2; parent[c] = f; }
+        }
+        std::vector<int32_t> cBase(C.GetNumFaces());
+        std::vector<glm::dvec2> cCorners(4 * static_cast<size_t>(C.GetNumFaces()));
+        std::vector<uint8_t> cN(C.GetNumFaces());
+        for (int pf = 0; pf < P.GetNumFaces(); ++pf) {
+            auto pverts = P.GetFaceVertices(pf);
+            auto pedges = P.GetFaceEdges(pf);
+            const int pn = pverts.size();
+            Bfr::Parameterization bp = base.factory().GetFaceParameterization(faceBase[pf]);
+            const bool qpolyBase = l == 1 && bp.GetType() == Bfr::Parameterization::QUAD_SUBFACES;
+            for (int cf : P.GetFaceChildFaces(pf)) {
+                auto cverts = C.GetFaceVertices(cf);
+                const int cn = cverts.size();
+                cBase[cf] = faceBase[pf];
+                cN[cf] = static_cast<uint8_t>(cn);
+                // Tile of a child of a base n-gon: the corner it touches.
+                int tile = -1;
+                if (qpolyBase)
+                    for (int j = 0; j < cn; ++j)
+                        if (kind[cverts[j]] == 0)
+                            for (int i = 0; i < pn; ++i)
+                                if (pverts[i] == parent[cverts[j]]) tile = i;
+                for (int j = 0; j < 4; ++j) {
+                    int cv = cverts[std::min(j, cn - 1)];
+                    glm::dvec2 local(0.5);  // face centre unless found below
+                    int idx = -1;
+                    if (kind[cv] == 0) {
+                        for (int i = 0; i < pn; ++i)
+                            if (pverts[i] == parent[cv]) idx = i;
+                    } else if (kind[cv] == 1) {
+                        for (int i = 0; i < pn; ++i)
+                            if (pedges[i] == parent[cv]) idx = i;
+                    }
+                    glm::dvec2 basePt;
+                    if (l == 1) {
+                        double c2[2];
+                        if (qpolyBase) {
+                            bp.GetVertexCoord(tile, c2);
+                            glm::dvec2 o(c2[0], c2[1]);
+                            if (kind[cv] == 0) basePt = o;
+                            else if (kind[cv] == 1) basePt = o + (idx == tile ? glm::dvec2(0.5, 0) : glm::dvec2(0, 0.5));
+                            else basePt = o + glm::dvec2(0.5);
+                        } else if (kind[cv] == 0) {
+                            bp.GetVertexCoord(idx, c2);
+                            basePt = {c2[0], c2[1]};
+                        } else if (kind[cv] == 1) {
+                            bp.GetEdgeCoord(idx, 0.5, c2);
+                            basePt = {c2[0], c2[1]};
+                        } else {
+                            bp.GetCenterCoord(c2);
+                            basePt = {c2[0], c2[1]};
+                        }
+                    } else {
+                        if (kind[cv] == 0) local = localCorner(pn, idx);
+                        else if (kind[cv] == 1) local = 0.5 * (localCorner(pn, idx) + localCorner(pn, idx + 1));
+                        const glm::dvec2* pc = &faceCorners[4 * static_cast<size_t>(pf)];
+                        basePt = faceN[pf] == 3
+                                     ? pc[0] + local.x * (pc[1] - pc[0]) + local.y * (pc[2] - pc[0])
+                                     : (1 - local.x) * (1 - local.y) * pc[0] + local.x * (1 - local.y) * pc[1] +
+                                           local.x * local.y * pc[2] + (1 - local.x) * local.y * pc[3];
+                    }
+                    cCorners[4 * static_cast<size_t>(cf) + j] = basePt;
+                }
+            }
+        }
+        faceBase = std::move(cBase);
+        faceCorners = std::move(cCorners);
+        faceN = std::move(cN);
+    }
+
+    // The refined cage as a ControlMesh.
+    const Far::TopologyLevel& Lk = R.GetLevel(level);
+    ControlMesh m;
+    m.scheme = bm.scheme;
+    m.boundary = bm.boundary;
+    m.fvarInterp = bm.fvarInterp;
+    m.smoothTriangles = bm.smoothTriangles;
+    m.sourcePath = bm.sourcePath;
+    for (int v = 0; v < Lk.GetNumVertices(); ++v) m.positions.push_back({src[v].v[0], src[v].v[1], src[v].v[2]});
+    for (int f = 0; f < Lk.GetNumFaces(); ++f) {
+        auto fv = Lk.GetFaceVertices(f);
+        m.faceSizes.push_back(fv.size());
+        for (int v : fv) m.faceVerts.push_back(v);
+        int bf = faceBase[f];
+        m.faceLines.push_back(bf < static_cast<int>(bm.faceLines.size()) ? bm.faceLines[bf] : 0);
+        if (Lk.IsFaceHole(f)) m.holes.push_back(f);
+        if (usrc)
+            for (int u : Lk.GetFaceFVarValues(f, 0)) m.faceUVs.push_back(u);
+    }
+    if (usrc)
+        for (int i = 0; i < Lk.GetNumFVarValues(0); ++i) m.uvs.push_back({usrc[i].v[0], usrc[i].v[1]});
+    for (int e = 0; e < Lk.GetNumEdges(); ++e) {
+        float sh = Lk.GetEdgeSharpness(e);
+        if (sh > 0) {
+            auto ev = Lk.GetEdgeVertices(e);
+            m.creases.push_back({ev[0], ev[1], sh});
+        }
+    }
+    for (int v = 0; v < Lk.GetNumVertices(); ++v) {
+        float sh = Lk.GetVertexSharpness(v);
+        if (sh > 0) m.corners.push_back({v, sh});
+    }
+    auto sd = create(m, nullptr);
+    if (!sd) return sd.error();
+    sd.value()->patchMap_.level = level;
+    sd.value()->patchMap_.baseFace = std::move(faceBase);
+    sd.value()->patchMap_.corners = std::move(faceCorners);
+    sd.value()->patchMap_.numCorners = std::move(faceN);
+    sd.value()->baseFaces_ = base.numFaces();
     return sd;
 }
 

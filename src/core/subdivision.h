@@ -44,11 +44,33 @@ struct TopologySummary {
     int uvSeamEdges = 0;
 };
 
+// Where the faces of a refined cage (see Subdivision::refined) lie in the
+// user's control mesh: refined face f is the image of a sub-domain of base
+// face baseFace[f], given by the base-face (u,v) of its corners (4 for
+// quads, mapped bilinearly -- exact, the sub-domains are parallelograms in
+// Bfr's parameter space -- or 3 for triangles, mapped affinely).
+struct PatchMap {
+    int level = 0;
+    std::vector<int32_t> baseFace;
+    std::vector<glm::dvec2> corners;  // 4 per refined face (triangles repeat the last)
+    std::vector<uint8_t> numCorners;
+};
+
 class Subdivision {
 public:
     static constexpr int kApproxLevelSmooth = 4;  // Bfr approximation level near extraordinary vertices
     static Result<std::unique_ptr<Subdivision>> create(const ControlMesh& mesh,
                                                        std::vector<std::string>* warnings = nullptr);
+    // The same limit surface over a cage refined `level` times (Far uniform
+    // refinement: positions, UVs, crease and corner sharpness decayed per
+    // level, holes). Its faces are smaller patches, so per-face rates adapt
+    // at a finer granularity. baseFaceOf/toBaseParam map results back.
+    static Result<std::unique_ptr<Subdivision>> refined(const Subdivision& base, int level);
+
+    int patchLevel() const { return patchMap_.level; }
+    int baseFaceOf(int f) const { return patchMap_.level ? patchMap_.baseFace[f] : f; }
+    glm::dvec2 toBaseParam(int f, glm::dvec2 uv) const;
+    int numBaseFaces() const { return patchMap_.level ? baseFaces_ : numFaces(); }
     Subdivision(const Subdivision&) = delete;
     Subdivision& operator=(const Subdivision&) = delete;
 
@@ -78,6 +100,8 @@ private:
     std::unique_ptr<Bfr::SurfaceFactory> factory_;
     std::vector<uint8_t> hasLimit_, uvSeam_;
     TopologySummary summary_;
+    PatchMap patchMap_;
+    int baseFaces_ = 0;
 };
 
 // Everything one evaluation gives: position and derivatives, UV and its

@@ -49,12 +49,17 @@ Runner addTessellate(CLI::App& app) {
         for (const auto& w : ps->warnings) warn(w);
         auto cam = sceneCamera(ps.value());
         if (!cam) return fail(cam.error().message);
-        const Subdivision& sd = *ps->subdivision;
         const Displacement disp = ps->displacement();
         LodOptions lo = lodOptions(a->lod, ps->scene);
+        bool uniform = a->uniform >= 0;
+        // Uniform rates apply to the control faces; the adaptive rule works on
+        // patches of a refined cage (same surface, finer rate granularity).
+        int level = uniform ? 0 : (lo.patchLevel >= 0 ? lo.patchLevel : autoPatchLevel(*ps->subdivision));
+        auto patches = ps->patches(level);
+        if (!patches) return fail(patches.error().message);
+        const Subdivision& sd = *patches.value();
 
         AdaptiveResult res;
-        bool uniform = a->uniform >= 0;
         auto t0 = std::chrono::steady_clock::now();
         if (uniform) {
             res.rates = uniformRates(sd, 1 << a->uniform);
@@ -81,7 +86,7 @@ Runner addTessellate(CLI::App& app) {
         bool finite = allFinite(tm);
         if (!finite) return fail(ps->scene.mesh + ": tessellation produced non-finite values (please report this input)");
         if (!a->out.empty()) {
-            Status s = writeMesh(tm, a->out);
+            Status s = writeMesh(tm, a->out, &sd);
             if (!s) return fail(s.error().message);
         }
         const Camera& c = cam.value();
@@ -90,7 +95,9 @@ Runner addTessellate(CLI::App& app) {
         j["scheme"] = schemeName(sd.mesh().scheme);
         j["mode"] = uniform ? "uniform" : "adaptive";
         if (uniform) j["uniform_level"] = a->uniform;
-        j["base_faces"] = sd.numFaces();
+        j["base_faces"] = sd.numBaseFaces();
+        j["patch_level"] = sd.patchLevel();
+        j["patches"] = sd.numFaces();
         j["vertices"] = tm.numVertices();
         j["positions"] = tm.numPositions;
         j["triangles"] = tm.numTriangles();
@@ -128,8 +135,9 @@ Runner addTessellate(CLI::App& app) {
         if (disp.active())
             j["displacement"] = {{"height", ps->scene.height.map}, {"scale", disp.scale}, {"midlevel", disp.midlevel},
                                  {"min_offset", disp.minOffset()}, {"max_offset", disp.maxOffset()}};
-        const TopologySummary& S = sd.summary();
-        j["control"] = {{"vertices", sd.numVertices()}, {"edges", sd.numEdges()},
+        const Subdivision& base = *ps->subdivision;
+        const TopologySummary& S = base.summary();
+        j["control"] = {{"vertices", base.numVertices()}, {"edges", base.numEdges()},
                         {"boundary_edges", S.boundaryEdges}, {"non_manifold_edges", S.nonManifoldEdges},
                         {"non_manifold_vertices", S.nonManifoldVertices}, {"holes", S.holes},
                         {"faces_without_limit", S.facesWithoutLimit}, {"uv_seam_edges", S.uvSeamEdges},

@@ -41,7 +41,12 @@ void addLodOptions(CLI::App& app, LodArgs& a) {
                    "Faces off screen or facing away: reduce (rate 1, default), drop (omit), none (tessellate)")
         ->check(CLI::IsMember({"reduce", "drop", "none"}));
     app.add_option("--threads", a.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
-    app.add_flag("--no-measure", a.noMeasure, "Skip measuring the error of the result (faster)");
+    app.add_flag("--no-measure", a.noMeasure,
+                 "Skip the independent error measurement (faster; rates then come from the sparse estimate only)");
+    app.add_option("--patch-level", a.patchLevel,
+                   "Refine the cage K times before choosing per-patch rates (-1 = auto: the smallest K <= 3 "
+                   "giving >= 2048 patches)")
+        ->check(CLI::Range(-1, 4));
 }
 
 Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
@@ -96,6 +101,7 @@ LodOptions lodOptions(const LodArgs& a, const Scene& scene) {
     o.cull = a.cull == "drop" ? CullMode::Drop : a.cull == "none" ? CullMode::None : CullMode::Reduce;
     o.threads = a.threads;
     o.measure = !a.noMeasure;
+    o.patchLevel = a.patchLevel;
     return o;
 }
 

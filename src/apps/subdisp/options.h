@@ -37,8 +37,9 @@ struct LodArgs {
     std::string cull = "reduce";
     int threads = 0;
     bool noMeasure = false;
+    int patchLevel = -1;
 };
-// --tolerance PX --max-rate N --cull reduce|drop|none --threads N --no-measure
+// --tolerance PX --max-rate N --cull reduce|drop|none --threads N --no-measure --patch-level K
 void addLodOptions(CLI::App& app, LodArgs& a);
 
 // Scene file (if any) + overrides. Needs --scene or --mesh.
