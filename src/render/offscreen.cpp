@@ -27,6 +27,7 @@ Result<OffscreenImages> renderOffscreen(Renderer& r, const DrawInputs& in, const
     glFinish();
     OffscreenImages out;
     out.drawMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.samples = rt->samples();
     out.color = rt->readColor();
     if (o.depth) out.depth = rt->readViewDepth(local.camera);
     if (o.coverage) out.coverage = rt->readCoverage();

@@ -22,6 +22,7 @@ struct OffscreenImages {
     Image depth;     // 1 channel, view-space depth in object units, 0 = background
     Image coverage;  // 1 channel, covered fraction of each pixel in [0, 1]
     double drawMs = 0;  // draw + resolve, measured with glFinish
+    int samples = 1;    // MSAA samples used (the request clamped to the driver's maximum)
 };
 
 // The camera's width/height are taken from opts (the caller's camera is

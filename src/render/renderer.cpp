@@ -198,7 +198,8 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
     };
 
     // ---- background ----
-    if (env && s.background && env->background) {
+    // Debug views write data, not light: no environment picture behind them.
+    if (env && s.background && env->background && s.debug == DebugView::None) {
         auto p = impl_->program("background.vert", "background.frag", Impl::backgroundDefines(in));
         if (!p) return p.error();
         U u{p.value()};

@@ -78,7 +78,7 @@ struct RenderSettings {
     // Normal map on top of the surface's own normal. nullopt: the mode's
     // default (on in NormalMap mode, off elsewhere; Flat never uses maps).
     std::optional<bool> normalMap;
-    bool background = true;                  // draw the environment (if any) behind
+    bool background = true;                  // draw the environment (if any) behind (not in debug views)
     glm::vec3 clearColor{0.05f, 0.05f, 0.06f};  // linear, where no background is drawn
     bool encodeSrgb = false;                 // see the header comment
     float exposure = 1.0f;

@@ -12,6 +12,9 @@ namespace subdisp::cli {
 using Runner = std::function<int()>;
 
 Runner addTessellate(CLI::App& app);
+#ifdef SUBDISP_HAVE_RENDER
+Runner addRender(CLI::App& app);
+#endif
 
 // One line on stderr, "subdisp: message", and the exit code for failures.
 int fail(const std::string& message);

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
     std::vector<std::pair<CLI::App*, Runner>> commands;
     auto* tess = app.add_subcommand("tessellate", "Tessellate a control mesh (uniform or adaptive, with displacement)");
     commands.push_back({tess, addTessellate(*tess)});
+#ifdef SUBDISP_HAVE_RENDER
+    auto* render = app.add_subcommand("render", "Render a scene headless (displaced, parallax, normal, flat, debug views)");
+    commands.push_back({render, addRender(*render)});
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

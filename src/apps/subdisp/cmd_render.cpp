@@ -1,0 +1,245 @@
+// subdisp render: scene (or mesh + height flags) -> picture, headless (EGL).
+// docs/renderer.md describes the modes and conventions.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/lod.h"
+#include "core/pipeline.h"
+#include "options.h"
+#include "render/context.h"
+#include "render/debug_values.h"
+#include "render/offscreen.h"
+#include "render/render_target.h"
+#include "render/renderer.h"
+
+namespace subdisp::cli {
+
+namespace {
+
+struct RenderArgs {
+    SceneArgs scene;
+    CameraArgs camera;
+    LodArgs lod;
+    std::string mode, parallax, normalMap, out, depth, mask, stats;
+    std::optional<int> msaa, baseRate;
+    std::optional<double> exposure;
+    bool wireframe = false, noBackground = false, noShadows = false;
+    std::vector<int> steps;
+};
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+std::string extensionOf(const std::string& path) { return lower(std::filesystem::path(path).extension().string()); }
+
+// The mode names of --mode: the four shading modes, then the debug views
+// (drawn on the displaced tessellation).
+bool modeFromName(const std::string& name, RenderMode& mode, DebugView& debug) {
+    debug = DebugView::None;
+    if (parseRenderMode(name, mode)) return true;
+    if (name != "none" && parseDebugView(name, debug)) {
+        mode = RenderMode::Displaced;
+        return true;
+    }
+    return false;
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+Runner addRender(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    app.footer(
+        "Renders headless through EGL (Mesa llvmpipe without a GPU). The displaced modes draw the adaptive "
+        "tessellation of the displaced surface; parallax, normal and flat draw the undisplaced surface. "
+        "See docs/renderer.md.");
+    addSceneOptions(app, a->scene);
+    addCameraOptions(app, a->camera);
+    addLodOptions(app, a->lod);
+    app.add_option("--mode", a->mode,
+                   "displaced (displaced tessellation, analytic normals) | parallax (height field traced on the "
+                   "undisplaced surface) | normal (normal map only) | flat (no maps) | debug views on the "
+                   "displaced tessellation: normals | tangents | uv | rates (tessellation-rate heatmap). "
+                   "Default: the scene's render.mode, else displaced")
+        ->check(CLI::IsMember({"displaced", "parallax", "normal", "flat", "normals", "tangents", "uv", "rates"}));
+    app.add_option("--parallax", a->parallax,
+                   "Parallax variant: offset (offset-limited), steep (linear search), pom (occlusion mapping: "
+                   "linear search + secant refinement + self-shadowing). Default pom")
+        ->check(CLI::IsMember({"offset", "steep", "pom"}));
+    app.add_option("--out", a->out, "Output picture: .png (8-bit sRGB) or .exr (linear float)")->required();
+    app.add_option("--msaa", a->msaa, "Multisample anti-aliasing samples (1 = off; default: scene, else 4)")
+        ->check(CLI::Range(1, 64));
+    app.add_option("--depth", a->depth,
+                   "Also write view-space depth (object units along the view axis; 0 = background) as .exr");
+    app.add_option("--mask", a->mask, "Also write the coverage mask (255 = surface; MSAA gives fractions) as .png");
+    app.add_option("--normal-map", a->normalMap,
+                   "Normal map on top of the surface's own normal: auto (on in normal mode only), on, off")
+        ->check(CLI::IsMember({"auto", "on", "off"}));
+    app.add_flag("--wireframe", a->wireframe, "Overlay the triangle edges");
+    app.add_flag("--no-background", a->noBackground, "Do not draw the environment behind the surface");
+    app.add_flag("--no-shadows", a->noShadows, "POM without self-shadowing");
+    app.add_option("--parallax-steps", a->steps,
+                   "Parallax linear-search steps MIN,MAX (head-on, grazing; default 8,48)")
+        ->delimiter(',')
+        ->expected(2);
+    app.add_option("--base-rate", a->baseRate,
+                   "Undisplaced surface for parallax/normal/flat: uniform rate N per edge (default: adaptive "
+                   "with the same tolerance)")
+        ->check(CLI::Range(1, 4096));
+    app.add_option("--exposure", a->exposure, "Multiplies the linear colour before encoding (default 1)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--stats", a->stats, "Write timings and counts as JSON");
+
+    return [a]() -> int {
+        auto total0 = std::chrono::steady_clock::now();
+        // ---- settings --------------------------------------------------
+        std::string outExt = extensionOf(a->out);
+        if (outExt != ".png" && outExt != ".exr")
+            return fail(a->out + ": unknown picture format (use .png or .exr)");
+        if (!a->depth.empty() && extensionOf(a->depth) != ".exr")
+            return fail(a->depth + ": depth needs a float format (use .exr)");
+        if (!a->mask.empty() && extensionOf(a->mask) != ".png") return fail(a->mask + ": the mask is written as .png");
+        auto built = buildScene(a->scene, a->camera);
+        if (!built) return fail(built.error().message);
+        Scene scene = built.value();
+        std::string where = scene.path.empty() ? "render" : scene.path;
+        std::string modeName = a->mode.empty() ? scene.mode : a->mode;
+        RenderSettings rs;
+        if (!modeFromName(modeName, rs.mode, rs.debug))
+            return fail(where + ": unknown render mode '" + modeName +
+                        "' (displaced, parallax, normal, flat, normals, tangents, uv, rates)");
+        std::string parallaxName = a->parallax.empty() ? scene.parallax : a->parallax;
+        if (!parseParallaxKind(parallaxName, rs.parallax))
+            return fail(where + ": unknown parallax variant '" + parallaxName + "' (offset, steep, pom)");
+        std::string nm = a->normalMap.empty() ? scene.normalMap : a->normalMap;
+        if (nm == "on") rs.normalMap = true;
+        if (nm == "off") rs.normalMap = false;
+        rs.wireframe = a->wireframe;
+        rs.background = !a->noBackground;
+        rs.parallaxShadows = scene.parallaxShadows && !a->noShadows;
+        rs.exposure = static_cast<float>(a->exposure ? *a->exposure : scene.exposure);
+        if (a->steps.size() == 2) {
+            if (a->steps[0] < 1 || a->steps[1] < a->steps[0] || a->steps[1] > 1024)
+                return fail("--parallax-steps: want 1 <= MIN <= MAX <= 1024");
+            rs.minSteps = a->steps[0];
+            rs.maxSteps = a->steps[1];
+        }
+        int msaa = a->msaa ? *a->msaa : std::max(1, scene.msaa);
+
+        // ---- geometry (CPU) --------------------------------------------
+        auto prepared = prepareScene(scene);
+        if (!prepared) return fail(prepared.error().message);
+        PreparedScene& ps = prepared.value();
+        for (const auto& w : ps.warnings) warn(w);
+        if (rs.mode == RenderMode::Parallax && !ps.height)
+            return fail(where + ": parallax mode needs a height map (give --height FILE or a scene with height.map)");
+        auto cam = sceneCamera(ps);
+        if (!cam) return fail(cam.error().message);
+        LodOptions lo = lodOptions(a->lod, ps.scene);
+        bool displacedGeometry = rs.mode == RenderMode::Displaced;
+        auto tess0 = std::chrono::steady_clock::now();
+        AdaptiveResult geo;
+        if (displacedGeometry || !a->baseRate) {
+            geo = tessellateAdaptive(*ps.subdivision, displacedGeometry ? ps.displacement() : Displacement{},
+                                     cam.value(), lo);
+        } else {
+            geo.rates = uniformRates(*ps.subdivision, *a->baseRate);
+            TessOptions to;
+            to.threads = lo.threads;
+            geo.mesh = tessellate(*ps.subdivision, geo.rates, Displacement{}, to);
+        }
+        double tessMs = msSince(tess0);
+        if (!allFinite(geo.mesh)) return fail(scene.mesh + ": tessellation produced non-finite values");
+
+        // ---- GL ----------------------------------------------------------
+        auto ctx = createHeadlessContext();
+        if (!ctx) return fail("cannot create a headless OpenGL context: " + ctx.error().message);
+        auto renderer = Renderer::create();
+        if (!renderer) return fail(renderer.error().message);
+        auto assets = SceneAssets::load(ps);
+        if (!assets) return fail(assets.error().message);
+        auto mesh = GpuMesh::upload(geo.mesh);
+        if (!mesh) return fail(mesh.error().message);
+        if (rs.debug == DebugView::Rates) {
+            TriangleValues tv = rateValues(*ps.subdivision, geo.rates, geo.mesh, lo.maxRate);
+            if (Status s = mesh->setTriangleValues(tv.values); !s) return fail(s.error().message);
+            rs.rateMin = tv.min;
+            rs.rateMax = tv.max;
+        }
+        DrawInputs in;
+        in.mesh = &mesh.value();
+        in.material = &assets->material;
+        in.environment = &assets->environment;
+        in.height = assets->height ? &*assets->height : nullptr;
+        in.camera = cam.value();
+        in.lights = Lights::fromScene(ps.scene.light);
+        OffscreenOptions oo;
+        oo.width = cam->width;
+        oo.height = cam->height;
+        oo.samples = msaa;
+        oo.depth = !a->depth.empty();
+        oo.coverage = !a->mask.empty();
+        auto images = renderOffscreen(renderer.value(), in, rs, oo);
+        if (!images) return fail(images.error().message);
+
+        // ---- output --------------------------------------------------------
+        bool data = rs.debug != DebugView::None;
+        Image color;
+        if (outExt == ".exr") {
+            color = images->color;
+            color.channels = 3;
+            color.texels.resize(static_cast<size_t>(color.width) * color.height * 3);
+            float k = data ? 1.0f : rs.exposure;
+            for (size_t p = 0; p < color.texels.size() / 3; ++p)
+                for (int c = 0; c < 3; ++c) color.texels[p * 3 + c] = images->color.texels[p * 4 + c] * k;
+        } else {
+            color = toDisplay(images->color, !data, rs.exposure);
+        }
+        if (Status s = saveImage(color, a->out); !s) return fail(s.error().message);
+        if (!a->depth.empty())
+            if (Status s = saveImage(images->depth, a->depth); !s) return fail(s.error().message);
+        if (!a->mask.empty())
+            if (Status s = saveImage(images->coverage, a->mask); !s) return fail(s.error().message);
+
+        double totalMs = msSince(total0);
+        std::string modeLabel = rs.debug != DebugView::None ? debugViewName(rs.debug)
+                                : rs.mode == RenderMode::Parallax
+                                    ? std::string("parallax/") + parallaxKindName(rs.parallax)
+                                    : renderModeName(rs.mode);
+        std::printf("render %s %dx%d msaa %d: %zu triangles, tessellate %.0f ms, draw %.0f ms, total %.0f ms -> %s\n",
+                    modeLabel.c_str(), oo.width, oo.height, images->samples, geo.mesh.numTriangles(),
+                    tessMs, images->drawMs, totalMs, a->out.c_str());
+        if (!a->stats.empty()) {
+            nlohmann::json j;
+            j["scene"] = scene.path;
+            j["mesh"] = scene.mesh;
+            j["mode"] = modeLabel;
+            j["width"] = oo.width;
+            j["height"] = oo.height;
+            j["msaa"] = images->samples;
+            j["vertices"] = geo.mesh.numVertices();
+            j["triangles"] = geo.mesh.numTriangles();
+            j["tessellate_ms"] = tessMs;
+            j["draw_ms"] = images->drawMs;
+            j["total_ms"] = totalMs;
+            j["gl_renderer"] = (*ctx)->info().renderer;
+            j["out"] = a->out;
+            std::ofstream f(a->stats);
+            if (!f) return fail(a->stats + ": cannot create file");
+            f << j.dump(2) << "\n";
+        }
+        return 0;
+    };
+}
+
+}  // namespace subdisp::cli
