@@ -1,4 +1,8 @@
 file(GLOB SUBDISP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# Commands that need the renderer are named cmd_render*.cpp / cmd_silhouette*.cpp.
+if(NOT TARGET subdisp_render)
+  list(FILTER SUBDISP_CLI_SOURCES EXCLUDE REGEX "cmd_(render|silhouette)[^/]*\\.cpp$")
+endif()
 add_executable(subdisp ${SUBDISP_CLI_SOURCES})
 target_link_libraries(subdisp PRIVATE subdisp_core CLI11::CLI11 subdisp_warnings)
 if(TARGET subdisp_render)

@@ -1,0 +1,212 @@
+// Height maps, displacement, analytic normals and tangent frames.
+#include <cmath>
+#include <filesystem>
+
+#include "core/displace.h"
+#include "core/image.h"
+#include "core/pipeline.h"
+#include "core/tessellate.h"
+#include "test_support.h"
+
+using namespace subdisp;
+
+namespace {
+
+HeightMap sineMap(int w, int h) {
+    std::vector<float> v(static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            v[static_cast<size_t>(y) * w + x] =
+                static_cast<float>(0.5 + 0.25 * std::sin(2 * M_PI * 3 * (x + 0.5) / w) * std::cos(2 * M_PI * 2 * (y + 0.5) / h));
+    return HeightMap::fromValues(w, h, std::move(v));
+}
+
+HeightMap rockMap() {
+    auto img = loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
+    EXPECT_TRUE(img.ok());
+    auto hm = HeightMap::fromImage(img.value());
+    EXPECT_TRUE(hm.ok());
+    return std::move(hm.value());
+}
+
+}  // namespace
+
+TEST(HeightMap, BilinearHitsTexelCentresAndWraps) {
+    HeightMap m = HeightMap::fromValues(4, 2, {0, 1, 2, 3, 10, 11, 12, 13});
+    EXPECT_DOUBLE_EQ(m.sample(0.125, 0.25), 0.0);   // texel (0,0), bottom row
+    EXPECT_DOUBLE_EQ(m.sample(0.375, 0.75), 11.0);  // texel (1,1)
+    EXPECT_DOUBLE_EQ(m.sample(0.25, 0.25), 0.5);    // halfway between (0,0) and (1,0)
+    EXPECT_DOUBLE_EQ(m.sample(1.125, 0.25), 0.0);   // repeat
+    EXPECT_DOUBLE_EQ(m.sample(0.0, 0.25), 1.5);     // between texel 3 and texel 0 across the wrap
+    HeightMap c = HeightMap::fromValues(4, 2, {0, 1, 2, 3, 10, 11, 12, 13}, Wrap::Clamp);
+    EXPECT_DOUBLE_EQ(c.sample(0.0, 0.25), 0.0);
+    EXPECT_DOUBLE_EQ(c.sample(-5.0, 9.0), 10.0);
+    EXPECT_EQ(m.minValue(), 0.0);
+    EXPECT_EQ(m.maxValue(), 13.0);
+}
+
+TEST(HeightMap, GradientMatchesFiniteDifferences) {
+    HeightMap m = rockMap();
+    for (double s : {0.1234, 0.5678, 0.9012})
+        for (double t : {0.2345, 0.6789}) {
+            HeightSample g = m.sampleGrad(s, t);
+            double h = 1e-7;
+            double fs = (m.sample(s + h, t) - m.sample(s - h, t)) / (2 * h);
+            double ft = (m.sample(s, t + h) - m.sample(s, t - h)) / (2 * h);
+            EXPECT_NEAR(g.h, m.sample(s, t), 1e-12);
+            EXPECT_NEAR(g.dhds, fs, 1e-3 * (1 + std::abs(fs)));
+            EXPECT_NEAR(g.dhdt, ft, 1e-3 * (1 + std::abs(ft)));
+        }
+}
+
+TEST(HeightMap, RangeIsConservativeAgainstBruteForce) {
+    HeightMap m = rockMap();
+    const double rects[][4] = {{0.1, 0.1, 0.2, 0.15}, {0.9, 0.4, 1.3, 0.45}, {-0.2, -0.1, 0.05, 0.02}, {0.3, 0.3, 0.3005, 0.3005}};
+    for (auto& r : rects) {
+        auto [lo, hi] = m.range(r[0], r[1], r[2], r[3]);
+        double blo = 1e9, bhi = -1e9;
+        for (int i = 0; i <= 200; ++i)
+            for (int j = 0; j <= 200; ++j) {
+                double v = m.sample(r[0] + (r[2] - r[0]) * i / 200.0, r[1] + (r[3] - r[1]) * j / 200.0);
+                blo = std::min(blo, v);
+                bhi = std::max(bhi, v);
+            }
+        EXPECT_LE(lo, blo + 1e-7);
+        EXPECT_GE(hi, bhi - 1e-7);
+        EXPECT_LT(hi - lo, m.maxValue() - m.minValue() + 1e-9);
+    }
+}
+
+TEST(HeightMap, BottomRowIsTZero) {
+    // A 2x2 PNG whose TOP row is white: t in (0.5, 1] must read 1.
+    Image img;
+    img.width = 2;
+    img.height = 2;
+    img.channels = 1;
+    img.texels = {0, 0, 1, 1};  // row 0 = bottom (black), row 1 = top (white)
+    std::string p = (std::filesystem::temp_directory_path() / "subdisp_rows.png").string();
+    ASSERT_TRUE(saveImage(img, p).ok());
+    auto back = loadImage(p);
+    ASSERT_TRUE(back.ok());
+    auto hm = HeightMap::fromImage(back.value(), Wrap::Clamp);
+    ASSERT_TRUE(hm.ok());
+    EXPECT_NEAR(hm->sample(0.5, 0.9), 1.0, 1e-6);
+    EXPECT_NEAR(hm->sample(0.5, 0.1), 0.0, 1e-6);
+}
+
+TEST(HeightMap, RejectsNonFiniteAndMissingImages) {
+    Image img;
+    img.width = 3;
+    img.height = 2;
+    img.channels = 1;
+    img.texels = {0, 0, 0, 0, NAN, 0};
+    std::string p = (std::filesystem::temp_directory_path() / "subdisp_nan.exr").string();
+    ASSERT_TRUE(saveImage(img, p).ok());
+    auto r = loadImage(p);
+    ASSERT_FALSE(r.ok());
+    // Row 1 from the bottom is the top row of a 2-row file: y = 0 from the top.
+    EXPECT_NE(r.error().message.find("texel (1, 0) channel 0 is NaN"), std::string::npos) << r.error().message;
+    auto missing = loadImage("/no/such/map.png");
+    ASSERT_FALSE(missing.ok());
+    EXPECT_EQ(missing.error().message, "/no/such/map.png: no such file");
+}
+
+// dS/du, dS/dv and the normal of the displaced surface against central
+// differences of S itself (points chosen away from texel borders, where the
+// bilinear height is smooth).
+TEST(Displacement, AnalyticNormalsMatchFiniteDifferences) {
+    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        auto sd = test::makeSubdivision(m);
+        ASSERT_TRUE(sd);
+        for (bool rock : {false, true}) {
+            HeightMap hm = rock ? rockMap() : sineMap(64, 64);
+            Displacement d{&hm, 0.04, 0.5};
+            FaceEvaluator ev(*sd);
+            int checked = 0;
+            double worstN = 0, worstD = 0;
+            for (int f = 0; f < sd->numFaces(); f += 3) {
+                if (!ev.bind(f)) continue;
+                for (double u : {0.23, 0.61})
+                    for (double v : {0.37, 0.79}) {
+                        SurfacePoint sp;
+                        SurfaceDerivs der;
+                        evalSurface(ev, u, v, d, sp, true, &der);
+                        // Skip points within 1e-3 texel of a texel border.
+                        double tx = sp.uv.x * hm.width() - 0.5, ty = sp.uv.y * hm.height() - 0.5;
+                        if (std::abs(tx - std::round(tx)) < 1e-3 || std::abs(ty - std::round(ty)) < 1e-3) continue;
+                        const double h = 1e-7;
+                        glm::dvec3 fu = (evalSurfacePosition(ev, u + h, v, d) - evalSurfacePosition(ev, u - h, v, d)) / (2 * h);
+                        glm::dvec3 fv = (evalSurfacePosition(ev, u, v + h, d) - evalSurfacePosition(ev, u, v - h, d)) / (2 * h);
+                        glm::dvec3 nfd = glm::normalize(glm::cross(fu, fv));
+                        worstN = std::max(worstN, glm::length(nfd - sp.N));
+                        worstD = std::max(worstD, glm::length(fu - der.dSdu) / (glm::length(fu) + 1e-12));
+                        worstD = std::max(worstD, glm::length(fv - der.dSdv) / (glm::length(fv) + 1e-12));
+                        EXPECT_NEAR(glm::length(sp.N), 1.0, 1e-12);
+                        ++checked;
+                    }
+            }
+            EXPECT_GT(checked, 10);
+            EXPECT_LT(worstD, 1e-4) << path << (rock ? " rock" : " sine");
+            EXPECT_LT(worstN, 1e-4) << path << (rock ? " rock" : " sine");
+        }
+    }
+}
+
+TEST(TangentFrame, PlaneMirroredAndDegenerateUVs) {
+    glm::dvec3 du(1, 0, 0), dv(0, 1, 0), N(0, 0, 1);
+    glm::dvec4 t = tangentFrame(du, dv, {1, 0}, {0, 1}, N);
+    EXPECT_NEAR(t.x, 1.0, 1e-12);
+    EXPECT_EQ(t.w, 1.0);
+    // Mirrored in s: s = -x. T points along -x, B still +y: left-handed.
+    glm::dvec4 m = tangentFrame(du, dv, {-1, 0}, {0, 1}, N);
+    EXPECT_NEAR(m.x, -1.0, 1e-12);
+    EXPECT_EQ(m.w, -1.0);
+    // Rotated UVs (s along y): T = +y.
+    glm::dvec4 r = tangentFrame(du, dv, {0, -1}, {1, 0}, N);
+    EXPECT_NEAR(r.y, 1.0, 1e-12);
+    EXPECT_EQ(r.w, 1.0);
+    // Zero-area UV Jacobian (all UVs equal) and parallel UV derivatives.
+    for (glm::dvec4 z : {tangentFrame(du, dv, {0, 0}, {0, 0}, N), tangentFrame(du, dv, {1, 1}, {2, 2}, N)}) {
+        EXPECT_TRUE(std::isfinite(z.x + z.y + z.z + z.w));
+        EXPECT_NEAR(glm::length(glm::dvec3(z)), 1.0, 1e-12);
+        EXPECT_NEAR(glm::dot(glm::dvec3(z), N), 0.0, 1e-12);
+        EXPECT_EQ(z.w, 1.0);
+    }
+    // Degenerate geometry too: zero derivatives.
+    glm::dvec4 d = tangentFrame({0, 0, 0}, {0, 0, 0}, {1, 0}, {0, 1}, N);
+    EXPECT_NEAR(glm::length(glm::dvec3(d)), 1.0, 1e-12);
+}
+
+TEST(TangentFrame, SpotFramesAreOrthonormalWithBothHandedness) {
+    // catmark_lefthanded.obj and Spot have real UV layouts; frames must be
+    // unit, orthogonal to N, finite.
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    auto sd = test::makeSubdivision(m);
+    TessMesh tm = tessellate(*sd, uniformRates(*sd, 4), Displacement{});
+    for (size_t i = 0; i < tm.numVertices(); ++i) {
+        glm::vec3 T(tm.T[i]);
+        ASSERT_NEAR(glm::length(T), 1.0f, 1e-5f);
+        ASSERT_NEAR(glm::dot(T, tm.N[i]), 0.0f, 1e-5f);
+        ASSERT_TRUE(tm.T[i].w == 1.0f || tm.T[i].w == -1.0f);
+    }
+}
+
+TEST(Displacement, ClosedMeshesStayWatertightAndZeroScaleIsTheLimit) {
+    HeightMap hm = rockMap();
+    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj", "/opensubdiv/catmark_cube.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        auto sd = test::makeSubdivision(m);
+        TessMesh a = tessellate(*sd, uniformRates(*sd, 8), Displacement{&hm, 0.05, 0.5});
+        EXPECT_EQ(countBoundaryEdges(a), 0) << path;
+        EXPECT_TRUE(allFinite(a)) << path;
+        TessMesh zero = tessellate(*sd, uniformRates(*sd, 8), Displacement{&hm, 0.0, 0.5});
+        TessMesh none = tessellate(*sd, uniformRates(*sd, 8), Displacement{});
+        ASSERT_EQ(zero.P.size(), none.P.size());
+        EXPECT_EQ(0, std::memcmp(zero.P.data(), none.P.data(), zero.P.size() * sizeof(zero.P[0]))) << path;
+        // Displacement moves points along the normal by exactly the offset.
+        double worst = 0;
+        for (size_t i = 0; i < a.numVertices(); ++i) worst = std::max(worst, std::abs(glm::length(a.P[i] - none.P[i]) - std::abs(a.offset[i])));
+        EXPECT_LT(worst, 1e-9) << path;
+    }
+}

@@ -1,0 +1,199 @@
+// Adaptive tessellation: the measured error meets the tolerance on real
+// models with real height maps, from several views; culling is sound;
+// results are deterministic.
+#include "core/accuracy.h"
+#include "core/lod.h"
+#include "core/pipeline.h"
+#include "test_support.h"
+
+using namespace subdisp;
+
+namespace {
+
+struct View {
+    const char* name;
+    glm::dvec3 eye, target;
+};
+
+struct Model {
+    const char* mesh;
+    const char* height;
+    double scale;
+    glm::dvec2 uvScale;
+    std::vector<View> views;
+};
+
+const char* kRock = "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg";
+const char* kPlate = "/textures/metal_plate/metal_plate_disp_1k.png";
+
+std::vector<Model> models() {
+    return {
+        {"/opensubdiv/catmark_torus.obj", kRock, 0.05, {1.25, 2.5},
+         {{"front", {0, 0.6, 3.2}, {0, 0, 0}},
+          {"grazing", {0.3, 0.42, 1.7}, {0.0, 0.3, 0.8}},
+          {"offscreen", {0.9, 0.3, 1.6}, {0.9, 0.0, 0.7}}}},
+        {"/spot/spot_control_mesh.obj", kRock, 0.02, {2, 2},
+         {{"front", {0, 0.3, 3.0}, {0, 0.2, 0}},
+          {"grazing", {0.9, 0.55, 0.9}, {0.2, 0.3, 0.1}},
+          {"offscreen", {0.5, 0.3, 1.2}, {0.5, 0.3, 0.0}}}},
+        {"/opensubdiv/catmark_cube.obj", kPlate, 0.05, {1, 1},
+         {{"front", {1.0, 1.2, 2.6}, {0, 0, 0}},
+          {"grazing", {0.3, 0.62, 1.4}, {0.0, 0.5, 0.0}},
+          {"offscreen", {0.35, 0.2, 1.1}, {0.35, 0.2, 0.0}}}},
+    };
+}
+
+struct LodRun {
+    PreparedScene ps;
+    const Subdivision* sd = nullptr;
+    Camera cam;
+};
+
+LodRun prepare(const Model& m, const View& v, int width = 640, int height = 360) {
+    Scene s;
+    s.mesh = std::string(SUBDISP_MODELS) + m.mesh;
+    s.height.map = std::string(SUBDISP_MODELS) + m.height;
+    s.height.scale = m.scale;
+    s.height.midlevel = 0.5;
+    s.uvScale = m.uvScale;
+    auto ps = prepareScene(s);
+    EXPECT_TRUE(ps.ok()) << (ps.ok() ? "" : ps.error().message);
+    LodRun r{std::move(ps.value()), nullptr, {}};
+    auto patches = r.ps.patches(autoPatchLevel(*r.ps.subdivision));
+    EXPECT_TRUE(patches.ok());
+    r.sd = patches.value();
+    auto cam = Camera::make(v.eye, v.target, {0, 1, 0}, 40.0, width, height);
+    EXPECT_TRUE(cam.ok());
+    r.cam = cam.value();
+    r.cam.fitClipPlanes(r.ps.displacedBounds);
+    return r;
+}
+
+LodOptions lod(double tol) {
+    LodOptions o;
+    o.tolerancePx = tol;
+    o.maxRate = 256;
+    return o;
+}
+
+}  // namespace
+
+TEST(Lod, MeasuredErrorMeetsToleranceOnEveryModelAndView) {
+    for (const Model& m : models())
+        for (const View& v : m.views) {
+            LodRun r = prepare(m, v);
+            for (double tol : {1.0, 2.0}) {
+                AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, lod(tol));
+                SCOPED_TRACE(std::string(m.mesh) + " " + v.name + " tol " + std::to_string(tol));
+                EXPECT_EQ(a.lod.facesAtMaxRate, 0);
+                EXPECT_LE(a.error.maxPx, tol);
+                EXPECT_GT(a.error.samples, 1000);
+                EXPECT_EQ(countBoundaryEdges(a.mesh), 0);
+                EXPECT_TRUE(allFinite(a.mesh));
+                if (std::string(v.name) == "offscreen") EXPECT_GT(a.lod.facesCulledFrustum, 0);
+            }
+        }
+}
+
+TEST(Lod, LowerToleranceNeverGivesFewerVertices) {
+    for (const Model& m : models()) {
+        LodRun r = prepare(m, m.views[1]);
+        size_t prev = SIZE_MAX;
+        for (double tol : {0.5, 1.0, 2.0, 4.0}) {
+            AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, lod(tol));
+            EXPECT_LE(a.mesh.numVertices(), prev) << m.mesh << " tol " << tol;
+            if (tol <= 1.0) {
+                EXPECT_LE(a.error.maxPx, tol) << m.mesh << " tol " << tol;
+            }
+            prev = a.mesh.numVertices();
+        }
+    }
+}
+
+TEST(Lod, IndependentDenserMeasurementAgrees) {
+    // The rule's verification samples 4..16 points per triangle side; a
+    // measurement twice as dense (8..32) finds at most 10% more.
+    LodRun r = prepare(models()[0], models()[0].views[1]);
+    AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, lod(1.0));
+    MeasureOptions dense;
+    dense.minSubdiv = 8;
+    dense.maxSubdiv = 32;
+    ErrorStats e = measureError(*r.sd, r.ps.displacement(), r.cam, a.mesh, a.rates, dense);
+    EXPECT_LE(e.maxPx, 1.1);
+    EXPECT_GT(e.samples, a.error.samples);
+}
+
+TEST(Lod, SameBitsForOneAndTwoThreads) {
+    LodRun r = prepare(models()[1], models()[1].views[0]);
+    LodOptions one = lod(1.0), two = lod(1.0);
+    one.threads = 1;
+    two.threads = 2;
+    AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, one);
+    AdaptiveResult b = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, two);
+    EXPECT_EQ(a.rates.edge, b.rates.edge);
+    EXPECT_EQ(a.rates.inner, b.rates.inner);
+    ASSERT_EQ(a.mesh.P.size(), b.mesh.P.size());
+    EXPECT_EQ(0, std::memcmp(a.mesh.P.data(), b.mesh.P.data(), a.mesh.P.size() * sizeof(a.mesh.P[0])));
+    EXPECT_EQ(0, std::memcmp(a.mesh.N.data(), b.mesh.N.data(), a.mesh.N.size() * sizeof(a.mesh.N[0])));
+    EXPECT_EQ(a.mesh.indices, b.mesh.indices);
+    EXPECT_EQ(a.error.maxPx, b.error.maxPx);
+    EXPECT_EQ(a.error.p99Px, b.error.p99Px);
+}
+
+// Culled faces really are invisible: every densely sampled point of a
+// frustum-culled face projects outside the image, and every point of a
+// back-facing face has a displaced normal facing away from the eye.
+TEST(Lod, CulledFacesAreOffScreenOrFacingAway) {
+    for (const Model& m : models())
+        for (const View& v : m.views) {
+            LodRun r = prepare(m, v);
+            // Undisplaced too: back-face culling is only possible without the tilt.
+            for (bool displaced : {true, false}) {
+                Displacement d = displaced ? r.ps.displacement() : Displacement{};
+                AdaptiveResult a = tessellateAdaptive(*r.sd, d, r.cam, lod(2.0));
+                Projector proj(r.cam);
+                FaceEvaluator ev(*r.sd);
+                int frustum = 0, back = 0;
+                for (int f = 0; f < r.sd->numFaces(); ++f) {
+                    if (!a.faceCulled[f] || !ev.bind(f)) continue;
+                    (a.faceCulled[f] == 1 ? frustum : back)++;
+                    for (int i = 0; i <= 12; ++i)
+                        for (int j = 0; j <= 12; ++j) {
+                            SurfacePoint sp;
+                            evalSurface(ev, i / 12.0, j / 12.0, d, sp, true);
+                            glm::dvec2 px;
+                            if (a.faceCulled[f] == 1) {
+                                ASSERT_FALSE(proj.project(sp.P, px) && proj.inImage(px))
+                                    << m.mesh << " " << v.name << " face " << f;
+                            } else {
+                                ASSERT_LT(glm::dot(sp.N, r.cam.eye - sp.P), 0.0) << m.mesh << " " << v.name << " face " << f;
+                            }
+                        }
+                }
+                if (!displaced && std::string(v.name) == "front") EXPECT_GT(back, 0) << m.mesh;
+                if (std::string(v.name) == "offscreen") EXPECT_GT(frustum, 0) << m.mesh;
+            }
+        }
+}
+
+TEST(Lod, FacesAtTheCapAreCounted) {
+    LodRun r = prepare(models()[0], models()[0].views[1]);
+    LodOptions o = lod(0.5);
+    o.maxRate = 3;
+    AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, o);
+    EXPECT_GT(a.lod.facesAtMaxRate, 0);
+    EXPECT_GT(a.error.maxPx, 0.5);
+    for (int e : a.rates.edge) ASSERT_LE(e, 3);
+}
+
+TEST(Lod, DropModeOmitsCulledFaces) {
+    LodRun r = prepare(models()[0], models()[0].views[2]);
+    LodOptions reduce = lod(2.0), drop = lod(2.0);
+    drop.cull = CullMode::Drop;
+    AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, reduce);
+    AdaptiveResult b = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, drop);
+    EXPECT_GT(b.lod.facesCulledFrustum, 0);
+    EXPECT_LT(b.mesh.numTriangles(), a.mesh.numTriangles());
+    for (int f = 0; f < r.sd->numFaces(); ++f)
+        if (b.faceCulled[f]) ASSERT_EQ(b.mesh.faceTriStart[f + 1], b.mesh.faceTriStart[f]);
+}
