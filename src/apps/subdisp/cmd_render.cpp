@@ -136,13 +136,21 @@ Runner addRender(CLI::App& app) {
         }
         int msaa = a->msaa ? *a->msaa : std::max(1, scene.msaa);
 
-        // ---- geometry (CPU) --------------------------------------------
+        // ---- GL context, shaders (fail before the slow work) -------------
+        auto ctx = createHeadlessContext();
+        if (!ctx) return fail("cannot create a headless OpenGL context: " + ctx.error().message);
+        auto renderer = Renderer::create();
+        if (!renderer) return fail(renderer.error().message);
+
+        // ---- scene: mesh, height map, textures --------------------------
         auto prepared = prepareScene(scene);
         if (!prepared) return fail(prepared.error().message);
         PreparedScene& ps = prepared.value();
         for (const auto& w : ps.warnings) warn(w);
         if (rs.mode == RenderMode::Parallax && !ps.height)
             return fail(where + ": parallax mode needs a height map (give --height FILE or a scene with height.map)");
+        auto assets = SceneAssets::load(ps);
+        if (!assets) return fail(assets.error().message);
         auto cam = sceneCamera(ps);
         if (!cam) return fail(cam.error().message);
         LodOptions lo = lodOptions(a->lod, ps.scene);
@@ -161,13 +169,7 @@ Runner addRender(CLI::App& app) {
         double tessMs = msSince(tess0);
         if (!allFinite(geo.mesh)) return fail(scene.mesh + ": tessellation produced non-finite values");
 
-        // ---- GL ----------------------------------------------------------
-        auto ctx = createHeadlessContext();
-        if (!ctx) return fail("cannot create a headless OpenGL context: " + ctx.error().message);
-        auto renderer = Renderer::create();
-        if (!renderer) return fail(renderer.error().message);
-        auto assets = SceneAssets::load(ps);
-        if (!assets) return fail(assets.error().message);
+        // ---- draw ----------------------------------------------------------
         auto mesh = GpuMesh::upload(geo.mesh);
         if (!mesh) return fail(mesh.error().message);
         if (rs.debug == DebugView::Rates) {
