@@ -7,6 +7,8 @@ add_library(subdisp_core STATIC
   pipeline.cpp
   param_space.cpp
   accuracy.cpp
+  hausdorff.cpp
+  baselines.cpp
   lod.cpp
   io_obj.cpp
   io_mesh.cpp
@@ -20,5 +22,5 @@ add_library(subdisp_core STATIC
 target_include_directories(subdisp_core PUBLIC ${SUBDISP_SOURCE_DIR}/src)
 target_link_libraries(subdisp_core
   PUBLIC OpenSubdiv::osdCPU glm::glm PkgConfig::OIIO TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE OpenMeshCore subdisp_warnings subdisp_sanitize)
+  PRIVATE OpenMeshCore embree subdisp_warnings subdisp_sanitize)
 target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)

@@ -234,4 +234,103 @@ ErrorStats measureError(const Subdivision& sd, const Displacement& disp, const C
     return summarize(faces, {}, &samples);
 }
 
+ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, const Camera& cam,
+                            const std::vector<glm::dvec3>& P, const std::vector<uint32_t>& indices,
+                            const std::vector<int32_t>& triFace, const std::vector<glm::dvec2>& cornerParam,
+                            const std::vector<uint8_t>& triSeam, const MeasureOptions& opts) {
+    const size_t nt = indices.size() / 3;
+    // Triangles grouped by face, so each worker binds a face once.
+    std::vector<uint32_t> order(nt);
+    for (size_t t = 0; t < nt; ++t) order[t] = static_cast<uint32_t>(t);
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return triFace[a] < triFace[b]; });
+    const Projector proj(cam);
+    const double imageDiag = std::hypot(cam.width, cam.height);
+    const int texW = disp.active() ? disp.map->width() : 0, texH = disp.active() ? disp.map->height() : 0;
+    struct Acc {
+        double max = 0, sum = 0, seamMax = 0;
+        int64_t n = 0;
+        std::vector<float> samples;
+    };
+    tbb::enumerable_thread_specific<FaceEvaluator> evs([&] { return FaceEvaluator(sd); });
+    tbb::enumerable_thread_specific<Acc> accs;
+    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, nt, 256), [&](const tbb::blocked_range<size_t>& r) {
+            FaceEvaluator& ev = evs.local();
+            Acc& acc = accs.local();
+            int bound = -1;
+            bool ok = false;
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                uint32_t t = order[i];
+                if (triFace[t] != bound) {
+                    bound = triFace[t];
+                    ok = ev.bind(bound);
+                }
+                if (!ok) continue;
+                const ParamSpace space(ev.parameterization());
+                glm::dvec2 X[3];
+                glm::dvec3 Pv[3];
+                double span = 0;
+                for (int j = 0; j < 3; ++j) {
+                    X[j] = space.toPlane(cornerParam[3 * t + j]);
+                    Pv[j] = P[indices[3 * t + j]];
+                }
+                int n = opts.minSubdiv;
+                if (texW > 0) {
+                    glm::dvec2 st[3];
+                    for (int j = 0; j < 3; ++j) {
+                        LimitSample s;
+                        ev.evaluate(cornerParam[3 * t + j].x, cornerParam[3 * t + j].y, s, false);
+                        st[j] = s.uv;
+                    }
+                    for (int j = 0; j < 3; ++j) {
+                        glm::dvec2 d = st[(j + 1) % 3] - st[j];
+                        span = std::max(span, std::hypot(d.x * texW, d.y * texH));
+                    }
+                    n = std::clamp(static_cast<int>(std::ceil(2.0 * span)), opts.minSubdiv, opts.maxSubdiv);
+                }
+                for (int a = 0; a <= n; ++a)
+                    for (int b = 0; a + b <= n; ++b) {
+                        int c3 = n - a - b;
+                        if (a == n || b == n || c3 == n) continue;
+                        double wa = static_cast<double>(a) / n, wb = static_cast<double>(b) / n, wc = 1.0 - wa - wb;
+                        glm::dvec2 uv = space.fromPlane(wa * X[0] + wb * X[1] + wc * X[2]);
+                        glm::dvec3 S = evalSurfacePosition(ev, uv.x, uv.y, disp);
+                        glm::dvec2 ps, pl;
+                        if (!proj.project(S, ps) || !proj.inImage(ps)) continue;
+                        glm::dvec3 Lp = wa * Pv[0] + wb * Pv[1] + wc * Pv[2];
+                        double e = proj.project(Lp, pl) ? glm::length(ps - pl) : imageDiag;
+                        e = std::min(e, imageDiag);
+                        if (!triSeam.empty() && triSeam[t]) {
+                            acc.seamMax = std::max(acc.seamMax, e);
+                            continue;
+                        }
+                        acc.max = std::max(acc.max, e);
+                        acc.sum += e;
+                        ++acc.n;
+                        acc.samples.push_back(static_cast<float>(e));
+                    }
+            }
+        });
+    });
+    ErrorStats s;
+    std::vector<float> all;
+    double sum = 0;
+    for (Acc& a : accs) {
+        s.maxPx = std::max(s.maxPx, a.max);
+        s.seamMaxPx = std::max(s.seamMaxPx, a.seamMax);
+        sum += a.sum;
+        s.samples += a.n;
+        all.insert(all.end(), a.samples.begin(), a.samples.end());
+    }
+    s.meanPx = s.samples ? sum / s.samples : 0;
+    if (!all.empty()) {
+        size_t k = std::min(all.size() - 1, static_cast<size_t>(std::ceil(0.99 * all.size())) - 1);
+        std::nth_element(all.begin(), all.begin() + k, all.end());
+        s.p99Px = all[k];
+    }
+    return s;
+}
+
 }  // namespace subdisp

@@ -75,4 +75,13 @@ ErrorStats measureError(const Subdivision& sd, const Displacement& disp, const C
                         const TessRates& rates, const MeasureOptions& opts = {},
                         std::vector<float>* faceMaxPx = nullptr);
 
+// Any triangle mesh whose triangles each lie in one base face: the
+// triangle's corners are at cornerParam[3t..3t+2] of face triFace[t] of `sd`
+// (evaluated in that face's ParamSpace). Same sampling and projection as
+// above; triangles with triSeam[t] != 0 (may be empty) count as seam triangles.
+ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, const Camera& cam,
+                            const std::vector<glm::dvec3>& P, const std::vector<uint32_t>& indices,
+                            const std::vector<int32_t>& triFace, const std::vector<glm::dvec2>& cornerParam,
+                            const std::vector<uint8_t>& triSeam, const MeasureOptions& opts = {});
+
 }  // namespace subdisp

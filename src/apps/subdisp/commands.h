@@ -12,6 +12,7 @@ namespace subdisp::cli {
 using Runner = std::function<int()>;
 
 Runner addTessellate(CLI::App& app);
+Runner addAccuracy(CLI::App& app);
 #ifdef SUBDISP_HAVE_RENDER
 Runner addRender(CLI::App& app);
 #endif

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
     std::vector<std::pair<CLI::App*, Runner>> commands;
     auto* tess = app.add_subcommand("tessellate", "Tessellate a control mesh (uniform or adaptive, with displacement)");
     commands.push_back({tess, addTessellate(*tess)});
+    auto* acc = app.add_subcommand("accuracy", "Benchmark error against vertices against time: adaptive vs uniform vs edge-length");
+    commands.push_back({acc, addAccuracy(*acc)});
 #ifdef SUBDISP_HAVE_RENDER
     auto* render = app.add_subcommand("render", "Render a scene headless (displaced, parallax, normal, flat, debug views)");
     commands.push_back({render, addRender(*render)});

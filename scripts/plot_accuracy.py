@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""Plots and a summary for `subdisp accuracy` results.
+
+usage: plot_accuracy.py results.csv OUTDIR
+
+Writes OUTDIR/error_vs_vertices.png, error_vs_time.png, hausdorff_vs_vertices.png
+(one panel per scene/view, one curve per method, log-log) and OUTDIR/summary.md:
+per view, the vertices each method needs to reach a measured max error of 1 px
+(log-log interpolation between the two runs that bracket 1 px) and the ratios
+adaptive/uniform and adaptive/edge-length.
+"""
+import csv
+import math
+import os
+import sys
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+METHODS = {
+    "adaptive": ("subdisp adaptive (tolerance px)", "C0", "o"),
+    "uniform": ("uniform Bfr 2^L", "C1", "s"),
+    "edge_length": ("edge-length dicing (px)", "C2", "^"),
+    "far_uniform": ("Far uniform + Limit", "C3", "x"),
+}
+
+
+def load(path):
+    rows = []
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            for k in ("param", "vertices", "triangles", "tess_ms", "rule_ms", "max_error_px", "mean_error_px",
+                      "p99_error_px", "hausdorff_rel", "hausdorff_in_view_rel"):
+                r[k] = float(r[k])
+            rows.append(r)
+    return rows
+
+
+def vertices_at(points, target=1.0):
+    """points: [(vertices, max_error)]; vertices where the curve first reaches target."""
+    pts = sorted(points)
+    for (v0, e0), (v1, e1) in zip(pts, pts[1:]):
+        if e0 <= target:
+            return v0, True
+        if e1 <= target < e0 and e1 > 0 and e0 > 0:
+            t = (math.log(e0) - math.log(target)) / (math.log(e0) - math.log(e1))
+            return math.exp(math.log(v0) + t * (math.log(v1) - math.log(v0))), True
+    if pts and pts[-1][1] <= target:
+        return pts[-1][0], True
+    return (pts[-1][0] if pts else float("nan")), False
+
+
+def panels(rows, x, y, xlabel, ylabel, path, filt=lambda r: True):
+    views = sorted({(r["scene"], r["view"]) for r in rows}, key=lambda k: (k[0], k[1]))
+    n = len(views)
+    cols = min(3, n)
+    nrows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(5.2 * cols, 4.0 * nrows), squeeze=False)
+    for i, (scene, view) in enumerate(views):
+        ax = axes[i // cols][i % cols]
+        for m, (label, color, marker) in METHODS.items():
+            pts = sorted((r[x], r[y]) for r in rows
+                         if r["scene"] == scene and r["view"] == view and r["method"] == m and filt(r)
+                         and r[x] > 0 and r[y] > 0)
+            if pts:
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=marker, color=color, label=label, lw=1.2, ms=4)
+        if y == "max_error_px":
+            ax.axhline(1.0, color="grey", lw=0.8, ls="--")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(f"{scene} / {view}")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, which="both", alpha=0.3)
+    for j in range(n, nrows * cols):
+        axes[j // cols][j % cols].axis("off")
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    rows = load(sys.argv[1])
+    out = sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    panels(rows, "vertices", "max_error_px", "vertices", "measured max error (px)",
+           os.path.join(out, "error_vs_vertices.png"))
+    panels(rows, "tess_ms", "max_error_px", "tessellation time (ms, median)", "measured max error (px)",
+           os.path.join(out, "error_vs_time.png"))
+    panels(rows, "vertices", "hausdorff_rel", "vertices", "Hausdorff / bbox diagonal",
+           os.path.join(out, "hausdorff_vs_vertices.png"), filt=lambda r: r["hausdorff_rel"] >= 0)
+
+    by_view = defaultdict(list)
+    for r in rows:
+        by_view[(r["scene"], r["view"])].append(r)
+    lines = ["| scene / view | adaptive @1px | uniform @1px | edge-length @1px | adaptive/uniform | adaptive/edge-length |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for (scene, view), rs in sorted(by_view.items()):
+        ad = [r for r in rs if r["method"] == "adaptive" and r["param"] == 1.0]
+        if not ad:
+            continue
+        va = ad[0]["vertices"]
+        ok_a = ad[0]["max_error_px"] <= 1.0
+        vu, ok_u = vertices_at([(r["vertices"], r["max_error_px"]) for r in rs if r["method"] == "uniform"])
+        ve, ok_e = vertices_at([(r["vertices"], r["max_error_px"]) for r in rs if r["method"] == "edge_length"])
+
+        def fmt(v, ok):
+            return f"{v:,.0f}" if ok else f"> {v:,.0f} (not reached)"
+
+        def ratio(v, ok):
+            return f"{va / v:.3f}" if ok else f"< {va / v:.3f}"
+
+        lines.append(f"| {scene} / {view} | {va:,.0f}{'' if ok_a else ' (max > 1 px!)'} | {fmt(vu, ok_u)} | "
+                     f"{fmt(ve, ok_e)} | {ratio(vu, ok_u)} | {ratio(ve, ok_e)} |")
+    with open(os.path.join(out, "summary.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,409 @@
+// subdisp accuracy: error against vertices against time, for subdisp's
+// adaptive rule, uniform Bfr rates, edge-length dicing (Cycles/Arnold style)
+// and OpenSubdiv's classic Far uniform refinement + limit, on a suite of
+// scenes x views. Writes results.csv / results.json (+ plots via
+// scripts/plot_accuracy.py when asked).
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "core/accuracy.h"
+#include "core/baselines.h"
+#include "core/hausdorff.h"
+#include "core/lod.h"
+#include "core/pipeline.h"
+#include "options.h"
+
+namespace subdisp::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+struct AccuracyArgs {
+    std::string suite, out = "out/accuracy";
+    SceneArgs scene;
+    CameraArgs camera;
+    int threads = 0, reps = 5;
+    bool quick = false, plots = false;
+    double maxVertices = 4e6;
+    int64_t hausdorffSamples = 200000;
+    std::vector<double> tolerances{0.25, 0.5, 1, 2, 4, 8};
+    std::vector<double> dicing{0.5, 1, 2, 4};
+};
+
+struct ViewSpec {
+    std::string name;
+    bool hasCamera = false;
+    glm::dvec3 eye{0}, target{0}, up{0, 1, 0};
+    double fov = 40;
+};
+
+struct SceneSpec {
+    std::string name, path;
+    std::vector<ViewSpec> views;
+};
+
+double peakRssMb() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_maxrss / 1024.0;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+size_t meshBytes(const TessMesh& m) {
+    return m.P.size() * sizeof(m.P[0]) + m.N.size() * sizeof(m.N[0]) + m.T.size() * sizeof(m.T[0]) +
+           m.UV.size() * sizeof(m.UV[0]) + m.face.size() * 4 + m.param.size() * 8 + m.posId.size() * 4 +
+           m.offset.size() * 4 + m.indices.size() * 4;
+}
+
+Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return makeError(path, fs::exists(path) ? "cannot open suite file" : "no such file");
+    json j;
+    try {
+        j = json::parse(in, nullptr, true, true);
+    } catch (const json::parse_error& e) {
+        return makeError(path, std::string("invalid JSON: ") + e.what());
+    }
+    std::vector<SceneSpec> out;
+    if (!j.contains("scenes") || !j["scenes"].is_array()) return makeError(path, "suite needs a 'scenes' array");
+    fs::path dir = fs::absolute(path).parent_path();
+    auto v3 = [](const json& a, glm::dvec3& o) {
+        if (!a.is_array() || a.size() != 3) return false;
+        for (int i = 0; i < 3; ++i) {
+            if (!a[i].is_number()) return false;
+            o[i] = a[i].get<double>();
+        }
+        return true;
+    };
+    for (const json& s : j["scenes"]) {
+        SceneSpec sc;
+        if (!s.contains("scene") || !s["scene"].is_string()) return makeError(path, "each scene needs a 'scene' path");
+        sc.path = (dir / s["scene"].get<std::string>()).lexically_normal().string();
+        sc.name = s.value("name", fs::path(sc.path).stem().string());
+        if (!s.contains("views") || !s["views"].is_array() || s["views"].empty())
+            return makeError(path, "scene '" + sc.name + "' needs a non-empty 'views' array");
+        for (const json& v : s["views"]) {
+            ViewSpec vs;
+            vs.name = v.value("name", "view" + std::to_string(sc.views.size()));
+            if (v.contains("eye") || v.contains("target")) {
+                if (!v.contains("eye") || !v.contains("target") || !v3(v["eye"], vs.eye) || !v3(v["target"], vs.target))
+                    return makeError(path, "view '" + vs.name + "' needs 'eye' and 'target' as [x,y,z]");
+                if (v.contains("up") && !v3(v["up"], vs.up)) return makeError(path, "view '" + vs.name + "': bad 'up'");
+                vs.hasCamera = true;
+            }
+            vs.fov = v.value("fov", 40.0);
+            sc.views.push_back(vs);
+        }
+        out.push_back(sc);
+    }
+    return out;
+}
+
+struct Row {
+    std::string scene, view, method;
+    double param = 0;
+    size_t vertices = 0, triangles = 0;
+    double tessMs = 0, ruleMs = 0, meshMb = 0, rssMb = 0;
+    ErrorStats err;
+    double hausdorff = -1, hausdorffInView = -1;
+    int culled = 0, atCap = 0;
+};
+
+json rowJson(const Row& r, int threads) {
+    return {{"scene", r.scene},
+            {"view", r.view},
+            {"method", r.method},
+            {"param", r.param},
+            {"vertices", r.vertices},
+            {"triangles", r.triangles},
+            {"tess_ms", r.tessMs},
+            {"rule_ms", r.ruleMs},
+            {"threads", threads},
+            {"mesh_mb", r.meshMb},
+            {"peak_rss_mb", r.rssMb},
+            {"max_error_px", r.err.maxPx},
+            {"mean_error_px", r.err.meanPx},
+            {"p99_error_px", r.err.p99Px},
+            {"seam_max_error_px", r.err.seamMaxPx},
+            {"hausdorff_rel", r.hausdorff},
+            {"hausdorff_in_view_rel", r.hausdorffInView},
+            {"faces_culled", r.culled},
+            {"faces_at_max_rate", r.atCap}};
+}
+
+}  // namespace
+
+Runner addAccuracy(CLI::App& app) {
+    auto a = std::make_shared<AccuracyArgs>();
+    app.description(
+        "Benchmark: measured screen-space error (px, against the exact displaced surface), vertices and time,\n"
+        "for subdisp's adaptive rule at tolerances --tolerances, uniform Bfr rates 2^L (L = 0.. until\n"
+        "--max-vertices), edge-length dicing on the undisplaced limit (Cycles/Arnold style) at --dicing px,\n"
+        "and OpenSubdiv's Far uniform refinement + PrimvarRefiner::Limit. Also the symmetric object-space\n"
+        "Hausdorff distance to a dense uniform reference (relative to the bounding-box diagonal), over the\n"
+        "whole surface and over the part that lands in the image. Times are medians of --reps runs.");
+    app.add_option("--suite", a->suite, "Suite file: scenes x views (see benchmarks/accuracy_suite.json)");
+    addSceneOptions(app, a->scene);
+    addCameraOptions(app, a->camera);
+    app.add_option("--out", a->out, "Output directory for results.csv / results.json")->capture_default_str();
+    app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+    app.add_option("--reps", a->reps, "Repetitions per timing (median reported)")->check(CLI::Range(1, 100))->capture_default_str();
+    app.add_option("--max-vertices", a->maxVertices, "Stop uniform/Far levels beyond this many vertices")->capture_default_str();
+    app.add_option("--hausdorff-samples", a->hausdorffSamples, "Random surface samples per Hausdorff direction (0 = skip)")
+        ->capture_default_str();
+    app.add_option("--tolerances", a->tolerances, "Adaptive tolerances in px")->delimiter(',');
+    app.add_option("--dicing", a->dicing, "Edge-length dicing rates in px")->delimiter(',');
+    app.add_flag("--quick", a->quick, "Small, fast configuration (for the test suite)");
+    app.add_flag("--plots", a->plots, "Also draw PNG plots with scripts/plot_accuracy.py (matplotlib)");
+    return [a]() -> int {
+        std::vector<SceneSpec> suite;
+        if (!a->suite.empty()) {
+            auto s = readSuite(a->suite);
+            if (!s) return fail(s.error().message);
+            suite = s.value();
+        } else {
+            if (a->scene.scene.empty() && a->scene.mesh.empty()) return fail("accuracy: give --suite FILE or --scene FILE");
+            SceneSpec sc;
+            sc.name = fs::path(a->scene.scene.empty() ? a->scene.mesh : a->scene.scene).stem().string();
+            sc.views.push_back(ViewSpec{"view", false});
+            suite.push_back(sc);
+        }
+        if (a->quick) {
+            a->reps = 1;
+            a->maxVertices = std::min(a->maxVertices, 2e5);
+            a->hausdorffSamples = std::min<int64_t>(a->hausdorffSamples, 5000);
+            a->tolerances = {1, 4};
+            a->dicing = {2};
+        }
+        std::error_code ec;
+        fs::create_directories(a->out, ec);
+        if (ec) return fail(a->out + ": cannot create directory (" + ec.message() + ")");
+        std::vector<Row> rows;
+        int threads = a->threads;
+        size_t totalViews = 0, doneViews = 0;
+        for (auto& s : suite) totalViews += s.views.size();
+        for (const SceneSpec& spec : suite) {
+            SceneArgs sa = a->scene;
+            if (!spec.path.empty()) sa.scene = spec.path;
+            auto scene = buildScene(sa, a->camera);
+            if (!scene) return fail(scene.error().message);
+            if (a->quick) { scene->width = std::min(scene->width, 320); scene->height_px = std::min(scene->height_px, 180); }
+            auto ps = prepareScene(scene.value());
+            if (!ps) return fail(ps.error().message);
+            const Subdivision& base = *ps->subdivision;
+            const Displacement disp = ps->displacement();
+            int level = autoPatchLevel(base);
+            auto patches = ps->patches(level);
+            if (!patches) return fail(patches.error().message);
+            const Subdivision& sd = *patches.value();
+            const double diag = ps->displacedBounds.diagonal();
+            const glm::dvec3 center = ps->displacedBounds.center();
+
+            // Dense uniform reference for the object-space distance.
+            std::unique_ptr<ClosestPointQuery> refQuery;
+            TessMesh ref;
+            if (a->hausdorffSamples > 0) {
+                int L = 0;
+                while (L < 10 && static_cast<double>(base.numFaces()) * std::pow(4.0, L + 1) * 1.1 <= a->maxVertices) ++L;
+                std::fprintf(stderr, "subdisp: %s: reference = uniform L%d\n", spec.name.c_str(), L);
+                ref = tessellate(base, uniformRates(base, 1 << L), disp);
+                refQuery = std::make_unique<ClosestPointQuery>(ref.P, ref.indices, center);
+            }
+
+            for (const ViewSpec& vs : spec.views) {
+                ++doneViews;
+                Scene sv = ps->scene;
+                if (vs.hasCamera) {
+                    sv.camera.given = true;
+                    sv.camera.eye = vs.eye;
+                    sv.camera.target = vs.target;
+                    sv.camera.up = vs.up;
+                    sv.camera.fov = vs.fov;
+                }
+                PreparedScene tmp;
+                tmp.scene = sv;
+                tmp.displacedBounds = ps->displacedBounds;
+                auto cam = sceneCamera(tmp);
+                if (!cam) return fail(spec.name + "/" + vs.name + ": " + cam.error().message);
+                const Camera& C = cam.value();
+                const Projector proj(C);
+                auto inView = [&](const glm::dvec3& p) {
+                    glm::dvec2 px;
+                    return proj.project(p, px) && proj.inImage(px);
+                };
+                auto progress = [&](const std::string& what) {
+                    // A live line on a terminal, one line per step in logs.
+                    std::fprintf(stderr, isatty(2) ? "\r[%zu/%zu] %s/%s %-28s" : "[%zu/%zu] %s/%s %s\n", doneViews,
+                                 totalViews, spec.name.c_str(), vs.name.c_str(), what.c_str());
+                    std::fflush(stderr);
+                };
+                auto finish = [&](Row r, const std::vector<glm::dvec3>& P, const std::vector<uint32_t>& idx) {
+                    r.scene = spec.name;
+                    r.view = vs.name;
+                    if (refQuery) {
+                        ClosestPointQuery q(P, idx, center);
+                        DistanceStats ab = sampleDistance(P, idx, *refQuery, a->hausdorffSamples, 1);
+                        DistanceStats ba = sampleDistance(ref.P, ref.indices, q, a->hausdorffSamples, 2);
+                        r.hausdorff = std::max(ab.max, ba.max) / diag;
+                        DistanceStats abv = sampleDistance(P, idx, *refQuery, a->hausdorffSamples, 3, inView);
+                        DistanceStats bav = sampleDistance(ref.P, ref.indices, q, a->hausdorffSamples, 4, inView);
+                        r.hausdorffInView = std::max(abv.max, bav.max) / diag;
+                    }
+                    r.rssMb = peakRssMb();
+                    rows.push_back(r);
+                };
+                auto timeTess = [&](const Subdivision& s, const TessRates& rates, TessMesh& outMesh) {
+                    std::vector<double> t;
+                    TessOptions to;
+                    to.threads = threads;
+                    for (int k = 0; k < a->reps; ++k) {
+                        TessStats ts;
+                        outMesh = tessellate(s, rates, disp, to, &ts);
+                        t.push_back(ts.milliseconds);
+                    }
+                    return median(t);
+                };
+                MeasureOptions mo;
+                mo.threads = threads;
+
+                // subdisp adaptive.
+                for (double tol : a->tolerances) {
+                    progress("adaptive " + std::to_string(tol).substr(0, 4) + " px");
+                    LodOptions lo;
+                    lo.tolerancePx = tol;
+                    lo.maxRate = ps->scene.maxRate;
+                    lo.threads = threads;
+                    auto t0 = Clock::now();
+                    AdaptiveResult res = tessellateAdaptive(sd, disp, C, lo);
+                    Row r;
+                    r.method = "adaptive";
+                    r.param = tol;
+                    r.ruleMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+                    TessMesh m;
+                    r.tessMs = timeTess(sd, res.rates, m);
+                    r.vertices = m.numVertices();
+                    r.triangles = m.numTriangles();
+                    r.meshMb = meshBytes(m) / 1048576.0;
+                    r.err = res.error;
+                    r.culled = res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing;
+                    r.atCap = res.lod.facesAtMaxRate;
+                    finish(r, m.P, m.indices);
+                }
+                // Uniform Bfr rates 2^L.
+                for (int L = 0; L <= 10; ++L) {
+                    if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > a->maxVertices) break;
+                    progress("uniform L" + std::to_string(L));
+                    TessRates rates = uniformRates(base, 1 << L);
+                    Row r;
+                    r.method = "uniform";
+                    r.param = L;
+                    TessMesh m;
+                    r.tessMs = timeTess(base, rates, m);
+                    r.vertices = m.numVertices();
+                    r.triangles = m.numTriangles();
+                    r.meshMb = meshBytes(m) / 1048576.0;
+                    mo.tolerancePx = 1.0;
+                    r.err = measureError(base, disp, C, m, rates, mo);
+                    finish(r, m.P, m.indices);
+                }
+                // Edge-length dicing on the undisplaced limit, per control face.
+                for (double px : a->dicing) {
+                    progress("edge-length " + std::to_string(px).substr(0, 4) + " px");
+                    auto t0 = Clock::now();
+                    TessRates rates = edgeLengthRates(base, C, px, ps->scene.maxRate);
+                    Row r;
+                    r.method = "edge_length";
+                    r.param = px;
+                    r.ruleMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+                    TessMesh m;
+                    r.tessMs = timeTess(base, rates, m);
+                    r.vertices = m.numVertices();
+                    r.triangles = m.numTriangles();
+                    r.meshMb = meshBytes(m) / 1048576.0;
+                    r.err = measureError(base, disp, C, m, rates, mo);
+                    finish(r, m.P, m.indices);
+                }
+                // OpenSubdiv classic: Far uniform refinement + limit.
+                for (int L = 1; L <= 8; ++L) {
+                    if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > a->maxVertices) break;
+                    progress("far L" + std::to_string(L));
+                    auto cage = ps->patches(L);
+                    if (!cage) return fail(cage.error().message);
+                    std::vector<double> t;
+                    FarUniformMesh fm;
+                    for (int k = 0; k < a->reps; ++k) {
+                        fm = farUniform(base, *cage.value(), disp, L);
+                        t.push_back(fm.milliseconds);
+                    }
+                    Row r;
+                    r.method = "far_uniform";
+                    r.param = L;
+                    r.tessMs = median(t);
+                    r.vertices = fm.P.size();
+                    r.triangles = fm.indices.size() / 3;
+                    r.meshMb = (fm.P.size() * 24 + fm.indices.size() * 4) / 1048576.0;
+                    r.err = measureTriangles(base, disp, C, fm.P, fm.indices, fm.triFace, fm.cornerParam, fm.triSeam, mo);
+                    finish(r, fm.P, fm.indices);
+                    // The refined cages are only needed for the parameter map.
+                    if (L >= 2 && L != level) ps->refinedCages[L - 1].reset();
+                }
+            }
+        }
+        std::fprintf(stderr, "\n");
+
+        // ---- write results ----
+        const std::string csvPath = (fs::path(a->out) / "results.csv").string();
+        std::ofstream csv(csvPath);
+        if (!csv) return fail(csvPath + ": cannot create file");
+        csv << "scene,view,method,param,vertices,triangles,tess_ms,rule_ms,threads,mesh_mb,peak_rss_mb,max_error_px,"
+               "mean_error_px,p99_error_px,seam_max_error_px,hausdorff_rel,hausdorff_in_view_rel,faces_culled,"
+               "faces_at_max_rate\n";
+        json all = json::array();
+        for (const Row& r : rows) {
+            char line[512];
+            std::snprintf(line, sizeof line,
+                          "%s,%s,%s,%g,%zu,%zu,%.3f,%.3f,%d,%.3f,%.1f,%.5f,%.5f,%.5f,%.5f,%.3e,%.3e,%d,%d\n",
+                          r.scene.c_str(), r.view.c_str(), r.method.c_str(), r.param, r.vertices, r.triangles, r.tessMs,
+                          r.ruleMs, threads, r.meshMb, r.rssMb, r.err.maxPx, r.err.meanPx, r.err.p99Px, r.err.seamMaxPx,
+                          r.hausdorff, r.hausdorffInView, r.culled, r.atCap);
+            csv << line;
+            all.push_back(rowJson(r, threads));
+            // One stable line per case on stdout (STYLE.md §10).
+            std::printf("%-8s %-10s %-12s %6g %10zu vertices %10.3f px max %9.2f ms\n", r.scene.c_str(), r.view.c_str(),
+                        r.method.c_str(), r.param, r.vertices, r.err.maxPx, r.tessMs);
+        }
+        csv.close();
+        const std::string jsonPath = (fs::path(a->out) / "results.json").string();
+        std::ofstream js(jsonPath);
+        if (!js) return fail(jsonPath + ": cannot create file");
+        js << json{{"threads", threads}, {"reps", a->reps}, {"rows", all}}.dump(1) << "\n";
+        js.close();
+        std::printf("subdisp: wrote %s and %s (%zu rows)\n", csvPath.c_str(), jsonPath.c_str(), rows.size());
+        if (a->plots) {
+            fs::path script = fs::path(SUBDISP_SOURCE_DIR_STR) / "scripts" / "plot_accuracy.py";
+            std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csvPath + "' '" + a->out + "'";
+            if (std::system(cmd.c_str()) != 0) return fail(script.string() + ": plotting failed (is python3-matplotlib installed?)");
+        }
+        return 0;
+    };
+}
+
+}  // namespace subdisp::cli
