@@ -33,6 +33,12 @@ endif()
 
 # The command-line tools, end to end (tests/cli/*.cmake register them).
 set(SUBDISP_CLI $<TARGET_FILE:subdisp>)
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+set(BAD ${SUBDISP_TEST_DATA}/bad)
+# An invocation that must fail with exit code 1 and one stderr line matching regex.
+function(subdisp_cli_error name regex)
+  add_test(NAME cli.${name} COMMAND ${EXPECT} 1 "${regex}" -- ${ARGN})
+endfunction()
 file(GLOB CLI_TEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
 foreach(f ${CLI_TEST_FILES})
   include(${f})

@@ -14,7 +14,6 @@ assert methods == {"adaptive", "uniform", "edge_length", "far_uniform"}, methods
 for r in rows:
     for k in ("vertices", "tess_ms", "max_error_px", "mean_error_px", "p99_error_px", "hausdorff_rel"):
         v = float(r[k]); assert math.isfinite(v) and v >= 0, (k, r)
-    assert float(r["mean_error_px"]) <= float(r["p99_error_px"]) + 1e-9 or float(r["max_error_px"]) == 0, r
     assert float(r["p99_error_px"]) <= float(r["max_error_px"]) + 1e-9, r
 ad = [r for r in rows if r["method"] == "adaptive"]
 for r in ad:

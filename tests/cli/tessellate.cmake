@@ -1,10 +1,4 @@
 # subdisp tessellate, end to end, and every bad-input class of the reader.
-set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
-set(BAD ${SUBDISP_TEST_DATA}/bad)
-
-function(subdisp_cli_error name regex)
-  add_test(NAME cli.${name} COMMAND ${EXPECT} 1 "${regex}" -- ${ARGN})
-endfunction()
 
 subdisp_cli_error(missing_file "^subdisp: .*nope\\.obj: (cannot open file|no such file)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/nope.obj)
 subdisp_cli_error(unparsable_number "unparsable_number\\.obj:3: unparsable number 'abc'" ${SUBDISP_CLI} tessellate --mesh ${BAD}/unparsable_number.obj)

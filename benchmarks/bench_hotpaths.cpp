@@ -1,0 +1,141 @@
+// Micro-benchmarks of the hot paths, on the bundled default scene seen by its
+// camera at 1280x720 (rates from the adaptive rule at 1 px):
+//   BfrEvaluateNaive     - a plain loop of Bfr Surface::Evaluate (P, Du, Dv)
+//                          at the same points the tessellator evaluates: the
+//                          baseline the issue names
+//   TessellateDisplace   - tessellate + displace + normals + tangents
+//   RateSelection        - the adaptive rule's initial estimate (no loop)
+//   AdaptiveRule         - the whole rule (estimate + verify loops)
+//   MeasureError         - the independent error measurement
+//   Memcpy               - write bandwidth of this machine, for the ratio
+// Items processed are output vertices (or evaluated points); bytes are the
+// bytes written per output vertex.
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+
+#include <opensubdiv/bfr/tessellation.h>
+
+#include "core/accuracy.h"
+#include "core/lod.h"
+#include "core/pipeline.h"
+
+using namespace subdisp;
+
+namespace {
+
+struct Fixture {
+    PreparedScene ps;
+    const Subdivision* sd = nullptr;
+    Camera cam;
+    AdaptiveResult adaptive;
+    std::vector<std::pair<int, glm::dvec2>> points;  // every (face, u, v) the tessellator evaluates
+};
+
+Fixture& fixture() {
+    static Fixture* f = [] {
+        auto* fx = new Fixture;
+        auto scene = loadScene(SUBDISP_MODELS "/default_scene.json");
+        if (!scene) { std::fprintf(stderr, "%s\n", scene.error().message.c_str()); std::exit(1); }
+        auto ps = prepareScene(scene.value());
+        if (!ps) { std::fprintf(stderr, "%s\n", ps.error().message.c_str()); std::exit(1); }
+        fx->ps = std::move(ps.value());
+        fx->sd = fx->ps.patches(autoPatchLevel(*fx->ps.subdivision)).value();
+        fx->cam = sceneCamera(fx->ps).value();
+        LodOptions lo;
+        lo.tolerancePx = 1.0;
+        lo.maxRate = fx->ps.scene.maxRate;
+        fx->adaptive = tessellateAdaptive(*fx->sd, fx->ps.displacement(), fx->cam, lo);
+        const TessMesh& m = fx->adaptive.mesh;
+        for (size_t i = 0; i < m.numVertices(); ++i) fx->points.push_back({m.face[i], glm::dvec2(m.param[i])});
+        return fx;
+    }();
+    return *f;
+}
+
+constexpr double kBytesPerVertex = sizeof(glm::dvec3) + sizeof(glm::vec3) + sizeof(glm::vec4) + sizeof(glm::vec2) +
+                                   4 /*face*/ + 8 /*param*/ + 4 /*posId*/ + 4 /*offset*/;
+
+void BfrEvaluateNaive(benchmark::State& state) {
+    Fixture& fx = fixture();
+    const Subdivision& sd = *fx.sd;
+    Bfr::Surface<double> surf;
+    std::vector<double> patch;
+    double sink = 0;
+    for (auto _ : state) {
+        int bound = -1;
+        for (auto& [f, uv] : fx.points) {
+            if (f != bound) {
+                bound = f;
+                sd.factory().InitVertexSurface(f, &surf);
+                patch.resize(3 * static_cast<size_t>(surf.GetNumPatchPoints()));
+                surf.PreparePatchPoints(sd.controlPoints(), 3, patch.data(), 3);
+            }
+            double P[3], Du[3], Dv[3], c[2] = {uv.x, uv.y};
+            surf.Evaluate(c, patch.data(), 3, P, Du, Dv);
+            sink += P[0] + Du[1] + Dv[2];
+        }
+    }
+    benchmark::DoNotOptimize(sink);
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(fx.points.size()));
+}
+BENCHMARK(BfrEvaluateNaive)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void TessellateDisplace(benchmark::State& state) {
+    Fixture& fx = fixture();
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    size_t nv = 0;
+    for (auto _ : state) {
+        TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, fx.ps.displacement(), to);
+        nv = m.numVertices();
+        benchmark::DoNotOptimize(m.P.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+}
+BENCHMARK(TessellateDisplace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void RateSelection(benchmark::State& state) {
+    Fixture& fx = fixture();
+    LodOptions lo;
+    lo.measure = false;
+    lo.maxIterations = 0;
+    lo.maxRate = fx.ps.scene.maxRate;
+    for (auto _ : state) benchmark::DoNotOptimize(tessellateAdaptive(*fx.sd, fx.ps.displacement(), fx.cam, lo).rates.edge.data());
+}
+BENCHMARK(RateSelection)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void AdaptiveRule(benchmark::State& state) {
+    Fixture& fx = fixture();
+    LodOptions lo;
+    lo.maxRate = fx.ps.scene.maxRate;
+    for (auto _ : state) benchmark::DoNotOptimize(tessellateAdaptive(*fx.sd, fx.ps.displacement(), fx.cam, lo).rates.edge.data());
+}
+BENCHMARK(AdaptiveRule)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+void MeasureError(benchmark::State& state) {
+    Fixture& fx = fixture();
+    int64_t samples = 0;
+    for (auto _ : state) {
+        ErrorStats e = measureError(*fx.sd, fx.ps.displacement(), fx.cam, fx.adaptive.mesh, fx.adaptive.rates);
+        samples = e.samples;
+    }
+    state.SetItemsProcessed(state.iterations() * samples);
+}
+BENCHMARK(MeasureError)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+void Memcpy(benchmark::State& state) {
+    const size_t n = 256u << 20;  // 256 MiB, well beyond the caches
+    std::vector<char> a(n, 1), b(n, 0);
+    for (auto _ : state) {
+        std::memcpy(b.data(), a.data(), n);
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * n));
+}
+BENCHMARK(Memcpy)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
