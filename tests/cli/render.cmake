@@ -1,0 +1,61 @@
+# subdisp render, end to end and its error cases (exactly one stderr line,
+# exit 1). Everything runs headless through EGL.
+if(TARGET subdisp_render)
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)
+set(SCENE ${SUBDISP_MODELS}/default_scene.json)
+set(CUBE ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj)
+set(ROUT ${CMAKE_BINARY_DIR}/cli_out/render)
+
+add_test(NAME cli.render_help COMMAND ${EXPECT} 0 "--parallax-steps" -- ${SUBDISP_CLI} render --help)
+add_test(NAME cli.render_modes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_render.sh ${SUBDISP_CLI} ${SCENE} ${ROUT})
+set_tests_properties(cli.render_modes PROPERTIES TIMEOUT 600)
+
+function(subdisp_render_error name regex)
+  add_test(NAME cli.render_${name} COMMAND ${EXPECT} 1 "${regex}" -- ${ARGN})
+endfunction()
+
+subdisp_render_error(missing_texture "^subdisp: .*nope_albedo\\.png: no such file \\(material\\.albedo\\)$"
+  ${SUBDISP_CLI} render --scene ${SUBDISP_TEST_DATA}/render/missing_texture.json --out ${ROUT}/x.png)
+subdisp_render_error(missing_scene "^subdisp: .*nope\\.json: no such file"
+  ${SUBDISP_CLI} render --scene ${SUBDISP_TEST_DATA}/render/nope.json --out ${ROUT}/x.png)
+subdisp_render_error(parallax_without_height "parallax mode needs a height map"
+  ${SUBDISP_CLI} render --mesh ${CUBE} --mode parallax --size 32x32 --out ${ROUT}/x.png)
+subdisp_render_error(bad_mode "^subdisp: .*--mode.*bogus"
+  ${SUBDISP_CLI} render --mesh ${CUBE} --mode bogus --out ${ROUT}/x.png)
+subdisp_render_error(bad_size "^subdisp: --size 0x5 is empty"
+  ${SUBDISP_CLI} render --mesh ${CUBE} --size 0x5 --out ${ROUT}/x.png)
+subdisp_render_error(bad_out_ext "x\\.bmp: unknown picture format \\(use \\.png or \\.exr\\)"
+  ${SUBDISP_CLI} render --mesh ${CUBE} --out ${ROUT}/x.bmp)
+subdisp_render_error(bad_depth_ext "d\\.png: depth needs a float format"
+  ${SUBDISP_CLI} render --mesh ${CUBE} --out ${ROUT}/x.png --depth ${ROUT}/d.png)
+subdisp_render_error(no_out "^subdisp: .*--out.*required"
+  ${SUBDISP_CLI} render --mesh ${CUBE})
+
+# No GL: glvnd finds no EGL vendor library, as on a machine without EGL.
+add_test(NAME cli.render_no_gl_context
+         COMMAND ${CMAKE_COMMAND} -E env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json
+                 ${EXPECT} 1 "^subdisp: cannot create a headless OpenGL context: EGL: "
+                 -- ${SUBDISP_CLI} render --mesh ${CUBE} --size 32x32 --out ${ROUT}/x.png)
+
+# A shader that does not compile: a copy of shaders/ with surface.frag broken
+# at a known line; the message names that file and line.
+set(BROKEN ${CMAKE_BINARY_DIR}/cli_broken_shaders)
+file(GLOB SHADER_FILES ${SUBDISP_SOURCE_DIR}/shaders/*)
+file(MAKE_DIRECTORY ${BROKEN})
+foreach(f ${SHADER_FILES})
+  get_filename_component(n ${f} NAME)
+  file(READ ${f} text)
+  if(n STREQUAL "surface.frag")
+    string(REGEX MATCHALL "\n" newlines "${text}")
+    list(LENGTH newlines nlines)
+    math(EXPR badline "${nlines} + 1")
+    string(APPEND text "this is not glsl;\n")
+  endif()
+  file(WRITE ${BROKEN}/${n} "${text}")
+endforeach()
+add_test(NAME cli.render_shader_error
+         COMMAND ${CMAKE_COMMAND} -E env SUBDISP_SHADER_DIR=${BROKEN}
+                 ${EXPECT} 1 "^subdisp: .*cli_broken_shaders/surface\\.frag:${badline}: .*error"
+                 -- ${SUBDISP_CLI} render --mesh ${CUBE} --size 32x32 --out ${ROUT}/x.png)
+endif()
