@@ -9,6 +9,7 @@ add_library(subdisp_core STATIC
   accuracy.cpp
   hausdorff.cpp
   baselines.cpp
+  silhouette.cpp
   lod.cpp
   io_obj.cpp
   io_mesh.cpp

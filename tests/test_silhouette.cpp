@@ -1,0 +1,95 @@
+// Silhouette metrics on synthetic masks with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/silhouette.h"
+
+using namespace subdisp;
+
+namespace {
+Mask disc(int w, int h, double cx, double cy, double r) {
+    Mask m;
+    m.width = w;
+    m.height = h;
+    m.v.resize(static_cast<size_t>(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) m.v[static_cast<size_t>(y) * w + x] = std::hypot(x + 0.5 - cx, y + 0.5 - cy) <= r;
+    return m;
+}
+}  // namespace
+
+TEST(Silhouette, IdenticalMasks) {
+    Mask a = disc(200, 150, 100, 75, 40);
+    SilhouetteMetrics m = compareSilhouettes(a, a);
+    EXPECT_DOUBLE_EQ(m.iou, 1.0);
+    EXPECT_EQ(m.symmetricDifference, 0);
+    EXPECT_DOUBLE_EQ(m.hausdorffMaxPx, 0.0);
+    EXPECT_DOUBLE_EQ(m.hausdorff95Px, 0.0);
+}
+
+TEST(Silhouette, DisjointMasks) {
+    Mask a = disc(200, 100, 50, 50, 20), b = disc(200, 100, 150, 50, 20);
+    SilhouetteMetrics m = compareSilhouettes(a, b);
+    EXPECT_DOUBLE_EQ(m.iou, 0.0);
+    EXPECT_EQ(m.symmetricDifference, a.count() + b.count());
+    // The farthest contour points: leftmost of a to the nearest point of b.
+    // Farthest: the leftmost point of a (x = 30) to b's nearest contour point (x = 130).
+    EXPECT_NEAR(m.hausdorffMaxPx, 100.0, 1.0);
+}
+
+TEST(Silhouette, ShiftedDiscHasTheShiftAsHausdorff) {
+    for (int shift : {1, 3, 7}) {
+        Mask a = disc(300, 200, 150, 100, 60), b = disc(300, 200, 150 + shift, 100, 60);
+        SilhouetteMetrics m = compareSilhouettes(a, b);
+        EXPECT_NEAR(m.hausdorffMaxPx, shift, 0.5) << shift;
+        EXPECT_LE(m.hausdorff95Px, m.hausdorffMaxPx);
+        EXPECT_GT(m.hausdorff95Px, 0.5 * shift - 1.0);
+        // IoU of two unit discs shifted by d: lens area / union area.
+        double r = 60, d = shift;
+        double lens = 2 * r * r * std::acos(d / (2 * r)) - 0.5 * d * std::sqrt(4 * r * r - d * d);
+        double iou = lens / (2 * M_PI * r * r - lens);
+        EXPECT_NEAR(m.iou, iou, 0.01) << shift;
+    }
+}
+
+TEST(Silhouette, ContourNotFilledMask) {
+    // A ring inside a disc: the filled masks differ by a ring of width 10,
+    // but the contour distance sees the hole's boundary too.
+    Mask a = disc(200, 200, 100, 100, 60), b = disc(200, 200, 100, 100, 50);
+    SilhouetteMetrics m = compareSilhouettes(a, b);
+    EXPECT_NEAR(m.hausdorffMaxPx, 10.0, 1.0);
+}
+
+TEST(Silhouette, DistanceTransformIsExact) {
+    std::vector<glm::ivec2> sites{{3, 4}, {10, 1}};
+    std::vector<float> d = distanceTransform(16, 8, sites);
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 16; ++x) {
+            double e = std::min(std::hypot(x - 3, y - 4), std::hypot(x - 10, y - 1));
+            ASSERT_NEAR(d[static_cast<size_t>(y) * 16 + x], e, 1e-4) << x << "," << y;
+        }
+    std::vector<float> none = distanceTransform(4, 4, {});
+    EXPECT_TRUE(std::isinf(none[5]));
+}
+
+TEST(Silhouette, ImageBorderIsNotAContour) {
+    Mask full;
+    full.width = 10;
+    full.height = 10;
+    full.v.assign(100, 1);
+    EXPECT_TRUE(contourPixels(full).empty());
+}
+
+TEST(Silhouette, ColourDifferenceAndPsnr) {
+    Mask a = disc(50, 50, 25, 25, 20);
+    Image ca, cb;
+    ca.width = cb.width = 50;
+    ca.height = cb.height = 50;
+    ca.channels = cb.channels = 3;
+    ca.texels.assign(50 * 50 * 3, 0.5f);
+    cb.texels.assign(50 * 50 * 3, 0.6f);
+    SilhouetteMetrics m = compareSilhouettes(a, a, &ca, &cb);
+    EXPECT_NEAR(m.meanAbsColor, 0.1, 1e-6);
+    EXPECT_NEAR(m.psnrDb, 20.0, 1e-4);  // MSE 0.01
+}
