@@ -25,3 +25,10 @@ target_link_libraries(subdisp_core
   PUBLIC OpenSubdiv::osdCPU glm::glm PkgConfig::OIIO TBB::tbb nlohmann_json::nlohmann_json
   PRIVATE OpenMeshCore embree subdisp_warnings subdisp_sanitize)
 target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)
+
+# The evaluation hot paths are compiled with -O3 (loop unrolling and
+# vectorisation of the patch kernels) in optimised builds.
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_source_files_properties(subdivision.cpp tessellate.cpp displace.cpp accuracy.cpp texture.cpp lod.cpp
+                              PROPERTIES COMPILE_OPTIONS "-O3")
+endif()

@@ -30,6 +30,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -245,8 +247,12 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         R.mesh = tessellate(sd, R.rates, disp, to, &ts);
         tessMs += ts.milliseconds;
     };
+    static const bool trace = std::getenv("SUBDISP_LOD_TRACE") != nullptr;
     auto measure = [&](bool full, double target) {
         auto t0 = Clock::now();
+        if (trace)
+            std::fprintf(stderr, "lod: %s pass, %zu faces to measure, %zu vertices\n", full ? "verify" : "estimate",
+                         dirty.size(), R.mesh.numVertices());
         MeasureOptions mo;
         mo.threads = opts.threads;
         mo.tolerancePx = target;

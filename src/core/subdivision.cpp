@@ -400,6 +400,111 @@ Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& bas
     return sd;
 }
 
+namespace {
+
+// Uniform cubic B-spline basis and its first two derivatives at t.
+inline void bsplineBasis(double t, double b[4], double d[4], double dd[4]) {
+    constexpr double k6 = 1.0 / 6.0;
+    const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+    b[0] = s * s * s * k6;
+    b[1] = (3.0 * t3 - 6.0 * t2 + 4.0) * k6;
+    b[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) * k6;
+    b[3] = t3 * k6;
+    d[0] = -0.5 * s * s;
+    d[1] = 1.5 * t2 - 2.0 * t;
+    d[2] = -1.5 * t2 + t + 0.5;
+    d[3] = 0.5 * t2;
+    dd[0] = s;
+    dd[1] = 3.0 * t - 2.0;
+    dd[2] = -3.0 * t + 1.0;
+    dd[3] = t;
+}
+
+// Tensor-product evaluation of a bicubic B-spline patch of DIM-vectors:
+// rows in v first (4 curves and their v-derivatives), then across u.
+template <int DIM>
+inline void evalBSpline(const double* cp, double u, double v, double* P, double* Du, double* Dv, double* Duu,
+                        double* Duv, double* Dvv) {
+    double bu[4], du[4], ddu[4], bv[4], dv[4], ddv[4];
+    bsplineBasis(u, bu, du, ddu);
+    bsplineBasis(v, bv, dv, ddv);
+    double R[4][DIM] = {}, Rv[4][DIM] = {}, Rvv[4][DIM] = {};
+    for (int i = 0; i < 4; ++i)        // row (v)
+        for (int j = 0; j < 4; ++j)    // column (u)
+            for (int c = 0; c < DIM; ++c) {
+                double p = cp[(4 * i + j) * DIM + c];
+                R[j][c] += bv[i] * p;
+                Rv[j][c] += dv[i] * p;
+                Rvv[j][c] += ddv[i] * p;
+            }
+    for (int c = 0; c < DIM; ++c) {
+        double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
+        for (int j = 0; j < 4; ++j) {
+            p += bu[j] * R[j][c];
+            pu += du[j] * R[j][c];
+            pv += bu[j] * Rv[j][c];
+            puu += ddu[j] * R[j][c];
+            puv += du[j] * Rv[j][c];
+            pvv += bu[j] * Rvv[j][c];
+        }
+        P[c] = p;
+        Du[c] = pu;
+        Dv[c] = pv;
+        if (Duu) {
+            Duu[c] = puu;
+            Duv[c] = puv;
+            Dvv[c] = pvv;
+        }
+    }
+}
+
+template <int DIM>
+inline void evalBilinear(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
+    for (int c = 0; c < DIM; ++c) {
+        double p0 = cp[c], p1 = cp[DIM + c], p2 = cp[2 * DIM + c], p3 = cp[3 * DIM + c];
+        P[c] = (1 - u) * (1 - v) * p0 + u * (1 - v) * p1 + u * v * p2 + (1 - u) * v * p3;
+        Du[c] = (1 - v) * (p1 - p0) + v * (p2 - p3);
+        Dv[c] = (1 - u) * (p3 - p0) + u * (p2 - p1);
+    }
+}
+
+// Picks a fast path for a surface when it reproduces Bfr at test points
+// (positions and all derivatives to 1e-12 of the patch size); else 0.
+template <int DIM>
+int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) {
+    if (s.GetParameterization().GetType() != Bfr::Parameterization::QUAD) return 0;
+    int kind = 0;
+    if (s.IsRegular() && s.GetNumPatchPoints() == 16) kind = 1;
+    else if (s.IsLinear() && s.GetNumPatchPoints() == 4) kind = 2;
+    if (!kind) return 0;
+    double scale = 0;
+    for (double x : patch) scale = std::max(scale, std::abs(x));
+    const double tol = 1e-12 * std::max(scale, 1e-300) + 1e-300;
+    static const double kTests[2][2] = {{0.2, 0.7}, {0.9, 0.05}};
+    for (const double* uv : kTests) {
+        double P[DIM], Du[DIM], Dv[DIM], Duu[DIM], Duv[DIM], Dvv[DIM];
+        double q[DIM], qu[DIM], qv[DIM], quu[DIM] = {}, quv[DIM] = {}, qvv[DIM] = {};
+        if (kind == 1) {
+            s.Evaluate(uv, patch.data(), DIM, P, Du, Dv, Duu, Duv, Dvv);
+            evalBSpline<DIM>(patch.data(), uv[0], uv[1], q, qu, qv, quu, quv, qvv);
+        } else {
+            s.Evaluate(uv, patch.data(), DIM, P, Du, Dv);
+            evalBilinear<DIM>(patch.data(), uv[0], uv[1], q, qu, qv);
+        }
+        for (int c = 0; c < DIM; ++c) {
+            // Derivatives scale with the patch size too (unit parameter domain).
+            if (std::abs(P[c] - q[c]) > tol || std::abs(Du[c] - qu[c]) > 8 * tol || std::abs(Dv[c] - qv[c]) > 8 * tol)
+                return 0;
+            if (kind == 1 && (std::abs(Duu[c] - quu[c]) > 64 * tol || std::abs(Duv[c] - quv[c]) > 64 * tol ||
+                              std::abs(Dvv[c] - qvv[c]) > 64 * tol))
+                return 0;
+        }
+    }
+    return kind;
+}
+
+}  // namespace
+
 bool FaceEvaluator::bind(int face) {
     face_ = face;
     if (!sd_->faceHasLimit(face)) return false;
@@ -413,18 +518,31 @@ bool FaceEvaluator::bind(int face) {
         uvPatch_.resize(static_cast<size_t>(uv_.GetNumPatchPoints()) * 2);
         uv_.PreparePatchPoints(sd_->uvValues(), 2, uvPatch_.data(), 2);
     }
+    posKind_ = chooseKind<3>(pos_, posPatch_);
+    uvKind_ = haveUV_ ? chooseKind<2>(uv_, uvPatch_) : 0;
+    fastPos_ = posKind_ != 0;
     return true;
 }
 
 void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) const {
     const double uv[2] = {u, v};
-    if (second) {
+    if (posKind_ == 1) {
+        if (second) evalBSpline<3>(posPatch_.data(), u, v, &s.P.x, &s.Du.x, &s.Dv.x, &s.Duu.x, &s.Duv.x, &s.Dvv.x);
+        else {
+            evalBSpline<3>(posPatch_.data(), u, v, &s.P.x, &s.Du.x, &s.Dv.x, nullptr, nullptr, nullptr);
+            s.Duu = s.Duv = s.Dvv = glm::dvec3(0);
+        }
+    } else if (second) {
         pos_.Evaluate(uv, posPatch_.data(), 3, &s.P.x, &s.Du.x, &s.Dv.x, &s.Duu.x, &s.Duv.x, &s.Dvv.x);
     } else {
         pos_.Evaluate(uv, posPatch_.data(), 3, &s.P.x, &s.Du.x, &s.Dv.x);
         s.Duu = s.Duv = s.Dvv = glm::dvec3(0);
     }
-    if (haveUV_) {
+    if (uvKind_ == 1) {
+        evalBSpline<2>(uvPatch_.data(), u, v, &s.uv.x, &s.uvDu.x, &s.uvDv.x, nullptr, nullptr, nullptr);
+    } else if (uvKind_ == 2) {
+        evalBilinear<2>(uvPatch_.data(), u, v, &s.uv.x, &s.uvDu.x, &s.uvDv.x);
+    } else if (haveUV_) {
         uv_.Evaluate(uv, uvPatch_.data(), 2, &s.uv.x, &s.uvDu.x, &s.uvDv.x);
     } else {
         s.uv = s.uvDu = s.uvDv = glm::dvec2(0);

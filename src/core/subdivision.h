@@ -130,6 +130,10 @@ public:
     // false without UVs.
     bool uvBounds(glm::dvec2& lo, glm::dvec2& hi) const;
     bool isRegular() const { return pos_.IsRegular(); }
+    // Whether the bound face is evaluated by subdisp's own bicubic B-spline
+    // (regular faces) / bilinear (linear UVs) code instead of Bfr's general
+    // path. Chosen in bind() only after the two agree at test points.
+    bool fastPositions() const { return fastPos_; }
 
 private:
     const Subdivision* sd_;
@@ -137,6 +141,10 @@ private:
     Bfr::Surface<double> pos_, uv_;
     std::vector<double> posPatch_, uvPatch_;
     bool haveUV_ = false;
+    // Fast paths: 0 = Bfr, 1 = bicubic B-spline on 16 points (Far's
+    // row-major order, face corners at points 5, 6, 10, 9), 2 = bilinear on 4.
+    int posKind_ = 0, uvKind_ = 0;
+    bool fastPos_ = false;
 };
 
 // Unit normal of the limit surface at a sample. Regular when
