@@ -6,8 +6,8 @@
 //   framebuffer: draw into a RenderTarget (render_target.h).
 // * Window: GLFW (X11; Xvfb works). The default framebuffer is the window.
 //
-// Both give an OpenGL 4.5 core context (what the renderer needs: DSA,
-// tessellation-free but SSBO/gl_PrimitiveID, multisample FBOs). Creation
+// Both give an OpenGL 4.5 core context (what the renderer needs: direct
+// state access, SSBOs read by gl_PrimitiveID, multisample FBOs). Creation
 // makes the context current on the calling thread; a context must be current
 // on the thread that uses any GL object made with it. Destroying the context
 // object destroys the context, so GL objects must be destroyed first.

@@ -58,4 +58,11 @@ add_test(NAME cli.render_shader_error
          COMMAND ${CMAKE_COMMAND} -E env SUBDISP_SHADER_DIR=${BROKEN}
                  ${EXPECT} 1 "^subdisp: .*cli_broken_shaders/surface\\.frag:${badline}: .*error"
                  -- ${SUBDISP_CLI} render --mesh ${CUBE} --size 32x32 --out ${ROUT}/x.png)
+
+# The GLFW backend under a private Xvfb (skipped where Xvfb is missing).
+find_program(XVFB_EXECUTABLE Xvfb)
+if(XVFB_EXECUTABLE AND TARGET render_test_window)
+  add_test(NAME render.window_under_xvfb
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh $<TARGET_FILE:render_test_window>)
+endif()
 endif()

@@ -155,16 +155,22 @@ Runner addRender(CLI::App& app) {
         if (!cam) return fail(cam.error().message);
         LodOptions lo = lodOptions(a->lod, ps.scene);
         bool displacedGeometry = rs.mode == RenderMode::Displaced;
+        bool uniform = !displacedGeometry && a->baseRate;
         auto tess0 = std::chrono::steady_clock::now();
+        // As `subdisp tessellate`: adaptive rates per patch of a refined cage
+        // (the same limit surface, finer rate granularity).
+        int level = uniform ? 0 : (lo.patchLevel >= 0 ? lo.patchLevel : autoPatchLevel(*ps.subdivision));
+        auto patches = ps.patches(level);
+        if (!patches) return fail(patches.error().message);
+        const Subdivision& sd = *patches.value();
         AdaptiveResult geo;
-        if (displacedGeometry || !a->baseRate) {
-            geo = tessellateAdaptive(*ps.subdivision, displacedGeometry ? ps.displacement() : Displacement{},
-                                     cam.value(), lo);
+        if (!uniform) {
+            geo = tessellateAdaptive(sd, displacedGeometry ? ps.displacement() : Displacement{}, cam.value(), lo);
         } else {
-            geo.rates = uniformRates(*ps.subdivision, *a->baseRate);
+            geo.rates = uniformRates(sd, *a->baseRate);
             TessOptions to;
             to.threads = lo.threads;
-            geo.mesh = tessellate(*ps.subdivision, geo.rates, Displacement{}, to);
+            geo.mesh = tessellate(sd, geo.rates, Displacement{}, to);
         }
         double tessMs = msSince(tess0);
         if (!allFinite(geo.mesh)) return fail(scene.mesh + ": tessellation produced non-finite values");
@@ -173,7 +179,7 @@ Runner addRender(CLI::App& app) {
         auto mesh = GpuMesh::upload(geo.mesh);
         if (!mesh) return fail(mesh.error().message);
         if (rs.debug == DebugView::Rates) {
-            TriangleValues tv = rateValues(*ps.subdivision, geo.rates, geo.mesh, lo.maxRate);
+            TriangleValues tv = rateValues(sd, geo.rates, geo.mesh, lo.maxRate);
             if (Status s = mesh->setTriangleValues(tv.values); !s) return fail(s.error().message);
             rs.rateMin = tv.min;
             rs.rateMax = tv.max;
@@ -229,6 +235,7 @@ Runner addRender(CLI::App& app) {
             j["width"] = oo.width;
             j["height"] = oo.height;
             j["msaa"] = images->samples;
+            j["patch_level"] = sd.patchLevel();
             j["vertices"] = geo.mesh.numVertices();
             j["triangles"] = geo.mesh.numTriangles();
             j["tessellate_ms"] = tessMs;
