@@ -57,6 +57,17 @@ int autoPatchLevel(const Subdivision& sd) {
     return level;
 }
 
+Result<SceneTessellation> tessellateScene(const PreparedScene& ps, const Camera& cam, const LodOptions& lo,
+                                          bool displaced) {
+    int level = lo.patchLevel >= 0 ? lo.patchLevel : autoPatchLevel(*ps.subdivision);
+    auto patches = ps.patches(level);
+    if (!patches) return patches.error();
+    SceneTessellation t;
+    t.patches = patches.value();
+    t.result = tessellateAdaptive(*t.patches, displaced ? ps.displacement() : Displacement{}, cam, lo);
+    return t;
+}
+
 Result<Camera> sceneCamera(const PreparedScene& ps) {
     const Scene& s = ps.scene;
     Camera cam;

@@ -11,6 +11,7 @@
 
 #include "core/camera.h"
 #include "core/displace.h"
+#include "core/lod.h"
 #include "core/mesh.h"
 #include "core/scene.h"
 #include "core/subdivision.h"
@@ -52,5 +53,17 @@ int autoPatchLevel(const Subdivision& sd);
 // The scene's camera if it has one, else Camera::frame() of the displaced
 // bounds; size from the scene. Clip planes fitted to the displaced bounds.
 Result<Camera> sceneCamera(const PreparedScene& ps);
+
+// The adaptive tessellation every tool draws: patches at lo.patchLevel
+// (autoPatchLevel() when -1), the displaced surface or (displaced = false)
+// the undisplaced limit surface for parallax/normal-map shading, with the
+// same camera and tolerance. `patches` is the Subdivision the result's face
+// ids refer to.
+struct SceneTessellation {
+    AdaptiveResult result;
+    const Subdivision* patches = nullptr;
+};
+Result<SceneTessellation> tessellateScene(const PreparedScene& ps, const Camera& cam, const LodOptions& lo,
+                                          bool displaced = true);
 
 }  // namespace subdisp

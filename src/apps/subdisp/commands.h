@@ -15,6 +15,7 @@ Runner addTessellate(CLI::App& app);
 Runner addAccuracy(CLI::App& app);
 #ifdef SUBDISP_HAVE_RENDER
 Runner addRender(CLI::App& app);
+Runner addSilhouette(CLI::App& app);
 #endif
 
 // One line on stderr, "subdisp: message", and the exit code for failures.

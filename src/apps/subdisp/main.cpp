@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
 #ifdef SUBDISP_HAVE_RENDER
     auto* render = app.add_subcommand("render", "Render a scene headless (displaced, parallax, normal, flat, debug views)");
     commands.push_back({render, addRender(*render)});
+    auto* sil = app.add_subcommand(
+        "silhouette", "Compare displacement, parallax and normal mapping against a dense reference: masks, IoU, contour distance");
+    commands.push_back({sil, addSilhouette(*sil)});
 #endif
     try {
         app.parse(argc, argv);
