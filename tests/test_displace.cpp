@@ -77,6 +77,45 @@ TEST(HeightMap, RangeIsConservativeAgainstBruteForce) {
     }
 }
 
+TEST(HeightMap, CatmullRomInterpolatesTexelsWithAContinuousGradient) {
+    auto img = loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
+    ASSERT_TRUE(img.ok());
+    auto hm = HeightMap::fromImage(img.value(), Wrap::Repeat, HeightFilter::CatmullRom);
+    ASSERT_TRUE(hm.ok());
+    const HeightMap& m = hm.value();
+    const double W = m.width(), H = m.height();
+    // Exact at texel centres.
+    for (int k = 0; k < 50; ++k) {
+        int x = (k * 97) % m.width(), y = (k * 389) % m.height();
+        EXPECT_NEAR(m.sample((x + 0.5) / W, (y + 0.5) / H), m.texel(x, y), 1e-6);
+    }
+    // Gradient against central differences, and continuous across texel
+    // borders (bilinear jumps there).
+    double worstJumpCR = 0, worstJumpBL = 0;
+    auto bl = HeightMap::fromImage(img.value(), Wrap::Repeat, HeightFilter::Bilinear);
+    for (int k = 0; k < 50; ++k) {
+        double s = (137 + k * 13 + 0.37) / W, t = (211 + k * 7 + 0.61) / H;
+        HeightSample g = m.sampleGrad(s, t);
+        double e = 1e-7;
+        EXPECT_NEAR(g.dhds, (m.sample(s + e, t) - m.sample(s - e, t)) / (2 * e), 1e-3 * (1 + std::abs(g.dhds)));
+        EXPECT_NEAR(g.dhdt, (m.sample(s, t + e) - m.sample(s, t - e)) / (2 * e), 1e-3 * (1 + std::abs(g.dhdt)));
+        double border = (std::floor(s * W - 0.5) + 1.5) / W;  // a texel-centre line: a bilinear cell border
+        double a = 1e-9;
+        worstJumpCR = std::max(worstJumpCR, std::abs(m.sampleGrad(border + a, t).dhds - m.sampleGrad(border - a, t).dhds));
+        worstJumpBL = std::max(worstJumpBL, std::abs(bl->sampleGrad(border + a, t).dhds - bl->sampleGrad(border - a, t).dhds));
+    }
+    EXPECT_LT(worstJumpCR, 1e-2);
+    EXPECT_GT(worstJumpBL, 10.0);  // the bilinear gradient does jump (per unit s, 1024 texels)
+    // The range stays conservative despite the overshoot.
+    auto [lo, hi] = m.range(0.1, 0.1, 0.12, 0.13);
+    for (int i = 0; i <= 100; ++i)
+        for (int j = 0; j <= 100; ++j) {
+            double v = m.sample(0.1 + 0.02 * i / 100, 0.1 + 0.03 * j / 100);
+            ASSERT_GE(v, lo - 1e-9);
+            ASSERT_LE(v, hi + 1e-9);
+        }
+}
+
 TEST(HeightMap, BottomRowIsTZero) {
     // A 2x2 PNG whose TOP row is white: t in (0.5, 1] must read 1.
     Image img;

@@ -21,7 +21,7 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
                                              scene.height.map + " cannot be applied");
         auto img = loadImage(scene.height.map);
         if (!img) return img.error();
-        auto hm = HeightMap::fromImage(img.value(), scene.height.wrap);
+        auto hm = HeightMap::fromImage(img.value(), scene.height.wrap, scene.height.filter);
         if (!hm) return hm.error();
         ps.height = std::make_unique<HeightMap>(std::move(hm.value()));
     }

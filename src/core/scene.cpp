@@ -90,7 +90,9 @@ Result<Scene> loadScene(const std::string& path) {
         size_t p = w.find("parse error");
         return makeError(path, "invalid JSON: " + (p == std::string::npos ? w : w.substr(p)));
     }
-    Reader r{path, fs::absolute(path).parent_path(), std::nullopt};
+    std::error_code ec;  // absolute() throws when the working directory is gone
+    fs::path abs = fs::absolute(path, ec);
+    Reader r{path, (ec ? fs::path(path) : abs).parent_path(), std::nullopt};
     Scene s;
     s.path = path;
     auto done = [&]() -> Result<Scene> {
@@ -109,7 +111,7 @@ Result<Scene> loadScene(const std::string& path) {
         r.vec<2>(j["uv_transform"], "scale", s.uvScale, "uv_transform.");
         r.vec<2>(j["uv_transform"], "offset", s.uvOffset, "uv_transform.");
     }
-    if (j.contains("height") && r.keys(j["height"], "height", {"map", "scale", "midlevel", "wrap"})) {
+    if (j.contains("height") && r.keys(j["height"], "height", {"map", "scale", "midlevel", "wrap", "filter"})) {
         const json& h = j["height"];
         r.pathOf(h, "map", s.height.map, "height.");
         r.number(h, "scale", s.height.scale, "height.");
@@ -118,6 +120,10 @@ Result<Scene> loadScene(const std::string& path) {
         r.string(h, "wrap", w, "height.");
         if (w != "repeat" && w != "clamp") r.fail("'height.wrap' must be repeat or clamp");
         s.height.wrap = w == "clamp" ? Wrap::Clamp : Wrap::Repeat;
+        std::string flt = "bilinear";
+        r.string(h, "filter", flt, "height.");
+        if (flt != "bilinear" && flt != "catmull-rom") r.fail("'height.filter' must be bilinear or catmull-rom");
+        s.height.filter = flt == "catmull-rom" ? HeightFilter::CatmullRom : HeightFilter::Bilinear;
     }
     if (j.contains("material") &&
         r.keys(j["material"], "material",

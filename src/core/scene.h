@@ -7,7 +7,8 @@
 // {
 //   "mesh": "torus.obj", "scheme": "catmark",
 //   "uv_transform": {"scale": [5, 5], "offset": [0, 0]},   // applied to mesh UVs
-//   "height": {"map": "rock_height.jpg", "scale": 0.08, "midlevel": 0.5, "wrap": "repeat"},
+//   "height": {"map": "rock_height.jpg", "scale": 0.08, "midlevel": 0.5, "wrap": "repeat",
+//              "filter": "bilinear"},
 //   "material": {"albedo": "...", "specular": "...", "specular_kind": "roughness",
 //                "normal": "...", "normal_y": "+Y", "normal_strength": 1.0,
 //                "ao": "...", "ao_strength": 1.0, "ao_diffuse": false,
@@ -41,6 +42,7 @@ struct SceneHeight {
     std::string map;  // absolute path; empty = no displacement
     double scale = 0.0, midlevel = 0.0;
     Wrap wrap = Wrap::Repeat;
+    HeightFilter filter = HeightFilter::Bilinear;  // "bilinear" | "catmull-rom" (texture.h)
 };
 
 struct SceneMaterial {

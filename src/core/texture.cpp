@@ -5,9 +5,10 @@
 
 namespace subdisp {
 
-HeightMap HeightMap::fromValues(int width, int height, std::vector<float> values, Wrap wrap) {
+HeightMap HeightMap::fromValues(int width, int height, std::vector<float> values, Wrap wrap, HeightFilter filter) {
     HeightMap m;
     m.wrap_ = wrap;
+    m.filter_ = filter;
     Level L0;
     L0.w = width;
     L0.h = height;
@@ -46,6 +47,14 @@ HeightMap HeightMap::fromValues(int width, int height, std::vector<float> values
     const Level& top = m.levels_.back();
     m.min_ = top.lo[0];
     m.max_ = top.hi[0];
+    if (filter == HeightFilter::CatmullRom) {
+        // Tensor Catmull-Rom weights sum to 1 with |w| summing to at most
+        // 1.5625 (1.25 per axis), so values stay within 28.125% of the texel
+        // range beyond it.
+        double r = m.max_ - m.min_;
+        m.min_ -= 0.28125 * r;
+        m.max_ += 0.28125 * r;
+    }
     const Level& B = m.levels_[0];
     double step = 0;
     for (int y = 0; y < B.h; ++y)
@@ -55,18 +64,21 @@ HeightMap HeightMap::fromValues(int width, int height, std::vector<float> values
             step = std::max(step, static_cast<double>(std::abs(B.v[static_cast<size_t>(y) * B.w + xn] - c)));
             step = std::max(step, static_cast<double>(std::abs(B.v[static_cast<size_t>(yn) * B.w + x] - c)));
         }
-    m.maxStep_ = step;
+    // Catmull-Rom slopes: the derivative weights combine neighbouring texel
+    // differences with |weights| summing to at most 1.5, times 1.25 for the
+    // tensor with the other axis' weights.
+    m.maxStep_ = filter == HeightFilter::CatmullRom ? 1.875 * step : step;
     return m;
 }
 
-Result<HeightMap> HeightMap::fromImage(const Image& img, Wrap wrap) {
+Result<HeightMap> HeightMap::fromImage(const Image& img, Wrap wrap, HeightFilter filter) {
     if (img.empty() || img.channels <= 0) return makeError(img.path, "height map is empty");
     std::vector<float> v(static_cast<size_t>(img.width) * img.height);
     for (size_t i = 0; i < v.size(); ++i) {
         const float* t = img.texels.data() + i * img.channels;
         v[i] = img.channels >= 3 ? 0.2126f * t[0] + 0.7152f * t[1] + 0.0722f * t[2] : t[0];
     }
-    return fromValues(img.width, img.height, std::move(v), wrap);
+    return fromValues(img.width, img.height, std::move(v), wrap, filter);
 }
 
 int HeightMap::wrapIndex(int i, int n) const {
@@ -92,14 +104,66 @@ double HeightMap::bilinear(const Level& L, double s, double t) const {
     return a + (b - a) * fy;
 }
 
+float HeightMap::texel(int x, int y) const {
+    const Level& L = levels_[0];
+    return L.v[static_cast<size_t>(wrapIndex(y, L.h)) * L.w + wrapIndex(x, L.w)];
+}
+
+namespace {
+// Catmull-Rom weights for the 4 texels around t in [0,1) and their derivatives.
+inline void crWeights(double t, double w[4], double d[4]) {
+    const double t2 = t * t, t3 = t2 * t;
+    w[0] = -0.5 * t3 + t2 - 0.5 * t;
+    w[1] = 1.5 * t3 - 2.5 * t2 + 1.0;
+    w[2] = -1.5 * t3 + 2.0 * t2 + 0.5 * t;
+    w[3] = 0.5 * t3 - 0.5 * t2;
+    d[0] = -1.5 * t2 + 2.0 * t - 0.5;
+    d[1] = 4.5 * t2 - 5.0 * t;
+    d[2] = -4.5 * t2 + 4.0 * t + 0.5;
+    d[3] = 1.5 * t2 - t;
+}
+}  // namespace
+
+HeightSample HeightMap::catmullRom(double s, double t) const {
+    const Level& L = levels_[0];
+    double x = s * L.w - 0.5, y = t * L.h - 0.5;
+    double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
+    double fx = x - std::floor(x), fy = y - std::floor(y);
+    int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    double wx[4], dx[4], wy[4], dy[4];
+    crWeights(fx, wx, dx);
+    crWeights(fy, wy, dy);
+    int xs[4];
+    for (int i = 0; i < 4; ++i) xs[i] = wrapIndex(x0 - 1 + i, L.w);
+    double h = 0, gx = 0, gy = 0;
+    for (int j = 0; j < 4; ++j) {
+        const float* row = L.v.data() + static_cast<size_t>(wrapIndex(y0 - 1 + j, L.h)) * L.w;
+        double r = 0, rd = 0;
+        for (int i = 0; i < 4; ++i) {
+            r += wx[i] * row[xs[i]];
+            rd += dx[i] * row[xs[i]];
+        }
+        h += wy[j] * r;
+        gx += wy[j] * rd;
+        gy += dy[j] * r;
+    }
+    HeightSample out;
+    out.h = h;
+    out.dhds = gx * L.w;
+    out.dhdt = gy * L.h;
+    return out;
+}
+
 double HeightMap::sample(double s, double t) const {
     if (levels_.empty()) return 0.0;
+    if (filter_ == HeightFilter::CatmullRom) return catmullRom(s, t).h;
     return bilinear(levels_[0], s, t);
 }
 
 HeightSample HeightMap::sampleGrad(double s, double t) const {
     HeightSample r;
     if (levels_.empty()) return r;
+    if (filter_ == HeightFilter::CatmullRom) return catmullRom(s, t);
     const Level& L = levels_[0];
     double x = s * L.w - 0.5, y = t * L.h - 0.5;
     double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
@@ -137,9 +201,11 @@ double HeightMap::sampleFiltered(double s, double t, double texels) const {
 std::pair<double, double> HeightMap::range(double s0, double t0, double s1, double t1) const {
     if (levels_.empty()) return {0.0, 0.0};
     const Level& B = levels_[0];
-    // Level-0 texels whose bilinear support touches the rectangle.
-    double x0 = std::floor(std::min(s0, s1) * B.w - 0.5), x1 = std::floor(std::max(s0, s1) * B.w - 0.5) + 1;
-    double y0 = std::floor(std::min(t0, t1) * B.h - 0.5), y1 = std::floor(std::max(t0, t1) * B.h - 0.5) + 1;
+    // Level-0 texels whose filter support touches the rectangle (one more
+    // ring for Catmull-Rom's 4x4 footprint).
+    const double ring = filter_ == HeightFilter::CatmullRom ? 1.0 : 0.0;
+    double x0 = std::floor(std::min(s0, s1) * B.w - 0.5) - ring, x1 = std::floor(std::max(s0, s1) * B.w - 0.5) + 1 + ring;
+    double y0 = std::floor(std::min(t0, t1) * B.h - 0.5) - ring, y1 = std::floor(std::max(t0, t1) * B.h - 0.5) + 1 + ring;
     if (!std::isfinite(x0 + x1 + y0 + y1)) return {min_, max_};
     if (wrap_ == Wrap::Clamp) {
         x0 = std::clamp(x0, 0.0, B.w - 1.0); x1 = std::clamp(x1, 0.0, B.w - 1.0);
@@ -168,6 +234,11 @@ std::pair<double, double> HeightMap::range(double s0, double t0, double s1, doub
             lo = std::min(lo, static_cast<double>(L.lo[i]));
             hi = std::max(hi, static_cast<double>(L.hi[i]));
         }
+    if (filter_ == HeightFilter::CatmullRom) {
+        double r = hi - lo;
+        lo -= 0.28125 * r;
+        hi += 0.28125 * r;
+    }
     return {lo, hi};
 }
 

@@ -17,6 +17,16 @@ namespace subdisp {
 
 enum class Wrap { Repeat, Clamp };
 
+// How texels become the height function h(s,t):
+// * Bilinear: C0, exact texel values at texel centres (the default).
+// * CatmullRom: bicubic Catmull-Rom interpolation, C1, also exact at texel
+//   centres. A C1 height field has continuous displaced normals and makes
+//   the piecewise-linear tessellation error fall as 1/rate^2 instead of
+//   1/rate at texel borders, which is what a dense reference needs. It can
+//   overshoot the texel range by up to 28% of the local range (negative
+//   weights); range() and the global min/max account for that.
+enum class HeightFilter { Bilinear, CatmullRom };
+
 struct HeightSample {
     double h = 0;
     double dhds = 0, dhdt = 0;  // per unit of s and t (not per texel)
@@ -29,9 +39,12 @@ public:
     // Channel choice: images with 1 or 2 channels use channel 0; images with
     // 3 or more use the Rec. 709 luminance of RGB (grey RGB maps give their
     // grey value). Fails on an empty image.
-    static Result<HeightMap> fromImage(const Image& img, Wrap wrap = Wrap::Repeat);
+    static Result<HeightMap> fromImage(const Image& img, Wrap wrap = Wrap::Repeat,
+                                       HeightFilter filter = HeightFilter::Bilinear);
     // A W x H map from row-major values, row 0 at t = 0 (tests, synthetic maps).
-    static HeightMap fromValues(int width, int height, std::vector<float> values, Wrap wrap = Wrap::Repeat);
+    static HeightMap fromValues(int width, int height, std::vector<float> values, Wrap wrap = Wrap::Repeat,
+                                HeightFilter filter = HeightFilter::Bilinear);
+    HeightFilter filter() const { return filter_; }
 
     bool empty() const { return levels_.empty(); }
     int width() const { return levels_.empty() ? 0 : levels_[0].w; }
@@ -41,11 +54,13 @@ public:
     double minValue() const { return min_; }
     double maxValue() const { return max_; }
 
-    // Bilinear at level 0 (the exact height function).
+    // The exact height function at level 0 (bilinear or Catmull-Rom).
     double sample(double s, double t) const;
-    // Bilinear value and its analytic gradient (piecewise constant across
-    // texel cells; one-sided at cell borders, consistently toward +s/+t).
+    // Value and its analytic gradient (bilinear: piecewise constant across
+    // texel cells, one-sided at cell borders, consistently toward +s/+t).
     HeightSample sampleGrad(double s, double t) const;
+    // Level-0 texel (x, y) with the wrap mode applied to out-of-range indices.
+    float texel(int x, int y) const;
     // Trilinear lookup for a footprint of `texels` level-0 texels across.
     double sampleFiltered(double s, double t, double texels) const;
     // Conservative [min, max] of h over the rectangle [s0,s1] x [t0,t1]
@@ -64,8 +79,11 @@ private:
     int wrapIndex(int i, int n) const;
     double bilinear(const Level& L, double s, double t) const;
 
+    HeightSample catmullRom(double s, double t) const;
+
     std::vector<Level> levels_;
     Wrap wrap_ = Wrap::Repeat;
+    HeightFilter filter_ = HeightFilter::Bilinear;
     double min_ = 0, max_ = 0, maxStep_ = 0;
 };
 

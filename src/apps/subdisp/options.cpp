@@ -15,6 +15,9 @@ void addSceneOptions(CLI::App& app, SceneArgs& a) {
     app.add_option("--height-scale", a.heightScale, "Displacement per unit of height, in object units");
     app.add_option("--midlevel", a.midlevel, "Height value that means no displacement (default 0)");
     app.add_option("--wrap", a.wrap, "Height map wrap mode")->check(CLI::IsMember({"repeat", "clamp"}));
+    app.add_option("--height-filter", a.filter,
+                   "Height function from the texels: bilinear (C0, default) or catmull-rom (C1 bicubic)")
+        ->check(CLI::IsMember({"bilinear", "catmull-rom"}));
     app.add_option("--scheme", a.scheme, "Subdivision scheme (default catmark)")
         ->check(CLI::IsMember({"catmark", "loop", "bilinear"}));
     app.add_option("--uv-scale", a.uvScale, "Scale applied to the mesh UVs: S,T (texture tiling)")
@@ -58,13 +61,21 @@ Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
     } else if (s.mesh.empty()) {
         return Error{"no input: give --scene FILE or --mesh FILE"};
     }
-    auto abs = [](const std::string& p) { return std::filesystem::absolute(p).lexically_normal().string(); };
+    // The non-throwing overload: with a deleted working directory absolute()
+    // throws, and the path as given is still the best name for messages.
+    auto abs = [](const std::string& p) {
+        std::error_code ec;
+        std::filesystem::path a = std::filesystem::absolute(p, ec);
+        return ec ? p : a.lexically_normal().string();
+    };
     if (!s.mesh.empty()) scene.mesh = abs(s.mesh);
     if (!s.scheme.empty()) scene.scheme = s.scheme;
     if (!s.height.empty()) scene.height.map = abs(s.height);
     if (s.heightScale) scene.height.scale = *s.heightScale;
     if (s.midlevel) scene.height.midlevel = *s.midlevel;
     if (!s.wrap.empty()) scene.height.wrap = s.wrap == "clamp" ? Wrap::Clamp : Wrap::Repeat;
+    if (!s.filter.empty())
+        scene.height.filter = s.filter == "catmull-rom" ? HeightFilter::CatmullRom : HeightFilter::Bilinear;
     if (s.uvScale.size() == 2) scene.uvScale = {s.uvScale[0], s.uvScale[1]};
     if (!std::isfinite(scene.height.scale) || !std::isfinite(scene.height.midlevel))
         return Error{"--height-scale and --midlevel must be finite"};

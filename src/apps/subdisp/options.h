@@ -16,7 +16,7 @@
 namespace subdisp::cli {
 
 struct SceneArgs {
-    std::string scene, mesh, height, scheme, wrap;
+    std::string scene, mesh, height, scheme, wrap, filter;
     std::optional<double> heightScale, midlevel;
     std::vector<double> uvScale;
 };
