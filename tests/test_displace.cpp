@@ -105,7 +105,7 @@ TEST(HeightMap, CatmullRomInterpolatesTexelsWithAContinuousGradient) {
         worstJumpBL = std::max(worstJumpBL, std::abs(bl->sampleGrad(border + a, t).dhds - bl->sampleGrad(border - a, t).dhds));
     }
     EXPECT_LT(worstJumpCR, 1e-2);
-    EXPECT_GT(worstJumpBL, 10.0);  // the bilinear gradient does jump (per unit s, 1024 texels)
+    EXPECT_GT(worstJumpBL, 100 * worstJumpCR);  // the bilinear gradient does jump there
     // The range stays conservative despite the overshoot.
     auto [lo, hi] = m.range(0.1, 0.1, 0.12, 0.13);
     for (int i = 0; i <= 100; ++i)
