@@ -141,3 +141,42 @@ TEST(Tessellate, HolesAndDroppedFacesEmitNothing) {
     EXPECT_EQ(st.facesDropped, 1);
     EXPECT_EQ(d.numTriangles(), tm.numTriangles() - 32);
 }
+
+// The incremental Tessellator reuses what did not change and gives the same
+// bits as a fresh tessellation, for any sequence of rate changes.
+TEST(Tessellator, IncrementalRunsMatchFreshTessellations) {
+    for (const char* p : {"/spot/spot_control_mesh.obj", "/opensubdiv/catmark_cube.obj", "/opensubdiv/catmark_nonquads.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + p);
+        auto sd = test::makeSubdivision(m);
+        Tessellator inc(*sd, Displacement{});
+        TessRates r = uniformRates(*sd, 2);
+        r.drop.assign(sd->numFaces(), 0);
+        int64_t firstEvaluated = 0;
+        for (int step = 0; step < 5; ++step) {
+            if (step > 0) {
+                // Change a few edges and faces, drop one face.
+                for (int e = step; e < sd->numEdges(); e += 7) r.edge[e] = 1 + (e + step) % 6;
+                for (int f = step; f < sd->numFaces(); f += 5) r.inner[2 * f] = r.inner[2 * f + 1] = 1 + (f * step) % 5;
+                r.drop[step % sd->numFaces()] ^= 1;
+            }
+            TessStats si, sf;
+            const TessMesh& a = inc.run(r, {}, &si);
+            TessMesh b = tessellate(*sd, r, Displacement{}, {}, &sf);
+            ASSERT_EQ(a.numVertices(), b.numVertices()) << p << " step " << step;
+            EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0]))) << p << " step " << step;
+            EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0])));
+            EXPECT_EQ(0, std::memcmp(a.T.data(), b.T.data(), a.T.size() * sizeof(a.T[0])));
+            EXPECT_EQ(0, std::memcmp(a.UV.data(), b.UV.data(), a.UV.size() * sizeof(a.UV[0])));
+            EXPECT_EQ(a.indices, b.indices);
+            EXPECT_EQ(a.posId, b.posId);
+            EXPECT_EQ(countBoundaryEdges(a), countBoundaryEdges(b));
+            if (step == 0) firstEvaluated = si.pointsEvaluated;
+            else EXPECT_LT(si.pointsEvaluated, sf.pointsEvaluated) << p << " step " << step;  // reuse happened
+        }
+        // Unchanged rates: nothing to evaluate.
+        TessStats again;
+        inc.run(r, {}, &again);
+        EXPECT_EQ(again.pointsEvaluated, 0) << p;
+        EXPECT_GT(firstEvaluated, 0);
+    }
+}

@@ -242,9 +242,13 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
     to.threads = opts.threads;
     double tessMs = 0, measureMs = 0;
 
+    // One Tessellator across the passes: faces whose rates a pass did not
+    // change keep their evaluated points.
+    Tessellator tessellator(sd, disp);
+    const TessMesh* cur = nullptr;
     auto retessellate = [&] {
         TessStats ts;
-        R.mesh = tessellate(sd, R.rates, disp, to, &ts);
+        cur = &tessellator.run(R.rates, to, &ts);
         tessMs += ts.milliseconds;
     };
     static const bool trace = std::getenv("SUBDISP_LOD_TRACE") != nullptr;
@@ -252,13 +256,13 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         auto t0 = Clock::now();
         if (trace)
             std::fprintf(stderr, "lod: %s pass, %zu faces to measure, %zu vertices\n", full ? "verify" : "estimate",
-                         dirty.size(), R.mesh.numVertices());
+                         dirty.size(), cur->numVertices());
         MeasureOptions mo;
         mo.threads = opts.threads;
         mo.tolerancePx = target;
         if (!full) { mo.minSubdiv = 3; mo.maxSubdiv = 6; }
-        std::vector<uint8_t> seam = seamVertices(R.mesh, disp);
-        measureFaces(sd, disp, cam, R.mesh, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
+        std::vector<uint8_t> seam = seamVertices(*cur, disp);
+        measureFaces(sd, disp, cam, *cur, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
                      full ? &faceSamples : nullptr);
         measureMs += msSince(t0);
     };
@@ -327,6 +331,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             measure(true, tol);
         }
     });
+
+    R.mesh = tessellator.takeMesh();
 
     // ---- results ----
     R.faceErrorPx.assign(nF, 0.f);

@@ -22,6 +22,8 @@ TessRates uniformRates(const Subdivision& sd, int rate) {
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 // Rates in Bfr's layout for face f: N edge rates, then 1 (n-gon, triangle)
 // or 2 (quad) inner rates when given.
 int faceRates(const Subdivision& sd, const TessRates& rates, int f, int* out) {
@@ -42,139 +44,413 @@ Bfr::Tessellation::Options tessOptions() {
     return o;
 }
 
-struct Worker {
-    explicit Worker(const Subdivision& sd) : ev(sd) {}
-    FaceEvaluator ev;
-    std::vector<double> coords;
-    std::vector<int> facets;
-    std::vector<int> rates;
+// Everything the output needs of one evaluated point.
+struct VertexData {
+    glm::dvec3 P;
+    glm::vec3 N;
+    glm::vec4 T;
+    glm::vec2 UV;
+    glm::vec2 param;
+    float offset;
+    int32_t face;
 };
 
 }  // namespace
 
-TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displacement& disp, const TessOptions& opts,
-                    TessStats* stats) {
-    auto t0 = std::chrono::steady_clock::now();
-    assert(rates.edge.size() == static_cast<size_t>(sd.numEdges()));
-    assert(rates.inner.empty() || rates.inner.size() == 2 * static_cast<size_t>(sd.numFaces()));
-    assert(rates.drop.empty() || rates.drop.size() == static_cast<size_t>(sd.numFaces()));
+// ---- Tessellator --------------------------------------------------------
+//
+// Static topology (built once): every face corner maps to a corner KEY
+// (base vertex, UV value); the first face (in face order, with a limit
+// surface) using a key evaluates it. Each base vertex has a PRIMARY key (its
+// first); other keys of the same vertex are UV-seam duplicates that copy the
+// primary's position. Each edge has a static OWNER (first face with a limit
+// surface using it) that evaluates its points in canonical order (from
+// GetEdgeVertices(e)[0] to [1]); a later face whose UV values at the edge's
+// ends differ gets its own SIDE block (its UVs, normals, tangents; the
+// owner's positions).
+struct Tessellator::Impl {
+    const Subdivision& sd;
+    Displacement disp;
+    int nF = 0, nE = 0;
 
-    const Far::TopologyLevel& L = sd.base();
-    const int nF = L.GetNumFaces();
-    const bool hasUV = sd.hasUVs();
-    TessMesh out;
-    out.faceTriStart.assign(nF + 1, 0);
-    out.faceVertStart.assign(nF + 1, 0);
-    TessStats st;
-
-    // ---- serial allocation pass: who owns which point, and where it goes ----
-    std::vector<int32_t> posSrc;        // vertex whose position to copy (-1: own)
-    std::vector<int32_t> posId;
-    std::vector<uint32_t> bmapStart(nF + 1, 0);
-    std::vector<int32_t> bmap;          // per face boundary coord -> output vertex
-    std::vector<int32_t> interiorStart(nF, 0);
-    std::vector<int32_t> vertexFirst(L.GetNumVertices(), -1);  // first output vertex of a base vertex
-    // Output vertices of a base vertex, keyed by UV value (seams).
-    std::vector<std::vector<std::pair<int32_t, int32_t>>> cornerKeys(L.GetNumVertices());
-    std::vector<int32_t> edgeOwnerStart(L.GetNumEdges(), -1);
-    std::vector<int32_t> edgeUV0(hasUV ? L.GetNumEdges() : 0), edgeUV1(hasUV ? L.GetNumEdges() : 0);
-    int32_t nextVertex = 0, nextPos = 0;
-    std::vector<int> rbuf(64);
-    const Bfr::Tessellation::Options topts = tessOptions();
-
-    auto newVertex = [&](int32_t src, int32_t pid) {
-        posSrc.push_back(src);
-        posId.push_back(pid);
-        return nextVertex++;
+    struct Key {
+        int32_t face, corner, primary, baseVertex;
     };
+    std::vector<uint32_t> cornerOff;   // per face, offset into faceKey
+    std::vector<int32_t> faceKey;      // per face corner
+    std::vector<Key> keys;
+    std::vector<VertexData> keyData;
+    std::vector<uint8_t> keyValid;
 
-    for (int f = 0; f < nF; ++f) {
-        out.faceVertStart[f] = nextVertex;
-        bmapStart[f] = static_cast<uint32_t>(bmap.size());
-        interiorStart[f] = nextVertex;
-        out.faceTriStart[f + 1] = out.faceTriStart[f];
-        bool dropped = !rates.drop.empty() && rates.drop[f];
-        if (!sd.faceHasLimit(f)) { ++st.facesWithoutLimit; continue; }
-        if (dropped) { ++st.facesDropped; continue; }
-        ++st.facesTessellated;
+    std::vector<int32_t> edgeOwner, edgeOwnerLocal;
+    struct Side {
+        int32_t face, local, edge;
+    };
+    std::vector<int32_t> faceEdgeSide;  // per face edge (cornerOff layout): -1 = owner's block
+    std::vector<Side> sides;
+    std::vector<int32_t> ownerRate, sideRate;  // rate the block holds (0 = none)
+    std::vector<std::vector<VertexData>> ownerPts, sidePts;
 
-        auto fv = L.GetFaceVertices(f);
-        auto fe = L.GetFaceEdges(f);
-        const int n = fv.size();
-        if (static_cast<int>(rbuf.size()) < n + 2) rbuf.resize(n + 2);
-        int nr = faceRates(sd, rates, f, rbuf.data());
-        Bfr::Tessellation tess(sd.factory().GetFaceParameterization(f), nr, rbuf.data(), topts);
-        assert(tess.IsValid());
-        const int nb = tess.GetNumBoundaryCoords();
-        bmap.resize(bmap.size() + nb, -1);
-        int32_t* bm = bmap.data() + bmapStart[f];
-        OpenSubdiv::Far::ConstIndexArray fuv;
-        if (hasUV) fuv = L.GetFaceFVarValues(f, 0);
+    struct FaceCache {
+        std::vector<int> sig;
+        int nb = 0, ni = 0, nt = 0;
+        std::vector<VertexData> interior;
+        std::vector<int> facets;
+        bool valid = false;
+    };
+    std::vector<FaceCache> faces;
+    std::vector<std::unique_ptr<FaceEvaluator>> evals;
+    std::vector<uint8_t> evalBound;
 
-        // Corners.
-        int b = 0;
-        for (int i = 0; i < n; ++i) {
-            int32_t v = fv[i];
-            int32_t key = hasUV ? fuv[i] : -1;
-            int32_t found = -1;
-            for (auto& [k, o] : cornerKeys[v])
-                if (k == key) { found = o; break; }
-            if (found < 0) {
-                if (vertexFirst[v] < 0) {
-                    found = newVertex(-1, nextPos++);
-                    vertexFirst[v] = found;
-                } else {
-                    found = newVertex(vertexFirst[v], posId[vertexFirst[v]]);
+    Impl(const Subdivision& s, const Displacement& d) : sd(s), disp(d) { buildTopology(); }
+
+    void buildTopology() {
+        const Far::TopologyLevel& L = sd.base();
+        nF = L.GetNumFaces();
+        nE = L.GetNumEdges();
+        const bool hasUV = sd.hasUVs();
+        cornerOff.assign(nF + 1, 0);
+        for (int f = 0; f < nF; ++f) cornerOff[f + 1] = cornerOff[f] + L.GetFaceVertices(f).size();
+        faceKey.assign(cornerOff[nF], -1);
+        faceEdgeSide.assign(cornerOff[nF], -1);
+        std::vector<std::vector<std::pair<int32_t, int32_t>>> keysOfVertex(L.GetNumVertices());
+        edgeOwner.assign(nE, -1);
+        edgeOwnerLocal.assign(nE, -1);
+        std::vector<int32_t> ownerUV0(nE, -1), ownerUV1(nE, -1);
+        for (int f = 0; f < nF; ++f) {
+            if (!sd.faceHasLimit(f)) continue;
+            auto fv = L.GetFaceVertices(f);
+            auto fe = L.GetFaceEdges(f);
+            const int n = fv.size();
+            OpenSubdiv::Far::ConstIndexArray fuv;
+            if (hasUV) fuv = L.GetFaceFVarValues(f, 0);
+            for (int i = 0; i < n; ++i) {
+                int32_t v = fv[i], uvKey = hasUV ? fuv[i] : -1, found = -1;
+                for (auto& [k, id] : keysOfVertex[v])
+                    if (k == uvKey) found = id;
+                if (found < 0) {
+                    found = static_cast<int32_t>(keys.size());
+                    int32_t primary = keysOfVertex[v].empty() ? found : keysOfVertex[v].front().second;
+                    keys.push_back({f, i, primary, v});
+                    keysOfVertex[v].push_back({uvKey, found});
                 }
-                cornerKeys[v].push_back({key, found});
+                faceKey[cornerOff[f] + i] = found;
             }
-            bm[b] = found;
-            b += rbuf[i];
-        }
-        // Edge points.
-        b = 0;
-        for (int i = 0; i < n; ++i) {
-            const int r = rbuf[i];
-            if (r > 1) {
+            for (int i = 0; i < n; ++i) {
                 const int e = fe[i];
                 auto ev = L.GetEdgeVertices(e);
                 const bool forward = fv[i] == ev[0];
-                int32_t uvA = -1, uvB = -1;  // this face's UV values at ev[0], ev[1]
+                int32_t a = -1, b = -1;
                 if (hasUV) {
-                    uvA = forward ? fuv[i] : fuv[(i + 1) % n];
-                    uvB = forward ? fuv[(i + 1) % n] : fuv[i];
+                    a = forward ? fuv[i] : fuv[(i + 1) % n];
+                    b = forward ? fuv[(i + 1) % n] : fuv[i];
                 }
-                int32_t start;
-                if (edgeOwnerStart[e] < 0) {
-                    start = nextVertex;
-                    for (int k = 1; k < r; ++k) newVertex(-1, nextPos++);
-                    edgeOwnerStart[e] = start;
-                    if (hasUV) { edgeUV0[e] = uvA; edgeUV1[e] = uvB; }
-                } else if (!hasUV || (edgeUV0[e] == uvA && edgeUV1[e] == uvB)) {
-                    start = edgeOwnerStart[e];
-                } else {
-                    start = nextVertex;
-                    for (int k = 1; k < r; ++k) {
-                        int32_t src = edgeOwnerStart[e] + (k - 1);
-                        newVertex(src, posId[src]);
-                    }
+                if (edgeOwner[e] < 0) {
+                    edgeOwner[e] = f;
+                    edgeOwnerLocal[e] = i;
+                    ownerUV0[e] = a;
+                    ownerUV1[e] = b;
+                } else if (hasUV && (ownerUV0[e] != a || ownerUV1[e] != b)) {
+                    faceEdgeSide[cornerOff[f] + i] = static_cast<int32_t>(sides.size());
+                    sides.push_back({f, i, e});
                 }
+            }
+        }
+        keyData.resize(keys.size());
+        keyValid.assign(keys.size(), 0);
+        ownerRate.assign(nE, 0);
+        ownerPts.assign(nE, {});
+        sideRate.assign(sides.size(), 0);
+        sidePts.assign(sides.size(), {});
+        faces.assign(nF, {});
+        evals.resize(nF);
+        evalBound.assign(nF, 0);
+    }
+
+    // The bound evaluator of face f (Bfr surfaces and patch points kept).
+    FaceEvaluator* evaluator(int f) {
+        if (!evals[f]) evals[f] = std::make_unique<FaceEvaluator>(sd);
+        if (!evalBound[f]) evalBound[f] = evals[f]->bind(f) ? 1 : 2;
+        return evalBound[f] == 1 ? evals[f].get() : nullptr;
+    }
+
+    static void evalPoint(const FaceEvaluator& ev, int f, double u, double v, const Displacement& disp,
+                          VertexData& out) {
+        SurfacePoint sp;
+        evalSurface(ev, u, v, disp, sp, true);
+        out.P = sp.P;
+        out.N = glm::vec3(sp.N);
+        out.T = glm::vec4(sp.T);
+        out.UV = glm::vec2(sp.uv);
+        out.face = f;
+        out.param = glm::vec2(static_cast<float>(u), static_cast<float>(v));
+        out.offset = static_cast<float>(sp.offset);
+    }
+};
+
+Tessellator::Tessellator(const Subdivision& sd, const Displacement& disp) : impl_(std::make_unique<Impl>(sd, disp)) {}
+Tessellator::~Tessellator() = default;
+
+void Tessellator::clearCache() {
+    Impl& I = *impl_;
+    std::fill(I.keyValid.begin(), I.keyValid.end(), 0);
+    std::fill(I.ownerRate.begin(), I.ownerRate.end(), 0);
+    std::fill(I.sideRate.begin(), I.sideRate.end(), 0);
+    for (auto& fc : I.faces) fc = {};
+}
+
+const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts, TessStats* stats) {
+    const auto t0 = Clock::now();
+    Impl& I = *impl_;
+    const Subdivision& sd = I.sd;
+    const Far::TopologyLevel& L = sd.base();
+    const int nF = I.nF;
+    assert(rates.edge.size() == static_cast<size_t>(I.nE));
+    assert(rates.inner.empty() || rates.inner.size() == 2 * static_cast<size_t>(nF));
+    assert(rates.drop.empty() || rates.drop.size() == static_cast<size_t>(nF));
+    const Bfr::Tessellation::Options topts = tessOptions();
+    TessStats st;
+    auto dropped = [&](int f) { return !rates.drop.empty() && rates.drop[f]; };
+
+    // ---- which faces have work: interior (rates changed), owned corners, owned edges ----
+    std::vector<uint8_t> work(nF, 0), sideWork(nF, 0);
+    std::vector<std::vector<int>> newSig(nF);
+    for (int f = 0; f < nF; ++f) {
+        if (!sd.faceHasLimit(f)) { ++st.facesWithoutLimit; continue; }
+        if (dropped(f)) ++st.facesDropped;
+        else ++st.facesTessellated;
+        auto fe = L.GetFaceEdges(f);
+        const int n = fe.size();
+        std::vector<int>& sig = newSig[f];
+        sig.resize(n + 2);
+        sig.resize(faceRates(sd, rates, f, sig.data()));
+        Impl::FaceCache& fc = I.faces[f];
+        if (!dropped(f) && (!fc.valid || fc.sig != sig)) work[f] = 1;
+        for (int i = 0; i < n; ++i) {
+            int32_t k = I.faceKey[I.cornerOff[f] + i];
+            if (!I.keyValid[k] && I.keys[k].face == f) {
+                if (I.keys[k].primary == k) work[f] = 1;
+                else sideWork[f] = 1;
+            }
+            const int e = fe[i];
+            if (I.edgeOwner[e] == f && I.ownerRate[e] != rates.edge[e]) work[f] = 1;
+            int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+            if (side >= 0 && I.sideRate[side] != rates.edge[e]) sideWork[f] = 1;
+        }
+    }
+
+    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    tbb::enumerable_thread_specific<std::vector<double>> coordBuf;
+    tbb::enumerable_thread_specific<int64_t> evaluated(0);
+
+    // Boundary coordinates of face f at its current rates (ring order).
+    auto boundaryRing = [&](int f, const FaceEvaluator& ev, std::vector<double>& coords, int& nb) {
+        const std::vector<int>& sig = newSig[f];
+        Bfr::Tessellation tess(ev.parameterization(), static_cast<int>(sig.size()), sig.data(), topts);
+        nb = tess.GetNumBoundaryCoords();
+        coords.resize(2 * static_cast<size_t>(tess.GetNumCoords()));
+        tess.GetCoords(coords.data());
+    };
+
+    // ---- phase A: primary corners, owner edge blocks, interiors ----
+    auto phaseA = [&](int f) {
+        FaceEvaluator* ev = I.evaluator(f);
+        if (!ev) return;
+        std::vector<double>& coords = coordBuf.local();
+        int64_t& count = evaluated.local();
+        auto fe = L.GetFaceEdges(f);
+        auto fv = L.GetFaceVertices(f);
+        const int n = fe.size();
+        const std::vector<int>& sig = newSig[f];
+        Bfr::Tessellation tess(ev->parameterization(), static_cast<int>(sig.size()), sig.data(), topts);
+        const int nb = tess.GetNumBoundaryCoords(), nc = tess.GetNumCoords();
+        coords.resize(2 * static_cast<size_t>(nc));
+        tess.GetCoords(coords.data());
+        int b = 0;
+        for (int i = 0; i < n; ++i) {
+            int32_t k = I.faceKey[I.cornerOff[f] + i];
+            if (!I.keyValid[k] && I.keys[k].face == f && I.keys[k].primary == k) {
+                Impl::evalPoint(*ev, f, coords[2 * b], coords[2 * b + 1], I.disp, I.keyData[k]);
+                ++count;
+            }
+            const int e = fe[i], r = sig[i];
+            if (I.edgeOwner[e] == f && I.ownerRate[e] != r) {
+                auto& pts = I.ownerPts[e];
+                pts.resize(std::max(0, r - 1));
+                const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
                 for (int j = 1; j < r; ++j) {
-                    int k = forward ? j : r - j;  // canonical index along ev[0] -> ev[1]
-                    bm[b + j] = start + (k - 1);
+                    int c = b + j, kk = forward ? j : r - j;
+                    Impl::evalPoint(*ev, f, coords[2 * c], coords[2 * c + 1], I.disp, pts[kk - 1]);
                 }
+                count += r - 1;
             }
             b += r;
         }
-        // Interior.
-        interiorStart[f] = nextVertex;
-        for (int k = 0; k < tess.GetNumInteriorCoords(); ++k) newVertex(-1, nextPos++);
-        out.faceTriStart[f + 1] = out.faceTriStart[f] + tess.GetNumFacets();
+        Impl::FaceCache& fc = I.faces[f];
+        if (!dropped(f) && (!fc.valid || fc.sig != sig)) {
+            fc.sig = sig;
+            fc.nb = nb;
+            fc.ni = nc - nb;
+            fc.nt = tess.GetNumFacets();
+            fc.interior.resize(fc.ni);
+            for (int c = nb; c < nc; ++c) Impl::evalPoint(*ev, f, coords[2 * c], coords[2 * c + 1], I.disp, fc.interior[c - nb]);
+            count += fc.ni;
+            fc.facets.resize(3 * static_cast<size_t>(fc.nt));
+            tess.GetFacets(fc.facets.data());
+            fc.valid = true;
+        }
+    };
+    // ---- phase B: seam duplicates (their own UV frame, the primary's position) ----
+    auto phaseB = [&](int f) {
+        FaceEvaluator* ev = I.evaluator(f);
+        if (!ev) return;
+        std::vector<double>& coords = coordBuf.local();
+        int64_t& count = evaluated.local();
+        int nb = 0;
+        boundaryRing(f, *ev, coords, nb);
+        auto fe = L.GetFaceEdges(f);
+        auto fv = L.GetFaceVertices(f);
+        const int n = fe.size();
+        const std::vector<int>& sig = newSig[f];
+        int b = 0;
+        for (int i = 0; i < n; ++i) {
+            int32_t k = I.faceKey[I.cornerOff[f] + i];
+            if (!I.keyValid[k] && I.keys[k].face == f && I.keys[k].primary != k) {
+                VertexData& d = I.keyData[k];
+                Impl::evalPoint(*ev, f, coords[2 * b], coords[2 * b + 1], I.disp, d);
+                d.P = I.keyData[I.keys[k].primary].P;
+                d.offset = I.keyData[I.keys[k].primary].offset;
+                ++count;
+            }
+            const int e = fe[i], r = sig[i];
+            int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+            if (side >= 0 && I.sideRate[side] != r) {
+                auto& pts = I.sidePts[side];
+                pts.resize(std::max(0, r - 1));
+                const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
+                for (int j = 1; j < r; ++j) {
+                    int c = b + j, kk = forward ? j : r - j;
+                    VertexData& d = pts[kk - 1];
+                    Impl::evalPoint(*ev, f, coords[2 * c], coords[2 * c + 1], I.disp, d);
+                    d.P = I.ownerPts[e][kk - 1].P;
+                    d.offset = I.ownerPts[e][kk - 1].offset;
+                }
+                count += r - 1;
+            }
+            b += r;
+        }
+    };
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 1), [&](const tbb::blocked_range<int>& r) {
+            for (int f = r.begin(); f != r.end(); ++f)
+                if (work[f]) phaseA(f);
+        });
+    });
+    // Primary keys and owner blocks are now current.
+    for (int f = 0; f < nF; ++f)
+        if (work[f]) {
+            auto fe = L.GetFaceEdges(f);
+            for (int i = 0; i < fe.size(); ++i) {
+                int32_t k = I.faceKey[I.cornerOff[f] + i];
+                if (I.keys[k].face == f && I.keys[k].primary == k) I.keyValid[k] = 1;
+                if (I.edgeOwner[fe[i]] == f) I.ownerRate[fe[i]] = rates.edge[fe[i]];
+            }
+            if (!dropped(f)) ++st.facesEvaluated;
+        }
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 1), [&](const tbb::blocked_range<int>& r) {
+            for (int f = r.begin(); f != r.end(); ++f)
+                if (sideWork[f]) phaseB(f);
+        });
+    });
+    for (int f = 0; f < nF; ++f)
+        if (sideWork[f]) {
+            auto fe = L.GetFaceEdges(f);
+            for (int i = 0; i < fe.size(); ++i) {
+                int32_t k = I.faceKey[I.cornerOff[f] + i];
+                if (I.keys[k].face == f) I.keyValid[k] = 1;
+                int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+                if (side >= 0) I.sideRate[side] = rates.edge[fe[i]];
+            }
+        }
+    for (int64_t c : evaluated) st.pointsEvaluated += c;
+
+    // ---- phase C: output numbering in face order ----
+    // Source of each output vertex: kind 0 key, 1 owner edge, 2 side edge, 3 interior.
+    struct Src {
+        int32_t kind, id, index;
+    };
+    std::vector<Src> srcs;
+    std::vector<int32_t> posIds;
+    TessMesh& out = mesh_;
+    out = TessMesh{};
+    out.faceTriStart.assign(nF + 1, 0);
+    out.faceVertStart.assign(nF + 1, 0);
+    std::vector<int32_t> keyOut(I.keys.size(), -1), basePos(L.GetNumVertices(), -1);
+    std::vector<int32_t> ownerOut(I.nE, -1), sideOut(I.sides.size(), -1), edgePos(I.nE, -1);
+    std::vector<uint32_t> bmapStart(nF + 1, 0);
+    std::vector<int32_t> bmap;
+    std::vector<int32_t> interiorStart(nF, 0);
+    int32_t nextPos = 0;
+    for (int f = 0; f < nF; ++f) {
+        out.faceVertStart[f] = static_cast<uint32_t>(srcs.size());
+        bmapStart[f] = static_cast<uint32_t>(bmap.size());
+        out.faceTriStart[f + 1] = out.faceTriStart[f];
+        if (!sd.faceHasLimit(f) || dropped(f)) continue;
+        const Impl::FaceCache& fc = I.faces[f];
+        auto fe = L.GetFaceEdges(f);
+        const int n = fe.size();
+        const std::vector<int>& sig = newSig[f];
+        bmap.resize(bmap.size() + fc.nb, -1);
+        int32_t* bm = bmap.data() + bmapStart[f];
+        int b = 0;
+        for (int i = 0; i < n; ++i) {
+            int32_t k = I.faceKey[I.cornerOff[f] + i];
+            if (keyOut[k] < 0) {
+                int32_t v = I.keys[k].baseVertex;
+                if (basePos[v] < 0) basePos[v] = nextPos++;
+                keyOut[k] = static_cast<int32_t>(srcs.size());
+                srcs.push_back({0, k, 0});
+                posIds.push_back(basePos[v]);
+            }
+            bm[b] = keyOut[k];
+            b += sig[i];
+        }
+        b = 0;
+        for (int i = 0; i < n; ++i) {
+            const int e = fe[i], r = sig[i];
+            if (r > 1) {
+                int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+                int32_t& start = side >= 0 ? sideOut[side] : ownerOut[e];
+                if (start < 0) {
+                    if (edgePos[e] < 0) {
+                        edgePos[e] = nextPos;
+                        nextPos += r - 1;
+                    }
+                    start = static_cast<int32_t>(srcs.size());
+                    for (int kk = 1; kk < r; ++kk) {
+                        srcs.push_back({side >= 0 ? 2 : 1, side >= 0 ? side : e, kk - 1});
+                        posIds.push_back(edgePos[e] + kk - 1);
+                    }
+                }
+                const bool forward = L.GetFaceVertices(f)[i] == L.GetEdgeVertices(e)[0];
+                for (int j = 1; j < r; ++j) bm[b + j] = start + ((forward ? j : r - j) - 1);
+            }
+            b += r;
+        }
+        interiorStart[f] = static_cast<int32_t>(srcs.size());
+        for (int c = 0; c < fc.ni; ++c) {
+            srcs.push_back({3, f, c});
+            posIds.push_back(nextPos++);
+        }
+        out.faceTriStart[f + 1] = out.faceTriStart[f] + fc.nt;
     }
-    out.faceVertStart[nF] = nextVertex;
+    out.faceVertStart[nF] = static_cast<uint32_t>(srcs.size());
     bmapStart[nF] = static_cast<uint32_t>(bmap.size());
 
-    const size_t nv = nextVertex;
+    // ---- phase D: gather ----
+    const size_t nv = srcs.size();
     out.P.resize(nv);
     out.N.resize(nv);
     out.T.resize(nv);
@@ -182,70 +458,50 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
     out.face.resize(nv);
     out.param.resize(nv);
     out.offset.resize(nv);
-    out.posId = std::move(posId);
+    out.posId = std::move(posIds);
     out.numPositions = nextPos;
     out.indices.resize(3 * static_cast<size_t>(out.faceTriStart[nF]));
-
-    // ---- parallel evaluation pass: each face evaluates what it created ----
-    tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(sd); });
-    auto evalFace = [&](int f) {
-        if (!sd.faceHasLimit(f) || (!rates.drop.empty() && rates.drop[f])) return;
-        Worker& w = workers.local();
-        if (!w.ev.bind(f)) return;
-        auto fv = L.GetFaceVertices(f);
-        if (w.rates.size() < static_cast<size_t>(fv.size()) + 2) w.rates.resize(fv.size() + 2);
-        int nr = faceRates(sd, rates, f, w.rates.data());
-        Bfr::Tessellation tess(w.ev.parameterization(), nr, w.rates.data(), topts);
-        const int nb = tess.GetNumBoundaryCoords(), nc = tess.GetNumCoords();
-        w.coords.resize(2 * static_cast<size_t>(nc));
-        tess.GetCoords(w.coords.data());
-        const int32_t* bm = bmap.data() + bmapStart[f];
-        const int32_t own0 = out.faceVertStart[f], own1 = out.faceVertStart[f + 1];
-        SurfacePoint sp;
-        auto evalAt = [&](int32_t o, int c) {
-            double u = w.coords[2 * c], v = w.coords[2 * c + 1];
-            evalSurface(w.ev, u, v, disp, sp, true);
-            out.P[o] = sp.P;
-            out.N[o] = glm::vec3(sp.N);
-            out.T[o] = glm::vec4(sp.T);
-            out.UV[o] = glm::vec2(sp.uv);
-            out.face[o] = f;
-            out.param[o] = glm::vec2(static_cast<float>(u), static_cast<float>(v));
-            out.offset[o] = static_cast<float>(sp.offset);
-        };
-        for (int c = 0; c < nb; ++c)
-            if (bm[c] >= own0 && bm[c] < own1) evalAt(bm[c], c);
-        for (int c = nb; c < nc; ++c) evalAt(interiorStart[f] + (c - nb), c);
-
-        const int nt = tess.GetNumFacets();
-        w.facets.resize(3 * static_cast<size_t>(nt));
-        tess.GetFacets(w.facets.data());
-        uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
-        for (int k = 0; k < 3 * nt; ++k) {
-            int c = w.facets[k];
-            dst[k] = static_cast<uint32_t>(c < nb ? bm[c] : interiorStart[f] + (c - nb));
-        }
-    };
-
-    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
-    tbb::task_arena arena(threads);
     arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 1), [&](const tbb::blocked_range<int>& r) {
-            for (int f = r.begin(); f != r.end(); ++f) evalFace(f);
-        });
-        // Seam duplicates take the owner's position (and displacement).
         tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 4096), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t i = r.begin(); i != r.end(); ++i)
-                if (posSrc[i] >= 0) {
-                    out.P[i] = out.P[posSrc[i]];
-                    out.offset[i] = out.offset[posSrc[i]];
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                const Src& s = srcs[i];
+                const VertexData& d = s.kind == 0   ? I.keyData[s.id]
+                                      : s.kind == 1 ? I.ownerPts[s.id][s.index]
+                                      : s.kind == 2 ? I.sidePts[s.id][s.index]
+                                                    : I.faces[s.id].interior[s.index];
+                out.P[i] = d.P;
+                out.N[i] = d.N;
+                out.T[i] = d.T;
+                out.UV[i] = d.UV;
+                out.face[i] = d.face;
+                out.param[i] = d.param;
+                out.offset[i] = d.offset;
+            }
+        });
+        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 16), [&](const tbb::blocked_range<int>& r) {
+            for (int f = r.begin(); f != r.end(); ++f) {
+                if (out.faceTriStart[f + 1] == out.faceTriStart[f]) continue;
+                const Impl::FaceCache& fc = I.faces[f];
+                const int32_t* bm = bmap.data() + bmapStart[f];
+                uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
+                for (int k = 0; k < 3 * fc.nt; ++k) {
+                    int c = fc.facets[k];
+                    dst[k] = static_cast<uint32_t>(c < fc.nb ? bm[c] : interiorStart[f] + (c - fc.nb));
                 }
+            }
         });
     });
-
-    st.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    lastEvaluated_ = st.pointsEvaluated;
+    st.milliseconds = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (stats) *stats = st;
-    return out;
+    return mesh_;
+}
+
+TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displacement& disp, const TessOptions& opts,
+                    TessStats* stats) {
+    Tessellator t(sd, disp);
+    t.run(rates, opts, stats);
+    return t.takeMesh();
 }
 
 int64_t countBoundaryEdges(const TessMesh& m) {

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -65,6 +66,8 @@ struct TessOptions {
 
 struct TessStats {
     int facesTessellated = 0, facesDropped = 0, facesWithoutLimit = 0;
+    int facesEvaluated = 0;    // faces whose interior points were (re)evaluated
+    int64_t pointsEvaluated = 0;  // surface evaluations done (the rest were cached)
     double milliseconds = 0;
 };
 
@@ -72,6 +75,34 @@ struct TessStats {
 // 2 * sd.numFaces(), rates.drop.size() is 0 or sd.numFaces(); rates >= 1.
 TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displacement& disp,
                     const TessOptions& opts = {}, TessStats* stats = nullptr);
+
+// The same tessellation, incremental: a Tessellator keeps every evaluated
+// point (corner points, the points of each edge at its rate, each face's
+// interior points and facets at its rates) and each face's Bfr surfaces and
+// patch points, so a later run() evaluates only what the new rates change
+// -- e.g. the faces whose rates a camera move or a refinement pass altered.
+// The output is bit-identical to tessellate() with the same rates.
+// Not thread-safe; run() itself uses opts.threads workers.
+class Tessellator {
+public:
+    Tessellator(const Subdivision& sd, const Displacement& disp);
+    ~Tessellator();
+    Tessellator(const Tessellator&) = delete;
+    Tessellator& operator=(const Tessellator&) = delete;
+
+    const TessMesh& run(const TessRates& rates, const TessOptions& opts = {}, TessStats* stats = nullptr);
+    const TessMesh& mesh() const { return mesh_; }
+    TessMesh takeMesh() { return std::move(mesh_); }
+    // Points evaluated by the last run() (the rest came from the cache).
+    int64_t lastEvaluated() const { return lastEvaluated_; }
+    void clearCache();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    TessMesh mesh_;
+    int64_t lastEvaluated_ = 0;
+};
 
 // Undirected edges (on welded positions) used by exactly one triangle.
 int64_t countBoundaryEdges(const TessMesh& mesh);
