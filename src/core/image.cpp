@@ -1,15 +1,79 @@
 #include "core/image.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <mutex>
+
+#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 
 namespace subdisp {
+namespace {
+
+// libpng prints "libpng error: ..." on stderr before OIIO turns the failure
+// into its error string (OIIO's handler records the message and returns;
+// libpng then calls its default handler, which prints). Our Error already
+// carries that text, and a tool prints one line per failure, so while OIIO
+// reads, stderr goes to a temporary file whose lines are passed on
+// afterwards -- except libpng's error lines. stderr is process-wide, hence
+// the lock.
+class LibpngErrorFilter {
+public:
+    explicit LibpngErrorFilter(bool on) {
+        if (!on) return;
+        lock_ = std::unique_lock<std::mutex>(mutex());
+        std::fflush(stderr);
+        tmp_ = std::tmpfile();
+        saved_ = tmp_ ? ::dup(2) : -1;
+        if (saved_ < 0 || ::dup2(::fileno(tmp_), 2) < 0) {
+            if (saved_ >= 0) ::close(saved_);
+            if (tmp_) std::fclose(tmp_);
+            tmp_ = nullptr;
+            saved_ = -1;
+        }
+    }
+    ~LibpngErrorFilter() {
+        if (saved_ < 0) return;
+        std::fflush(stderr);
+        ::dup2(saved_, 2);
+        ::close(saved_);
+        std::rewind(tmp_);
+        char line[1024];
+        bool dropping = false;
+        while (std::fgets(line, sizeof line, tmp_)) {
+            bool start = !dropping;
+            if (start) dropping = std::strncmp(line, "libpng error: ", 14) == 0;
+            if (!dropping) std::fputs(line, stderr);
+            if (std::strchr(line, '\n')) dropping = false;  // a long line continues
+        }
+        std::fclose(tmp_);
+    }
+    LibpngErrorFilter(const LibpngErrorFilter&) = delete;
+    LibpngErrorFilter& operator=(const LibpngErrorFilter&) = delete;
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    std::unique_lock<std::mutex> lock_;
+    std::FILE* tmp_ = nullptr;
+    int saved_ = -1;
+};
+
+}  // namespace
 
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (!std::filesystem::exists(path)) return makeError(path, "no such file");
-    auto in = OIIO::ImageInput::open(path);
+    LibpngErrorFilter quiet(opts.quietDecoders);
+    // Values as stored: without this OIIO premultiplies colour by alpha when
+    // a file (PNG with alpha) says its alpha is unassociated.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) {
         std::string e = OIIO::geterror();
         if (e.empty()) e = "unreadable image";

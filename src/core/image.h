@@ -13,7 +13,8 @@ namespace subdisp {
 // the picture (t = 0 in OBJ/OpenGL texture coordinates), i.e. files are
 // flipped on load so that texel (x, y) sits at s = (x+0.5)/width,
 // t = (y+0.5)/height. Values are as stored in the file, converted to float:
-// 8/16-bit integer formats map to [0, 1]; no colour-space conversion.
+// 8/16-bit integer formats map to [0, 1]; no colour-space conversion, and
+// colour is not multiplied by alpha (alpha is just another channel).
 struct Image {
     int width = 0, height = 0, channels = 0;
     std::vector<float> texels;
@@ -31,6 +32,12 @@ struct ImageLoadOptions {
     // Reject NaN/Inf texels (with the position of the first one). Height maps
     // and every texture the renderer samples want this.
     bool rejectNonFinite = true;
+    // Keep decoders' own complaints off stderr while reading (libpng prints
+    // "libpng error: ..." before OIIO reports the same text, which the Error
+    // carries). stderr is redirected to a temporary file meanwhile and its
+    // other lines are passed on; turn off where a crash report written
+    // during the read must not be held back (fuzzing).
+    bool quietDecoders = true;
 };
 
 // PNG (8/16-bit), JPEG, TIFF, EXR, HDR, PFM, ... whatever OpenImageIO reads.

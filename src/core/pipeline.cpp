@@ -73,7 +73,9 @@ Result<Camera> sceneCamera(const PreparedScene& ps) {
     Camera cam;
     if (s.camera.given) {
         auto c = Camera::make(s.camera.eye, s.camera.target, s.camera.up, s.camera.fov, s.width, s.height_px);
-        if (!c) return makeError(s.path.empty() ? "camera" : s.path, c.error().message);
+        // Camera::make's message already starts with "camera: "; name the
+        // scene file in front of it when there is one.
+        if (!c) return s.path.empty() ? c.error() : makeError(s.path, c.error().message);
         cam = c.value();
     } else {
         if (!(s.camera.fov > 0 && s.camera.fov < 180)) return makeError("camera", "field of view must be in (0, 180)");

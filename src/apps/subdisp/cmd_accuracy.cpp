@@ -84,7 +84,9 @@ Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
     }
     std::vector<SceneSpec> out;
     if (!j.contains("scenes") || !j["scenes"].is_array()) return makeError(path, "suite needs a 'scenes' array");
-    fs::path dir = fs::absolute(path).parent_path();
+    std::error_code ec;  // absolute() throws when the working directory is gone
+    fs::path abs = fs::absolute(path, ec);
+    fs::path dir = (ec ? fs::path(path) : abs).parent_path();
     auto v3 = [](const json& a, glm::dvec3& o) {
         if (!a.is_array() || a.size() != 3) return false;
         for (int i = 0; i < 3; ++i) {

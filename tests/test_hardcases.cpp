@@ -1,0 +1,494 @@
+// The hard-case suite (issue 8), through the library: every case of
+// build/hardcases/manifest.json (tests/hardcases/generate.py) either goes
+// through -- every output finite, normals and tangents unit, closed inputs
+// watertight with and without displacement, no face silently dropped, the
+// boundary exactly where the control mesh predicts it -- or is rejected with
+// one line naming the file and the problem. The CLI side of the same cases is
+// tests/cli/hardcases.cmake; docs/hard_cases.md is checked against what these
+// tests see (HardDocs.TableIsCurrent).
+#include <cstdio>
+#include <cstdlib>
+#include <regex>
+#include <sstream>
+
+#include "core/accuracy.h"
+#include "core/camera.h"
+#include "core/lod.h"
+#include "core/pipeline.h"
+#include "hardcases/hard_support.h"
+#include "test_support.h"
+
+using namespace subdisp;
+using namespace subdisp::hard;
+
+namespace {
+
+bool matches(const std::string& s, const std::string& re) { return std::regex_search(s, std::regex(re)); }
+
+Displacement heightOf(const json& c) {
+    Displacement d;
+    if (!c.contains("height")) return d;
+    d.map = &bumps();
+    d.scale = c["height"]["scale"].get<double>();
+    d.midlevel = c["height"]["midlevel"].get<double>();
+    return d;
+}
+
+Scene sceneOf(const json& c, bool withHeight) {
+    Scene s;
+    s.mesh = path(c["file"].get<std::string>());
+    s.scheme = c.value("scheme", "catmark");
+    if (withHeight && c.contains("height")) {
+        s.height.map = path(c["height"]["map"].get<std::string>());
+        s.height.scale = c["height"]["scale"].get<double>();
+        s.height.midlevel = c["height"]["midlevel"].get<double>();
+    }
+    s.width = 320;
+    s.height_px = 240;
+    return s;
+}
+
+// Checks one tessellation of `sd` against the predictions; `what` names it.
+void checkTessellation(const Subdivision& sd, const TessRates& rates, const TessMesh& tm, const TessStats* st,
+                       const std::string& what) {
+    SCOPED_TRACE(what);
+    EXPECT_TRUE(frameIsSound(tm));
+    const int64_t expectOpen = expectedBoundaryEdges(sd, rates);
+    EXPECT_EQ(countBoundaryEdges(tm), expectOpen);
+    // The same, welding by the bits of the positions: a crack of one ulp
+    // shows. Only where distinct control vertices do not coincide (else
+    // welding merges what the topology keeps apart) and without self-edges
+    // (their folded points coincide, see expectedBoundaryEdges).
+    if (!hasCoincidentVertices(sd.mesh()) && expectedBoundaryEdges(sd, rates, false) == expectOpen) {
+        EXPECT_EQ(boundaryEdgesByPosition(tm), expectOpen);
+    }
+    // No face silently dropped: every face with a limit surface emits
+    // triangles (none is dropped here), every face without one emits none.
+    int limitFaces = 0;
+    for (int f = 0; f < sd.numFaces(); ++f) {
+        uint32_t tris = tm.faceTriStart[f + 1] - tm.faceTriStart[f];
+        if (sd.faceHasLimit(f)) {
+            ++limitFaces;
+            EXPECT_GT(tris, 0u) << "face " << f;
+        } else {
+            EXPECT_EQ(tris, 0u) << "face " << f;
+        }
+    }
+    if (st) {
+        EXPECT_EQ(st->facesTessellated, limitFaces);
+        EXPECT_EQ(st->facesTessellated + st->facesWithoutLimit + st->facesDropped, sd.numFaces());
+    }
+}
+
+class HardMesh : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST(HardSuite, ManifestIsThere) {
+    // The generator runs at configure time; without it every suite is empty.
+    ASSERT_TRUE(manifest().contains("meshes")) << dir() << "/manifest.json missing: re-run cmake";
+    EXPECT_GE(names("meshes").size(), 80u);
+    EXPECT_GE(names("textures").size(), 12u);
+    EXPECT_GE(names("views").size(), 10u);
+}
+
+TEST_P(HardMesh, ReadSubdivideTessellateUniform) {
+    const json& c = entry("meshes", GetParam());
+    MeshReadOptions o;
+    o.scheme = schemeOf(c);
+    auto r = readMesh(path(c["file"].get<std::string>()), o);
+    if (c["expect"] == "error") {
+        ASSERT_FALSE(r.ok()) << "must be rejected";
+        const std::string& msg = r.error().message;
+        EXPECT_TRUE(matches(msg, c["error"].get<std::string>())) << msg;
+        EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+        return;
+    }
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const ControlMesh& m = r->mesh;
+    ASSERT_EQ(m.numFaces(), c["faces"].get<int>()) << "the reader dropped or invented faces";
+    std::vector<std::string> warnings;
+    auto sdr = Subdivision::create(m, &warnings);
+    ASSERT_TRUE(sdr.ok()) << sdr.error().message;
+    const Subdivision& sd = *sdr.value();
+    for (const std::string& w : warnings) EXPECT_EQ(w.find('\n'), std::string::npos) << w;
+    EXPECT_EQ(sd.numFaces(), c["faces"].get<int>());
+    const int noLimit = c["faces"].get<int>() - c["limit_faces"].get<int>();
+    EXPECT_EQ(sd.summary().facesWithoutLimit, noLimit);
+    // Far tags the faces that boundary interpolation "none" leaves without a
+    // limit as holes, and the summary counts them as such (see
+    // DISABLED_BoundaryNoneFacesAreWarnedNotCountedAsHoles).
+    EXPECT_EQ(sd.summary().holes, sd.mesh().boundary == BoundaryInterp::None ? noLimit : c["holes"].get<int>());
+    const int openEdges = c["open_edges"].get<int>(), selfEdges = c["self_edges"].get<int>();
+    for (int rate : {1, 2, 5}) {
+        TessRates rates = uniformRates(sd, rate);
+        // The generator's prediction from the raw face list, and Far's (at
+        // rate 1 edges that join the same vertex pair pool their segment).
+        if (rate >= 2) {
+            EXPECT_EQ(expectedBoundaryEdges(sd, rates),
+                      static_cast<int64_t>(rate) * openEdges + (rate >= 3 ? rate * selfEdges : 0));
+        }
+        for (bool displaced : {false, true}) {
+            Displacement d = displaced ? heightOf(c) : Displacement{};
+            if (displaced && !d.active()) continue;
+            TessStats st;
+            TessMesh tm = tessellate(sd, rates, d, {}, &st);
+            checkTessellation(sd, rates, tm, &st, "rate " + std::to_string(rate) + (displaced ? " displaced" : ""));
+            // Exact triangle counts where the pattern is simple: quads 2r^2,
+            // Loop triangles r^2.
+            for (int f = 0; f < sd.numFaces(); ++f) {
+                if (!sd.faceHasLimit(f)) continue;
+                auto type = sd.factory().GetFaceParameterization(f).GetType();
+                uint32_t tris = tm.faceTriStart[f + 1] - tm.faceTriStart[f];
+                if (type == Bfr::Parameterization::QUAD) {
+                    EXPECT_EQ(tris, 2u * rate * rate) << "face " << f;
+                } else if (type == Bfr::Parameterization::TRI) {
+                    EXPECT_EQ(tris, 1u * rate * rate) << "face " << f;
+                }
+            }
+        }
+    }
+}
+
+TEST_P(HardMesh, AdaptiveThroughThePipeline) {
+    const json& c = entry("meshes", GetParam());
+    if (c["expect"] == "error") {
+        // Rejected by the reader: the pipeline passes the same one line on.
+        auto ps = prepareScene(sceneOf(c, true));
+        ASSERT_FALSE(ps.ok());
+        EXPECT_TRUE(matches(ps.error().message, c["error"].get<std::string>())) << ps.error().message;
+        return;
+    }
+    for (bool withHeight : {false, true}) {
+        SCOPED_TRACE(withHeight ? "with height" : "without height");
+        Scene s = sceneOf(c, withHeight);
+        auto ps = prepareScene(s);
+        if (withHeight && c.contains("height_error")) {
+            ASSERT_FALSE(ps.ok());
+            EXPECT_TRUE(matches(ps.error().message, c["height_error"].get<std::string>())) << ps.error().message;
+            continue;
+        }
+        if (withHeight && !c.contains("height")) continue;
+        ASSERT_TRUE(ps.ok()) << ps.error().message;
+        auto cam = sceneCamera(ps.value());
+        ASSERT_TRUE(cam.ok()) << cam.error().message;
+        // Loop meshes stay on their control faces: Subdivision::refined()
+        // crashes on them (HardKnownBugs.DISABLED_LoopPatchesDoNotCrash).
+        const int level = ps->subdivision->mesh().scheme == Scheme::Loop ? 0 : autoPatchLevel(*ps->subdivision);
+        auto patches = ps->patches(level);
+        ASSERT_TRUE(patches.ok()) << patches.error().message;
+        const Subdivision& sd = *patches.value();
+        LodOptions lo;
+        lo.tolerancePx = 1.0;
+        lo.maxRate = 16;
+        AdaptiveResult res = tessellateAdaptive(sd, ps->displacement(), cam.value(), lo);
+        checkTessellation(sd, res.rates, res.mesh, nullptr, "adaptive");
+        EXPECT_EQ(res.lod.facesVisible + res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing, limitFaces(sd));
+        EXPECT_TRUE(std::isfinite(res.error.maxPx) && std::isfinite(res.error.meanPx) && std::isfinite(res.error.p99Px))
+            << res.error.maxPx;
+        for (int e : res.rates.edge) ASSERT_TRUE(e >= 1 && e <= lo.maxRate) << e;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, HardMesh, ::testing::ValuesIn(names("meshes")), [](const auto& p) {
+    std::string s = p.param;
+    for (char& ch : s)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return s;
+});
+
+// ---- precision --------------------------------------------------------------
+
+namespace {
+struct Tess {
+    std::unique_ptr<Subdivision> sd;
+    TessMesh tm;
+};
+Tess uniformOf(const std::string& name, int rate, bool displaced) {
+    const json& c = entry("meshes", name);
+    Tess t;
+    auto sd = Subdivision::create(loadCase(c));
+    EXPECT_TRUE(sd.ok());
+    if (!sd.ok()) return t;
+    t.sd = std::move(sd.value());
+    t.tm = tessellate(*t.sd, uniformRates(*t.sd, rate), displaced ? heightOf(c) : Displacement{});
+    return t;
+}
+}  // namespace
+
+// Scaling or moving the model changes nothing but the coordinates: the
+// tessellation of pole5 at 1e-6, 1e6, and 1e6 away from the origin, mapped
+// back, matches the original to the stated fractions of the model size.
+TEST(HardPrecision, ScaleAndOffsetInvariance) {
+    Tess ref = uniformOf("pole5", 4, true);
+    // Tolerances: pure scaling is exact to a few ulps of the model size;
+    // with an offset the coordinates carry 1e6 and the error is a few tens of
+    // ulps of 1e6 (2.3e-10 each), i.e. 1e-9 of a size-3.5 model and 1e-6 of
+    // a size-3.5e-3 one. Normals are floats.
+    struct C { const char* name; double scale; glm::dvec3 offset; double posTol, normalTol; };
+    for (C c : {C{"scale_1e-6", 1e-6, {0, 0, 0}, 1e-14, 1e-6}, C{"scale_1e6", 1e6, {0, 0, 0}, 1e-14, 1e-6},
+                C{"offset_1e6", 1.0, {1e6, 1e6, 1e6}, 4e-9, 1e-6},
+                C{"offset_1e6_scale_1e-3", 1e-3, {1e6, 0, 0}, 4e-6, 1e-3}}) {
+        Tess t = uniformOf(c.name, 4, true);
+        ASSERT_EQ(t.tm.numVertices(), ref.tm.numVertices()) << c.name;
+        ASSERT_EQ(t.tm.indices, ref.tm.indices) << c.name;
+        double worstP = 0, worstN = 0;
+        for (size_t i = 0; i < ref.tm.numVertices(); ++i) {
+            glm::dvec3 back = (t.tm.P[i] - c.offset) / c.scale;
+            worstP = std::max(worstP, glm::length(back - ref.tm.P[i]));
+            worstN = std::max(worstN, static_cast<double>(glm::length(t.tm.N[i] - ref.tm.N[i])));
+        }
+        const double diag = 2 * std::sqrt(3.0);  // pole5 spans [-1, 1]^3
+        EXPECT_LE(worstP / diag, c.posTol) << c.name;
+        EXPECT_LE(worstN, c.normalTol) << c.name;
+        EXPECT_EQ(countBoundaryEdges(t.tm), 0) << c.name;
+        EXPECT_TRUE(frameIsSound(t.tm)) << c.name;
+        std::printf("%-22s position error %.3g of the size, normal error %.3g\n", c.name, worstP / diag, worstN);
+    }
+}
+
+// Height scale 0 displaces nothing: the same bits as no height map. A huge
+// scale (5000x the model) stays finite and closed.
+TEST(HardPrecision, HeightScaleZeroAndHuge) {
+    Tess plain = uniformOf("pole5", 4, false);
+    Tess zero = uniformOf("height_scale_0", 4, true);
+    EXPECT_TRUE(sameBits(plain.tm, zero.tm));
+    Tess huge = uniformOf("height_scale_huge", 4, true);
+    EXPECT_TRUE(frameIsSound(huge.tm));
+    EXPECT_EQ(countBoundaryEdges(huge.tm), 0);
+    EXPECT_EQ(boundaryEdgesByPosition(huge.tm), 0);
+    double maxOff = 0;
+    for (float o : huge.tm.offset) maxOff = std::max(maxOff, std::abs(static_cast<double>(o)));
+    EXPECT_GT(maxOff, 1e3);  // it really is displaced by thousands of model sizes
+}
+
+// ---- textures -----------------------------------------------------------------
+
+namespace {
+class HardTexture : public ::testing::TestWithParam<std::string> {};
+}
+
+TEST_P(HardTexture, LoadsOrSaysWhy) {
+    const json& t = entry("textures", GetParam());
+    auto img = loadImage(path(t["file"].get<std::string>()));
+    if (t["expect"] == "error") {
+        ASSERT_FALSE(img.ok());
+        EXPECT_TRUE(matches(img.error().message, t["error"].get<std::string>())) << img.error().message;
+        EXPECT_EQ(img.error().message.find('\n'), std::string::npos);
+        return;
+    }
+    ASSERT_TRUE(img.ok()) << img.error().message;
+    EXPECT_EQ(img->width, t["width"].get<int>());
+    EXPECT_EQ(img->height, t["height"].get<int>());
+    EXPECT_EQ(img->channels, t["channels"].get<int>());
+    EXPECT_EQ(img->bitsPerChannel, t["bits"].get<int>());
+    auto hm = HeightMap::fromImage(img.value());
+    ASSERT_TRUE(hm.ok());
+    EXPECT_NEAR(hm->minValue(), t["min"].get<double>(), 1e-6);
+    EXPECT_NEAR(hm->maxValue(), t["max"].get<double>(), 1e-6);
+    // Displacing the closed pole5 sphere with it: finite and closed.
+    auto sd = Subdivision::create(loadCase(entry("meshes", "pole5")));
+    ASSERT_TRUE(sd.ok());
+    Displacement d{&hm.value(), 0.1, 0.5};
+    TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), 3), d);
+    EXPECT_TRUE(frameIsSound(tm));
+    EXPECT_EQ(countBoundaryEdges(tm), 0);
+    EXPECT_EQ(boundaryEdgesByPosition(tm), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, HardTexture, ::testing::ValuesIn(names("textures")));
+
+// Exact texel values where the format is exact: 16-bit PNG, 1x1, 1000x3.
+TEST(HardTextureValues, SixteenBitAndOddSizes) {
+    auto img = loadImage(path("textures/ramp16.png"));
+    ASSERT_TRUE(img.ok());
+    // File row y (from the top) is Image row H-1-y; value x*4096 + y.
+    for (int y : {0, 7, 15})
+        for (int x : {0, 1, 15})
+            EXPECT_FLOAT_EQ(img->at(x, 15 - y, 0), static_cast<float>((x * 4096 + y) / 65535.0)) << x << "," << y;
+    auto one = loadImage(path("textures/one_by_one.png"));
+    ASSERT_TRUE(one.ok());
+    auto h1 = HeightMap::fromImage(one.value());
+    ASSERT_TRUE(h1.ok());
+    for (double s : {-3.7, 0.0, 0.5, 1.0, 12.25}) EXPECT_FLOAT_EQ(static_cast<float>(h1->sample(s, s * 0.3)), 200.0f / 255);
+    HeightSample g = h1->sampleGrad(0.3, 0.9);
+    EXPECT_EQ(g.dhds, 0.0);
+    EXPECT_EQ(g.dhdt, 0.0);
+    auto wide = loadImage(path("textures/wide_1000x3.png"));
+    ASSERT_TRUE(wide.ok());
+    EXPECT_FLOAT_EQ(wide->at(999, 1, 0), 1.0f);
+    EXPECT_FLOAT_EQ(wide->at(500, 2, 0), static_cast<float>((500 * 255 / 999) / 255.0));
+}
+
+// ---- views ----------------------------------------------------------------------
+
+namespace {
+class HardView : public ::testing::TestWithParam<std::string> {};
+glm::dvec3 vec3(const json& a) { return {a[0].get<double>(), a[1].get<double>(), a[2].get<double>()}; }
+}  // namespace
+
+TEST_P(HardView, AdaptiveOrClearError) {
+    const json& v = entry("views", GetParam());
+    auto cam = Camera::make(vec3(v["eye"]), vec3(v["target"]), vec3(v["up"]), v["fov"].get<double>(), 320, 240);
+    if (v["expect"] == "error") {
+        ASSERT_FALSE(cam.ok());
+        EXPECT_TRUE(matches(cam.error().message, v["error"].get<std::string>())) << cam.error().message;
+        EXPECT_EQ(cam.error().message.find('\n'), std::string::npos);
+        return;
+    }
+    ASSERT_TRUE(cam.ok()) << cam.error().message;
+    const json& c = entry("meshes", v["mesh"].get<std::string>());
+    auto ps = prepareScene(sceneOf(c, true));
+    ASSERT_TRUE(ps.ok()) << ps.error().message;
+    Camera camera = cam.value();
+    camera.fitClipPlanes(ps->displacedBounds);
+    auto patches = ps->patches(autoPatchLevel(*ps->subdivision));
+    ASSERT_TRUE(patches.ok());
+    const Subdivision& sd = *patches.value();
+    for (CullMode cull : {CullMode::Reduce, CullMode::Drop}) {
+        LodOptions lo;
+        lo.maxRate = 16;
+        lo.cull = cull;
+        AdaptiveResult res = tessellateAdaptive(sd, ps->displacement(), camera, lo);
+        SCOPED_TRACE(cullModeName(cull));
+        EXPECT_TRUE(frameIsSound(res.mesh));
+        EXPECT_TRUE(std::isfinite(res.error.maxPx));
+        const int culled = res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing;
+        EXPECT_EQ(res.lod.facesVisible + culled, limitFaces(sd));
+        int faceCulledCount = 0;
+        for (uint8_t k : res.faceCulled) faceCulledCount += k != 0;
+        EXPECT_EQ(faceCulledCount, culled);
+        if (cull == CullMode::Reduce) {
+            // Nothing dropped: every face emits triangles; the only open edges
+            // are the mesh's own.
+            EXPECT_EQ(countBoundaryEdges(res.mesh), expectedBoundaryEdges(sd, res.rates));
+            for (int f = 0; f < sd.numFaces(); ++f)
+                EXPECT_GT(res.mesh.faceTriStart[f + 1], res.mesh.faceTriStart[f]) << "face " << f;
+        } else {
+            // Dropped faces are exactly the culled ones, and are counted.
+            for (int f = 0; f < sd.numFaces(); ++f)
+                EXPECT_EQ(res.mesh.faceTriStart[f + 1] == res.mesh.faceTriStart[f], res.faceCulled[f] != 0) << "face " << f;
+        }
+        if (v["name"] == "view_looking_away") {
+            EXPECT_EQ(res.lod.facesCulledFrustum, limitFaces(sd));
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, HardView, ::testing::ValuesIn(names("views")));
+
+// ---- threads ----------------------------------------------------------------------
+
+// Same output bits with 1 and N threads, uniform and adaptive, displaced, on
+// cases chosen for irregularity: a valence-64 pole, 16-gons, a fin, a
+// semi-sharp crease loop through poles, a model far from the origin, mirrored
+// UVs and a hole.
+TEST(HardThreads, SameBitsForOneAndManyThreads) {
+    for (const char* name : {"pole64", "ngon16_prism", "nonmanifold_fin", "crease_loop_pole6_semi", "offset_1e6",
+                             "uv_mirrored", "hole_middle", "catmark_nonman_verts"}) {
+        SCOPED_TRACE(name);
+        const json& c = entry("meshes", name);
+        auto ps = prepareScene(sceneOf(c, true));
+        ASSERT_TRUE(ps.ok()) << ps.error().message;
+        const Subdivision& base = *ps->subdivision;
+        std::vector<TessMesh> uni;
+        for (int threads : {1, 2, 5}) {
+            TessOptions to;
+            to.threads = threads;
+            uni.push_back(tessellate(base, uniformRates(base, 6), ps->displacement(), to));
+        }
+        EXPECT_TRUE(sameBits(uni[0], uni[1]));
+        EXPECT_TRUE(sameBits(uni[0], uni[2]));
+        auto cam = sceneCamera(ps.value());
+        ASSERT_TRUE(cam.ok());
+        auto patches = ps->patches(autoPatchLevel(base));
+        ASSERT_TRUE(patches.ok());
+        std::vector<AdaptiveResult> ad;
+        for (int threads : {1, 3}) {
+            LodOptions lo;
+            lo.maxRate = 16;
+            lo.threads = threads;
+            ad.push_back(tessellateAdaptive(*patches.value(), ps->displacement(), cam.value(), lo));
+        }
+        EXPECT_EQ(ad[0].rates.edge, ad[1].rates.edge);
+        EXPECT_EQ(ad[0].rates.inner, ad[1].rates.inner);
+        EXPECT_TRUE(sameBits(ad[0].mesh, ad[1].mesh));
+        EXPECT_EQ(ad[0].error.maxPx, ad[1].error.maxPx);
+        EXPECT_EQ(ad[0].faceErrorPx, ad[1].faceErrorPx);
+    }
+}
+
+// ---- known bugs outside this area (see docs/hard_cases.md) ------------------------
+
+// OpenSubdiv 3.5.0's Bfr::IrregularPatchBuilder reads uninitialised memory
+// for face 48 of catmark_val2_interior (line 292: a hexagon with valence-2
+// vertices, a boundary and sharpness-5 creases; OpenSubdiv PR 1301 fixed it
+// upstream). FaceEvaluator::bind() on that face segfaults in about half of
+// the runs (`subdisp tessellate --mesh models/opensubdiv/catmark_val2_interior.obj
+// --uniform 2` exits with SIGSEGV 6 times out of 10; valgrind shows the
+// uninitialised reads in Vtr::Level::findEdge on every run). The fix belongs
+// in src/core/subdivision.cpp (detect the configuration and evaluate such
+// faces another way, or reject the mesh with one clear line).
+TEST(HardKnownBugs, DISABLED_Val2InteriorFace48DoesNotCrash) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_val2_interior.obj");
+    for (int run = 0; run < 20; ++run) {
+        auto sd = Subdivision::create(m);
+        ASSERT_TRUE(sd.ok());
+        TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), 4), Displacement{});
+        EXPECT_TRUE(allFinite(tm));
+    }
+}
+
+// A face that lists a vertex twice in a row (`f a b b c`, found in
+// OpenSubdiv's catmark_nonman_edges and catmark_nonman_quadpole64) has a
+// self-edge b-b. tessellate() gives it r segments whose r-1 inner points get
+// position ids of their own although point k and point r-k coincide, so the
+// closed repeated_vertex tetrahedron comes out with 5 open edges per face at
+// rate 5 (countBoundaryEdges 20; `subdisp tessellate --uniform 2` says "16
+// boundary edges (open)"), while welding by position finds 0. The fix belongs
+// in src/core/tessellate.cpp (weld the folded points of a self-edge).
+TEST(HardKnownBugs, DISABLED_SelfEdgesFoldShut) {
+    auto sd = Subdivision::create(loadCase(entry("meshes", "repeated_vertex")));
+    ASSERT_TRUE(sd.ok());
+    for (int rate : {3, 4, 5, 8}) {
+        TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), rate), Displacement{});
+        EXPECT_EQ(boundaryEdgesByPosition(tm), 0) << rate;
+        EXPECT_EQ(countBoundaryEdges(tm), 0) << rate;
+    }
+}
+
+// With `t interpolateboundary 1/0/0 0` (boundary interpolation none) the 12
+// boundary faces of a 4x4 plane have no limit surface and emit nothing. Far
+// tags them as holes, so Subdivision's summary says holes = 12 (the file
+// tags none; `subdisp tessellate --stats` reports "holes": 12) and the
+// warning "12 boundary faces have no limit surface" is never given
+// (subdivision.cpp computes it as facesWithoutLimit - holes = 0): 12 of 16
+// faces vanish silently. The fix belongs in src/core/subdivision.cpp (count
+// the mesh's hole tags, not Far's IsFaceHole).
+TEST(HardKnownBugs, DISABLED_BoundaryNoneFacesAreWarnedNotCountedAsHoles) {
+    std::vector<std::string> warnings;
+    auto sd = Subdivision::create(loadCase(entry("meshes", "boundary_none")), &warnings);
+    ASSERT_TRUE(sd.ok());
+    EXPECT_EQ(sd.value()->summary().facesWithoutLimit, 12);
+    EXPECT_EQ(sd.value()->summary().holes, 0);
+    bool warned = false;
+    for (const std::string& w : warnings) warned |= w.find("12 boundary faces have no limit surface") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+// Subdivision::refined() (the patches of the adaptive rule) reads
+// Refinement::_faceChildVertIndex out of range on a Loop mesh (Loop faces
+// have no child vertex; subdivision.cpp:289 asks every face for one) and
+// segfaults: `subdisp tessellate --mesh tris_loop.obj --scheme loop` (the
+// default adaptive mode, auto patch level 3) dies with SIGSEGV; with
+// --patch-level 0 it works. The fix belongs in src/core/subdivision.cpp
+// (skip face children for Loop).
+TEST(HardKnownBugs, DISABLED_LoopPatchesDoNotCrash) {
+    auto sd = Subdivision::create(loadCase(entry("meshes", "tris_loop")));
+    ASSERT_TRUE(sd.ok());
+    for (int level : {1, 2, 3}) {
+        auto r = Subdivision::refined(*sd.value(), level);
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        EXPECT_EQ(r.value()->numFaces(), 20 << (2 * level));
+    }
+}
