@@ -83,6 +83,9 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
     const Projector proj(cam);
     const double imageDiag = std::hypot(cam.width, cam.height);
     const int texW = disp.active() ? disp.map->width() : 0, texH = disp.active() ? disp.map->height() : 0;
+    // Samples per texel crossed: a bilinear height has creases at texel
+    // borders (two samples per texel); a Catmull-Rom height is C1 (one).
+    const double perTexel = disp.active() && disp.map->filter() == HeightFilter::CatmullRom ? 1.0 : 2.0;
     if (faceSamples) faceSamples->resize(nF);
     tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(sd); });
     const Bfr::Tessellation::Options topts = Bfr::Tessellation::Options().SetFacetSize(3);
@@ -150,7 +153,7 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
                     glm::dvec2 d = st[(j + 1) % 3] - st[j];
                     span = std::max(span, std::hypot(d.x * texW, d.y * texH));
                 }
-                n = std::clamp(static_cast<int>(std::ceil(2.0 * span)), opts.minSubdiv, opts.maxSubdiv);
+                n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
             }
             float triErr = 0;
             for (int a = 0; a <= n; ++a)
@@ -246,6 +249,7 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
     const Projector proj(cam);
     const double imageDiag = std::hypot(cam.width, cam.height);
     const int texW = disp.active() ? disp.map->width() : 0, texH = disp.active() ? disp.map->height() : 0;
+    const double perTexel = disp.active() && disp.map->filter() == HeightFilter::CatmullRom ? 1.0 : 2.0;
     struct Acc {
         double max = 0, sum = 0, seamMax = 0;
         int64_t n = 0;
@@ -288,7 +292,7 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
                         glm::dvec2 d = st[(j + 1) % 3] - st[j];
                         span = std::max(span, std::hypot(d.x * texW, d.y * texH));
                     }
-                    n = std::clamp(static_cast<int>(std::ceil(2.0 * span)), opts.minSubdiv, opts.maxSubdiv);
+                    n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
                 }
                 for (int a = 0; a <= n; ++a)
                     for (int b = 0; a + b <= n; ++b) {

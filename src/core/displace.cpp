@@ -112,7 +112,7 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
 
 glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp) {
     LimitSample s;
-    ev.evaluate(u, v, s, false);
+    ev.evaluatePositionUV(u, v, s.P, s.Du, s.Dv, s.uv);
     if (!disp.active()) return s.P;
     glm::dvec3 N = glm::cross(s.Du, s.Dv);
     double sc = std::max(glm::length(s.Du), glm::length(s.Dv));

@@ -549,6 +549,36 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
     }
 }
 
+void FaceEvaluator::evaluatePositionUV(double u, double v, glm::dvec3& P, glm::dvec3& Du, glm::dvec3& Dv,
+                                       glm::dvec2& uv) const {
+    const double c[2] = {u, v};
+    if (posKind_ == 1) evalBSpline<3>(posPatch_.data(), u, v, &P.x, &Du.x, &Dv.x, nullptr, nullptr, nullptr);
+    else pos_.Evaluate(c, posPatch_.data(), 3, &P.x, &Du.x, &Dv.x);
+    if (uvKind_ == 1) {
+        double b[4], d[4], dd[4], bv[4];
+        bsplineBasis(u, b, d, dd);
+        bsplineBasis(v, bv, d, dd);
+        double x = 0, y = 0;
+        for (int i = 0; i < 4; ++i) {
+            double rx = 0, ry = 0;
+            for (int j = 0; j < 4; ++j) {
+                rx += b[j] * uvPatch_[2 * (4 * i + j)];
+                ry += b[j] * uvPatch_[2 * (4 * i + j) + 1];
+            }
+            x += bv[i] * rx;
+            y += bv[i] * ry;
+        }
+        uv = {x, y};
+    } else if (uvKind_ == 2) {
+        glm::dvec2 du, dv;
+        evalBilinear<2>(uvPatch_.data(), u, v, &uv.x, &du.x, &dv.x);
+    } else if (haveUV_) {
+        uv_.Evaluate(c, uvPatch_.data(), 2, &uv.x);
+    } else {
+        uv = glm::dvec2(0);
+    }
+}
+
 void FaceEvaluator::controlBounds(glm::dvec3& lo, glm::dvec3& hi) const {
     pos_.BoundControlPoints(posPatch_.data(), 3, &lo.x, &hi.x);
 }

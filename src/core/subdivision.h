@@ -124,6 +124,9 @@ public:
     Bfr::Parameterization parameterization() const { return pos_.GetParameterization(); }
     // (u, v) must lie in the face's parameter domain.
     void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
+    // Position, first derivatives and the UV value only (no UV derivatives,
+    // no second derivatives): what a position on the displaced surface needs.
+    void evaluatePositionUV(double u, double v, glm::dvec3& P, glm::dvec3& Du, glm::dvec3& Dv, glm::dvec2& uv) const;
     // Control-point bounds of the bound face (the limit surface lies inside).
     void controlBounds(glm::dvec3& lo, glm::dvec3& hi) const;
     // Bounds of the UV patch points (the limit UVs of the face lie inside);
