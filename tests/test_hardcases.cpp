@@ -492,3 +492,106 @@ TEST(HardKnownBugs, DISABLED_LoopPatchesDoNotCrash) {
         EXPECT_EQ(r.value()->numFaces(), 20 << (2 * level));
     }
 }
+
+// ---- docs/hard_cases.md -------------------------------------------------------------
+
+namespace {
+std::string md(std::string s) {  // one table cell
+    for (char& ch : s)
+        if (ch == '|' || ch == '\n') ch = ' ';
+    return s;
+}
+// A library message with the absolute directories removed; warnings also
+// lose the "FILE: " they start with (the row names the file).
+std::string shortMessage(const std::string& m, const std::string& file) {
+    std::string s = stripDirs(m);
+    const std::string prefix = stripDirs(path(file)) + ": ";
+    if (s.rfind(prefix, 0) == 0 && s.find(':', prefix.size()) == std::string::npos) s = s.substr(prefix.size());
+    return s;
+}
+}  // namespace
+
+// The behaviour tables of docs/hard_cases.md, regenerated from what the
+// library does and compared with the file (SUBDISP_UPDATE_DOCS=1 rewrites).
+TEST(HardDocs, TablesAreCurrent) {
+    std::ostringstream meshes;
+    meshes << "| case | group | what | faces | result (undisplaced, uniform rate 4) |\n|---|---|---|---|---|\n";
+    for (const json& c : manifest()["meshes"]) {
+        const std::string file = c["file"].get<std::string>();
+        meshes << "| `" << c["name"].get<std::string>() << "` | " << c["group"].get<std::string>() << " | "
+               << md(c["what"].get<std::string>()) << " | " << c["faces"].get<int>() << " | ";
+        if (c.contains("disabled")) {
+            meshes << "**crashes** (not run): " << md(c["disabled"].get<std::string>()) << " |\n";
+            continue;
+        }
+        MeshReadOptions o;
+        o.scheme = schemeOf(c);
+        auto r = readMesh(path(file), o);
+        if (!r.ok()) {
+            meshes << "rejected: `" << md(stripDirs(r.error().message)) << "` |\n";
+            continue;
+        }
+        std::vector<std::string> warnings = r->warnings;
+        auto sd = Subdivision::create(r->mesh, &warnings);
+        if (!sd.ok()) {
+            meshes << "rejected: `" << md(stripDirs(sd.error().message)) << "` |\n";
+            continue;
+        }
+        TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), 4), Displacement{});
+        const int64_t open = countBoundaryEdges(tm);
+        meshes << tm.numVertices() << " vertices, " << tm.numTriangles() << " triangles, "
+               << (open ? std::to_string(open) + " boundary edges" : std::string("watertight"));
+        const int noLimit = sd.value()->summary().facesWithoutLimit;
+        if (noLimit) meshes << "; faces without limit: " << noLimit;
+        for (const std::string& w : warnings) meshes << "; warns `" << md(shortMessage(w, file)) << "`";
+        if (c.contains("height_error")) {
+            Scene s = sceneOf(c, true);
+            auto ps = prepareScene(s);
+            meshes << "; with a height map: `" << md(ps.ok() ? std::string("ok") : stripDirs(ps.error().message)) << "`";
+        }
+        meshes << " |\n";
+    }
+    EXPECT_TRUE(docsSection("meshes", meshes.str()));
+
+    std::ostringstream tex;
+    tex << "| case | what | result |\n|---|---|---|\n";
+    for (const json& t : manifest()["textures"]) {
+        tex << "| `" << t["name"].get<std::string>() << "` | " << md(t["what"].get<std::string>()) << " | ";
+        auto img = loadImage(path(t["file"].get<std::string>()));
+        if (!img.ok()) {
+            tex << "rejected: `" << md(stripDirs(img.error().message)) << "` |\n";
+            continue;
+        }
+        auto hm = HeightMap::fromImage(img.value());
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%dx%d, %d channel%s, %d-bit%s; heights [%.4g, %.4g]", img->width, img->height,
+                      img->channels, img->channels > 1 ? "s" : "", img->bitsPerChannel, img->isFloat ? " float" : "",
+                      hm.ok() ? hm->minValue() : 0.0, hm.ok() ? hm->maxValue() : 0.0);
+        tex << buf << " |\n";
+    }
+    EXPECT_TRUE(docsSection("textures", tex.str()));
+
+    std::ostringstream views;
+    views << "| case | what | result (adaptive, 320x240, 1 px, max rate 16, cull reduce) |\n|---|---|---|\n";
+    for (const json& v : manifest()["views"]) {
+        views << "| `" << v["name"].get<std::string>() << "` | " << md(v["what"].get<std::string>()) << " | ";
+        auto cam = Camera::make(vec3(v["eye"]), vec3(v["target"]), vec3(v["up"]), v["fov"].get<double>(), 320, 240);
+        if (!cam.ok()) {
+            views << "rejected: `" << md(cam.error().message) << "` |\n";
+            continue;
+        }
+        auto ps = prepareScene(sceneOf(entry("meshes", v["mesh"].get<std::string>()), true));
+        ASSERT_TRUE(ps.ok());
+        Camera camera = cam.value();
+        camera.fitClipPlanes(ps->displacedBounds);
+        auto patches = ps->patches(autoPatchLevel(*ps->subdivision));
+        ASSERT_TRUE(patches.ok());
+        LodOptions lo;
+        lo.maxRate = 16;
+        AdaptiveResult res = tessellateAdaptive(*patches.value(), ps->displacement(), camera, lo);
+        views << "`" << v["mesh"].get<std::string>() << "`: " << limitFaces(*patches.value()) << " patches, "
+              << res.lod.facesVisible << " visible, " << res.lod.facesCulledFrustum << " frustum-culled, "
+              << res.lod.facesCulledBackfacing << " back-facing; " << countBoundaryEdges(res.mesh) << " boundary edges |\n";
+    }
+    EXPECT_TRUE(docsSection("views", views.str()));
+}

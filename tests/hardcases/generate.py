@@ -605,7 +605,7 @@ zf.f[2] = (zf.f[2][0], [zf.uv((0.3, 0.3))] * 4)
 add_mesh("uv_zero_area_face", "uv", "box with one face whose 4 UVs coincide", zf)
 mir = pole_sphere(4)
 mir.vt = [(1 - abs(2 * s - 1), t) for s, t in mir.vt]
-add_mesh("uv_mirrored", "uv", "pole4 sphere with u mirrored on one half (u = 1 - |2s - 1|)", mir)
+add_mesh("uv_mirrored", "uv", "pole4 sphere with u mirrored on one half (u = 1 - abs(2s - 1))", mir)
 add_mesh("uv_seams", "uv", "3x3x3 box, every side its own UV chart (seams on all 12 box edges)", box(div=3))
 out = pole_sphere(5)
 out.vt = [(10 * s - 3.7, 7 * t + 2.2) for s, t in out.vt]

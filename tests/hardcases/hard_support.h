@@ -5,13 +5,17 @@
 #pragma once
 
 #include <array>
+#include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -187,6 +191,32 @@ inline ::testing::AssertionResult sameBits(const TessMesh& a, const TessMesh& b)
     if (!eq(a.faceTriStart, b.faceTriStart) || !eq(a.faceVertStart, b.faceVertStart))
         return ::testing::AssertionFailure() << "face ranges differ";
     return ::testing::AssertionSuccess();
+}
+
+// docs/hard_cases.md holds generated sections between
+//   <!-- BEGIN generated: NAME ... -->  and  <!-- END generated: NAME -->
+// The tests produce the text and compare; SUBDISP_UPDATE_DOCS=1 in the
+// environment rewrites the section instead (then review the diff).
+inline ::testing::AssertionResult docsSection(const std::string& name, const std::string& text) {
+    const std::string file = SUBDISP_MODELS "/../docs/hard_cases.md";
+    std::ifstream in(file);
+    if (!in) return ::testing::AssertionFailure() << file << ": cannot read";
+    std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string begin = "<!-- BEGIN generated: " + name, end = "<!-- END generated: " + name + " -->";
+    size_t b = doc.find(begin), e = doc.find(end);
+    if (b == std::string::npos || e == std::string::npos || e < b)
+        return ::testing::AssertionFailure() << file << ": no section " << name;
+    b = doc.find('\n', b) + 1;
+    if (doc.compare(b, e - b, text) == 0) return ::testing::AssertionSuccess();
+    const char* upd = std::getenv("SUBDISP_UPDATE_DOCS");
+    if (upd && std::string(upd) == "1") {
+        doc.replace(b, e - b, text);
+        std::ofstream(file, std::ios::binary) << doc;
+        return ::testing::AssertionSuccess() << "rewrote " << name;
+    }
+    return ::testing::AssertionFailure()
+           << file << ": section '" << name << "' is out of date; re-run this test with SUBDISP_UPDATE_DOCS=1 and "
+           << "review the diff. Generated text:\n" << text;
 }
 
 inline std::string baseName(const std::string& p) {
