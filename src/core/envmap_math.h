@@ -83,6 +83,17 @@ inline glm::dvec3 cubeFaceDirection(int face, double u, double v) {
     }
 }
 
+// r divided by its largest |component| (a power of two near it, so the
+// direction is unchanged bit for bit in its ratios): |r| of 1e300 or 1e-310
+// would overflow or underflow in glm::length. Zero stays zero.
+inline glm::dvec3 rescaled(glm::dvec3 r) {
+    double m = std::max({std::abs(r.x), std::abs(r.y), std::abs(r.z)});
+    if (!(m > 0) || !std::isfinite(m)) return r;
+    int e;
+    std::frexp(m, &e);
+    return {std::ldexp(r.x, -e), std::ldexp(r.y, -e), std::ldexp(r.z, -e)};
+}
+
 // Sphere map in polar coordinates (the mirror-ball picture): a direction at
 // angle theta from the map's axis +Z (toward the photographer) and azimuth
 // phi = atan2(y, x) lands at radius rho = sin(theta/2) in the unit disc:
@@ -92,6 +103,7 @@ inline glm::dvec3 cubeFaceDirection(int face, double u, double v) {
 // r = +Z maps to the centre (0.5, 0.5); r = -Z is the whole rim, and phi is
 // taken as 0 there (u = 1, v = 0.5), as anywhere x = y = 0.
 inline glm::dvec2 sphereMapUV(glm::dvec3 r) {
+    r = rescaled(r);
     double len = glm::length(r);
     if (!(len > 0)) return {0.5, 0.5};
     double cz = std::clamp(r.z / len, -1.0, 1.0);
@@ -110,6 +122,7 @@ inline glm::dvec2 sphereMapUV(glm::dvec3 r) {
 // u = 0.75, the seam u = 0|1 is +Z; v = 1 is straight up (+Y). At the poles
 // (x = z = 0) u is 0.5.
 inline glm::dvec2 equirectUV(glm::dvec3 r) {
+    r = rescaled(r);
     double len = glm::length(r);
     if (!(len > 0)) return {0.5, 0.5};
     double y = std::clamp(r.y / len, -1.0, 1.0);

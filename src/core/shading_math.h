@@ -62,13 +62,17 @@ inline double specularExponent(double mapValue, SpecularKind kind, double shinin
 // encodes n = 2c - 1, i.e. c = n/2 + 0.5 (byte = round(255 (n/2 + 0.5))).
 // +Y maps (OpenGL, glTF) have green = +bitangent; -Y maps (DirectX) flip it.
 // strength scales the tilt: n' = normalize(n.x k, n.y k, n.z).
+// A zero vector (c = 0.5 grey: an unset texel) decodes to +Z. A strength so
+// large that the length overflows (|strength| ~ 1e154) leaves the pure tilt.
 inline glm::dvec3 decodeNormal(glm::dvec3 c, bool yUp = true, double strength = 1.0) {
     glm::dvec3 n = 2.0 * c - 1.0;
     if (!yUp) n.y = -n.y;
-    n.x *= strength;
-    n.y *= strength;
-    double len = glm::length(n);
-    return len > 1e-12 ? n / len : glm::dvec3(0, 0, 1);
+    glm::dvec3 m(n.x * strength, n.y * strength, n.z);
+    double len = glm::length(m);
+    if (std::isfinite(len)) return len > 1e-12 ? m / len : glm::dvec3(0, 0, 1);
+    glm::dvec2 t = glm::dvec2(n.x, n.y) * (strength < 0 ? -1.0 : 1.0);
+    double tl = glm::length(t);
+    return tl > 0 ? glm::dvec3(t / tl, 0.0) : glm::dvec3(0, 0, 1);
 }
 // Bytes in [0, 255].
 inline glm::ivec3 encodeNormal8(glm::dvec3 n) {
@@ -85,10 +89,14 @@ struct BlinnPhongTerms {
 };
 
 // One directional light plus ambient, as stated at the top.
+// When the light is exactly opposite the viewer (l = -v) the half vector is
+// undefined; the specular term is 0 there (n.l > 0 means the viewer is on
+// the other side), not normalize(0) = NaN.
 inline glm::dvec3 blinnPhong(const BlinnPhongTerms& t) {
     double ndl = glm::dot(t.n, t.l);
-    glm::dvec3 h = glm::normalize(t.l + t.v);
-    double ndh = std::max(glm::dot(t.n, h), 0.0);
+    glm::dvec3 hv = t.l + t.v;
+    double hl = glm::length(hv);
+    double ndh = hl > 1e-12 ? std::max(glm::dot(t.n, hv / hl), 0.0) : 0.0;
     glm::dvec3 I = t.ka * t.ambient * t.albedo * t.aoAmbient + t.kd * t.light * t.albedo * std::max(ndl, 0.0) * t.aoDiffuse;
     if (ndl > 0) I += t.ks * t.light * std::pow(ndh, t.exponent);
     return I;
