@@ -243,10 +243,12 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
         bool flat = s.mode == RenderMode::Flat;
         bool useNormal = !flat && m.normal &&
                          s.normalMap.value_or(s.mode == RenderMode::NormalMap);
-        u.b("u_hasAlbedo", !flat && m.albedo);
-        u.b("u_hasSpecular", !flat && m.specular);
+        const bool albedo = !flat && m.albedo && s.useAlbedo, specular = !flat && m.specular && s.useSpecular,
+                   ao = !flat && m.ao && s.useAo;
+        u.b("u_hasAlbedo", albedo);
+        u.b("u_hasSpecular", specular);
         u.b("u_hasNormal", useNormal);
-        u.b("u_hasAo", !flat && m.ao);
+        u.b("u_hasAo", ao);
         u.b("u_useNormalMap", useNormal);
         u.v3("u_baseColor", glm::dvec3(mp.baseColor));
         u.f("u_ka", mp.ka);
@@ -261,10 +263,10 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
         u.f("u_normalStrength", mp.normalStrength);
         u.f("u_aoStrength", mp.aoStrength);
         u.b("u_aoDiffuse", mp.aoDiffuse);
-        glBindTextureUnit(0, !flat ? m.albedo.id() : 0);
-        glBindTextureUnit(1, !flat ? m.specular.id() : 0);
+        glBindTextureUnit(0, albedo ? m.albedo.id() : 0);
+        glBindTextureUnit(1, specular ? m.specular.id() : 0);
         glBindTextureUnit(2, useNormal ? m.normal.id() : 0);
-        glBindTextureUnit(3, !flat ? m.ao.id() : 0);
+        glBindTextureUnit(3, ao ? m.ao.id() : 0);
 
         const Lights& L = in.lights;
         glm::dvec3 ld = glm::length(L.direction) > 0 ? glm::normalize(L.direction) : glm::dvec3(0, 0, 1);

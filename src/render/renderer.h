@@ -78,6 +78,9 @@ struct RenderSettings {
     // Normal map on top of the surface's own normal. nullopt: the mode's
     // default (on in NormalMap mode, off elsewhere; Flat never uses maps).
     std::optional<bool> normalMap;
+    // Switch the other material maps off (the viewer's per-map toggles);
+    // a map is used only when the Material has it AND its switch is on.
+    bool useAlbedo = true, useSpecular = true, useAo = true;
     bool background = true;                  // draw the environment (if any) behind (not in debug views)
     glm::vec3 clearColor{0.05f, 0.05f, 0.06f};  // linear, where no background is drawn
     bool encodeSrgb = false;                 // see the header comment

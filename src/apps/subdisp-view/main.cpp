@@ -1,0 +1,32 @@
+// subdisp-view: the interactive LOD viewer (docs/viewer.md). A thin main:
+// parse the arguments, run the viewer from the library beside it.
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "viewer.h"
+#include "viewer_options.h"
+
+int main(int argc, char** argv) {
+    using namespace subdisp::view;
+    CLI::App app{
+        "subdisp-view - interactive viewer of the adaptive tessellation: live tolerance, displaced vs parallax,\n"
+        "rate / error heatmaps, culled faces, frozen dicing camera, timings. Needs a display (X11 or Xvfb);\n"
+        "for pictures without one use `subdisp render`.",
+        "subdisp-view"};
+    ViewerArgs args;
+    addViewerOptions(app, args);
+    app.set_version_flag("--version", "subdisp-view 0.1.0");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        return fail(e.what() + std::string(" (see --help)"));
+    }
+    return runViewer(args);
+}

@@ -1,0 +1,816 @@
+#include "viewer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <epoxy/gl.h>
+// After epoxy: GLFW must not include a GL header of its own.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <imgui.h>
+#include <nlohmann/json.hpp>
+
+#include "core/image.h"
+#include "scene_edit.h"
+#include "viewer_impl.h"
+
+namespace subdisp::view {
+
+int fail(const std::string& message) {
+    std::fprintf(stderr, "subdisp-view: %s\n", message.c_str());
+    return 1;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// Files dropped on the window, collected by the GLFW callback (main thread,
+// inside glfwPollEvents) and handled by the frame loop.
+std::vector<std::string>* g_dropped = nullptr;
+void dropCallback(GLFWwindow*, int count, const char** paths) {
+    if (!g_dropped) return;
+    for (int i = 0; i < count; ++i)
+        if (paths[i]) g_dropped->push_back(paths[i]);
+}
+
+bool sameCamera(const Camera& a, const Camera& b) {
+    return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovyDeg == b.fovyDeg && a.width == b.width &&
+           a.height == b.height;
+}
+
+bool sameRequest(const LodRequest& a, const LodRequest& b) {
+    const LodOptions &x = a.lod, &y = b.lod;
+    return sameCamera(a.camera, b.camera) && x.tolerancePx == y.tolerancePx && x.maxRate == y.maxRate &&
+           x.cull == y.cull && x.threads == y.threads && x.maxIterations == y.maxIterations && x.measure == y.measure &&
+           x.patchLevel == y.patchLevel && a.heightScale == b.heightScale && a.midlevel == b.midlevel &&
+           a.displaced == b.displaced && a.undisplaced == b.undisplaced && a.baseRates == b.baseRates &&
+           a.edgeSegments == b.edgeSegments;
+}
+
+bool sameRates(const TessRates& a, const TessRates& b) {
+    return a.edge == b.edge && a.inner == b.inner && a.drop == b.drop;
+}
+
+EnvironmentType envTypeOf(const std::string& t) {
+    if (t == "sphere") return EnvironmentType::Sphere;
+    if (t == "cube") return EnvironmentType::Cube;
+    if (t == "equirect") return EnvironmentType::Equirect;
+    return EnvironmentType::None;
+}
+
+nlohmann::json vec3(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+}  // namespace
+
+// ---- setup ------------------------------------------------------------------
+
+bool Viewer::displaces() const { return ps_ && ps_->height && st_.heightScale != 0.0f; }
+
+Bounds3 Viewer::clipBounds() const {
+    Bounds3 b = ps_->controlBounds;
+    Displacement d;
+    d.map = ps_->height.get();
+    d.scale = st_.heightScale;
+    d.midlevel = st_.midlevel;
+    double off = d.active() ? d.maxAbsOffset() : 0.0;
+    b.lo -= glm::dvec3(off);
+    b.hi += glm::dvec3(off);
+    return b;
+}
+
+glm::ivec2 Viewer::viewSize(glm::ivec2 fb) const {
+    glm::ivec2 v = glm::max(fb, glm::ivec2(1));
+    if (st_.compare == Compare::Split) v.x = std::max(1, v.x / 2);
+    return v;
+}
+
+Camera Viewer::viewCamera(int width, int height) const { return orbit_.camera(width, height, clipBounds()); }
+
+const Environment* Viewer::environment() const {
+    if (!st_.environment) return nullptr;
+    const auto& e = envs_[static_cast<int>(st_.envType)];
+    return e ? &*e : nullptr;
+}
+
+void Viewer::message(const std::string& m, bool error) {
+    messages_.emplace_back(m, error);
+    while (messages_.size() > 8) messages_.pop_front();
+    if (error) std::fprintf(stderr, "subdisp-view: %s\n", m.c_str());
+}
+
+int Viewer::setup() {
+    auto built = cli::buildScene(args_.scene, args_.camera);
+    if (!built) return fail(built.error().message);
+    scene_ = built.value();
+    std::string where = scene_.path.empty() ? "subdisp-view" : scene_.path;
+    if (!args_.mode.empty() || !scene_.mode.empty())
+        if (!parseRenderMode(args_.mode.empty() ? scene_.mode : args_.mode, st_.mode))
+            return fail(where + ": unknown render mode '" + scene_.mode + "' (displaced, parallax, normal, flat)");
+    std::string pk = args_.parallax.empty() ? scene_.parallax : args_.parallax;
+    if (!parseParallaxKind(pk, st_.parallax))
+        return fail(where + ": unknown parallax variant '" + pk + "' (offset, steep, pom)");
+    std::string nm = args_.normalMap.empty() ? scene_.normalMap : args_.normalMap;
+    st_.normalMap = nm == "on" ? 1 : nm == "off" ? 2 : 0;
+    st_.compare = args_.compare == "split" ? Compare::Split : args_.compare == "ab" ? Compare::AB : Compare::None;
+    st_.baseRates = args_.baseRates == "same" ? BaseRates::SameAsDisplaced : BaseRates::Adaptive;
+    for (const std::string& o : args_.overlays) {
+        if (o == "wireframe") st_.wireframe = true;
+        if (o == "rates") st_.heat = Heat::Rates;
+        if (o == "error") st_.heat = Heat::Error;
+        if (o == "edges") st_.edges = true;
+        if (o == "culled") st_.culledTint = true;
+        if (o == "normals") st_.normals = true;
+        if (o == "frames") st_.frames = true;
+    }
+    st_.freeze = args_.freeze;
+    st_.preview = !args_.noPreview;
+    st_.showPanel = !args_.noPanel;
+    LodOptions lo = cli::lodOptions(args_.lod, scene_);
+    st_.tolerance = static_cast<float>(lo.tolerancePx);
+    st_.maxRate = lo.maxRate;
+    st_.cull = static_cast<int>(lo.cull);
+    st_.measure = lo.measure;
+    st_.patchLevel = lo.patchLevel;
+    st_.threads = lo.threads;
+    st_.heightScale = static_cast<float>(scene_.height.scale);
+    st_.midlevel = static_cast<float>(scene_.height.midlevel);
+    st_.exposure = static_cast<float>(scene_.exposure);
+    st_.shadows = scene_.parallaxShadows;
+    glm::dvec3 ld = scene_.light.direction;
+    if (glm::length(ld) > 0) {
+        ld = glm::normalize(ld);
+        st_.lightElevation = static_cast<float>(glm::degrees(std::asin(std::clamp(ld.y, -1.0, 1.0))));
+        st_.lightAzimuth = static_cast<float>(glm::degrees(std::atan2(ld.x, ld.z)));
+    }
+
+    // The scene before the window: a bad file is one line, display or not.
+    auto prepared = prepareScene(scene_);
+    if (!prepared) return fail(prepared.error().message);
+    ps_ = std::make_shared<const PreparedScene>(std::move(prepared.value()));
+    for (const auto& w : ps_->warnings) std::fprintf(stderr, "subdisp-view: warning: %s\n", w.c_str());
+    auto cam = sceneCamera(*ps_);
+    if (!cam) return fail(cam.error().message);
+    if (st_.mode == RenderMode::Parallax && !ps_->height)
+        return fail(where + ": parallax mode needs a height map (give --height FILE or a scene with height.map)");
+    baseDiag_ = std::max(ps_->controlBounds.diagonal(), 1e-9);
+
+    // ---- window, GL ----
+    WindowOptions wo;
+    wo.title = "subdisp-view - " + (scene_.path.empty() ? scene_.mesh : scene_.path);
+    wo.width = scene_.width;
+    wo.height = scene_.height_px;
+    int msaa = args_.msaa ? *args_.msaa : std::max(1, scene_.msaa);
+    wo.samples = msaa > 1 ? msaa : 0;
+    wo.vsync = !scriptMode();
+    auto ctx = createWindowContext(wo);
+    if (!ctx)
+        return fail("cannot open a window: " + ctx.error().message +
+                    "; without a display, render pictures headless with `subdisp render --scene FILE --out "
+                    "picture.png`");
+    ctx_ = std::move(ctx.value());
+    auto r = Renderer::create();
+    if (!r) return fail(r.error().message);
+    renderer_ = std::move(r.value());
+    auto o = OverlayRenderer::create();
+    if (!o) return fail(o.error().message);
+    overlays_ = std::move(o.value());
+
+    // ---- textures: what the scene names, plus --env-* ----
+    auto mat = Material::load(scene_.material);
+    if (!mat) return fail(mat.error().message);
+    material_ = std::move(mat.value());
+    auto addEnv = [&](const SceneEnvironment& se, const std::string& source) -> Status {
+        auto e = Environment::load(se);
+        if (!e) return e.error();
+        int t = static_cast<int>(e->type);
+        envs_[t] = std::move(e.value());
+        envSource_[t] = source;
+        return okStatus();
+    };
+    if (envTypeOf(scene_.environment.type) != EnvironmentType::None) {
+        std::string src = scene_.environment.type == "cube" ? std::filesystem::path(scene_.environment.faces[0])
+                                                                   .parent_path()
+                                                                   .filename()
+                                                                   .string()
+                                                            : std::filesystem::path(scene_.environment.file)
+                                                                  .filename()
+                                                                  .string();
+        if (Status s = addEnv(scene_.environment, "scene: " + src); !s) return fail(s.error().message);
+        st_.envType = envTypeOf(scene_.environment.type);
+    }
+    auto extra = [&](const std::string& type, const std::string& file, const std::vector<std::string>& faces) {
+        SceneEnvironment se = scene_.environment;
+        se.type = type;
+        se.file = file;
+        for (size_t k = 0; k < faces.size() && k < 6; ++k) se.faces[k] = faces[k];
+        return addEnv(se, std::filesystem::path(file.empty() ? faces[0] : file).filename().string());
+    };
+    if (!args_.envSphere.empty())
+        if (Status s = extra("sphere", args_.envSphere, {}); !s) return fail(s.error().message);
+    if (!args_.envEquirect.empty())
+        if (Status s = extra("equirect", args_.envEquirect, {}); !s) return fail(s.error().message);
+    if (args_.envCube.size() == 6)
+        if (Status s = extra("cube", "", args_.envCube); !s) return fail(s.error().message);
+    if (st_.envType == EnvironmentType::None)
+        for (EnvironmentType t : {EnvironmentType::Cube, EnvironmentType::Equirect, EnvironmentType::Sphere})
+            if (envs_[static_cast<int>(t)]) {
+                st_.envType = t;
+                break;
+            }
+    if (ps_->height) {
+        auto h = HeightTexture::create(*ps_->height, st_.heightScale, st_.midlevel);
+        if (!h) return fail(makeError(scene_.height.map, h.error().message).message);
+        heightTex_ = std::move(h.value());
+    }
+
+    // ---- camera, worker, UI ----
+    orbit_ = OrbitCamera::fromCamera(cam.value());
+    orbit_.setDistanceLimits(baseDiag_ * 1e-3, baseDiag_ * 1e3);
+    home_ = orbit_;
+    worker_ = std::make_unique<LodWorker>(ps_);
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // no imgui.ini in the working directory
+    ImGui::StyleColorsDark();
+    ImGui::GetStyle().WindowRounding = 0;
+    if (!ImGui_ImplGlfw_InitForOpenGL(ctx_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450"))
+        return fail("Dear ImGui: cannot initialise the GLFW / OpenGL 3 backends");
+    g_dropped = &drops_;
+    glfwSetDropCallback(ctx_->window(), dropCallback);
+    glCreateQueries(GL_TIME_ELAPSED, static_cast<GLsizei>(queries_.size()), queries_.data());
+    for (const std::string& d : args_.drops) drops_.push_back(d);
+    return 0;
+}
+
+// ---- the frame loop -----------------------------------------------------------
+
+int Viewer::run() {
+    if (int rc = setup(); rc != 0 || !ctx_) {
+        worker_.reset();
+        return rc ? rc : 1;
+    }
+    int rc = 0;
+    auto last = Clock::now();
+    for (uint64_t n = 0;; ++n) {
+        if (glfwWindowShouldClose(ctx_->window())) break;
+        bool lastFrame = scriptMode() && n + 1 >= static_cast<uint64_t>(args_.frames);
+        auto t0 = Clock::now();
+        frame(lastFrame);
+        if (n > 0 && !lastFrame) {
+            // Frame-to-frame wall time (the last frame waits for the worker).
+            cpuFrameMs_ = std::chrono::duration<double, std::milli>(t0 - last).count();
+            sumCpuMs_ += cpuFrameMs_;
+            ++countCpu_;
+        }
+        last = t0;
+        if (lastFrame) break;
+    }
+    // The last frame's GPU time (blocking read: we are done).
+    if (frameIndex_ > 0) {
+        glFinish();
+        GLuint q = queries_[(frameIndex_ - 1) % queries_.size()];
+        GLuint64 ns = 0;
+        glGetQueryObjectui64v(q, GL_QUERY_RESULT, &ns);
+        gpuMs_ = ns * 1e-6;
+        sumGpuMs_ += gpuMs_;
+        ++countGpu_;
+    }
+    if (scriptMode() && !args_.screenshot.empty() && !haveSurface_) {
+        std::string why = messages_.empty() ? "no tessellation finished" : messages_.back().first;
+        rc = fail("no surface to show in the screenshot: " + why);
+    }
+    if (screenshotFailed_) rc = 1;
+    if (!args_.stats.empty() && !writeStats()) rc = 1;
+
+    worker_.reset();
+    displacedGpu_ = {};
+    undisplacedGpu_ = {};
+    frustum_ = {};
+    renderer_.reset();
+    overlays_.reset();
+    material_ = {};
+    for (auto& e : envs_) e.reset();
+    heightTex_.reset();
+    glDeleteQueries(static_cast<GLsizei>(queries_.size()), queries_.data());
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    g_dropped = nullptr;
+    ctx_.reset();
+    return rc;
+}
+
+void Viewer::frame(bool last) {
+    glfwPollEvents();
+    std::vector<std::string> dropped;
+    dropped.swap(drops_);
+    for (const std::string& d : dropped) handleDrop(d);
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    bool interacting = handleInput(ImGui::GetIO().DeltaTime);
+    if (scriptMode() && args_.orbit != 0) orbit_.orbit(args_.orbit, 0);
+
+    glm::ivec2 fb = ctx_->framebufferSize();
+    if (fb.x <= 0 || fb.y <= 0) {  // minimised
+        ImGui::Render();
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        return;
+    }
+    lastFb_ = fb;
+    if (st_.freeze && !frozen_) {
+        glm::ivec2 v = viewSize(fb);
+        frozen_ = lastRequest_ ? lastRequest_->camera : viewCamera(v.x, v.y);
+        Camera c = *frozen_;
+        c.fitClipPlanes(clipBounds());
+        LineSet f = frustumLines(c, c.znear, c.zfar, glm::vec4(1.0f, 0.85f, 0.2f, 1.0f));
+        if (auto g = GpuLines::upload(f.points, f.colors)) frustum_ = std::move(g.value());
+        else message(g.error().message, true);
+    } else if (!st_.freeze && frozen_) {
+        frozen_.reset();
+    }
+    if (heightTex_) {
+        heightTex_->scale = st_.heightScale;
+        heightTex_->midlevel = st_.midlevel;
+    }
+    maybeSubmit(interacting);
+    if (last && !worker_->waitIdle(600000.0)) message("the tessellation did not finish in 10 minutes", true);
+    if (auto res = worker_->take()) integrate(std::move(res));
+
+    if (Status s = drawScene(fb); !s) message(s.error().message, true);
+    if (st_.showPanel) {
+        drawPanel();
+        drawHud();
+    }
+    ImGui::Render();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb.x, fb.y);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (screenshotRequested_) {
+        screenshotRequested_ = false;
+        char name[64];
+        std::snprintf(name, sizeof name, "subdisp-view-%03d.png", ++screenshotCounter_);
+        std::string path = (std::filesystem::path(args_.screenshotDir) / name).string();
+        if (Status s = takeScreenshot(path); !s) message(s.error().message, true);
+        else message("saved " + path);
+    }
+    if (last && !args_.screenshot.empty())
+        if (Status s = takeScreenshot(args_.screenshot); !s) {
+            message(s.error().message, true);
+            screenshotFailed_ = true;
+        }
+    ctx_->swapBuffers();
+}
+
+// Mouse: left drag orbits, right / middle (or shift + left) drag pans, the
+// wheel zooms. Keys in docs/viewer.md. True while the camera is being moved.
+bool Viewer::handleInput(double dt) {
+    ImGuiIO& io = ImGui::GetIO();
+    bool moved = false;
+    glm::ivec2 v = viewSize(lastFb_);
+    if (!io.WantCaptureMouse) {
+        ImVec2 d = io.MouseDelta;
+        bool haveDelta = std::isfinite(d.x) && std::isfinite(d.y) && (d.x != 0 || d.y != 0);
+        bool orbitDrag = ImGui::IsMouseDown(0) && !io.KeyShift;
+        bool panDrag = ImGui::IsMouseDown(1) || ImGui::IsMouseDown(2) || (ImGui::IsMouseDown(0) && io.KeyShift);
+        if (haveDelta && orbitDrag) {
+            orbit_.orbit(-0.3 * d.x, 0.3 * d.y);
+            moved = true;
+        } else if (haveDelta && panDrag) {
+            orbit_.pan(d.x, d.y, v.y);
+            moved = true;
+        }
+        if (io.MouseWheel != 0) {
+            orbit_.zoom(std::pow(0.9, io.MouseWheel));
+            moved = true;
+        }
+        dragging_ = orbitDrag || panDrag;
+    }
+    if (!io.WantCaptureKeyboard) {
+        double step = 90.0 * std::min(dt, 0.1);  // degrees per second of key hold
+        double px = 400.0 * std::min(dt, 0.1);
+        auto held = [](int k) { return ImGui::IsKeyDown(k); };
+        auto pressed = [](int k) { return ImGui::IsKeyPressed(k, false); };
+        if (io.KeyShift) {
+            double dx = (held(GLFW_KEY_RIGHT) ? 1 : 0) - (held(GLFW_KEY_LEFT) ? 1 : 0);
+            double dy = (held(GLFW_KEY_DOWN) ? 1 : 0) - (held(GLFW_KEY_UP) ? 1 : 0);
+            if (dx != 0 || dy != 0) orbit_.pan(dx * px, dy * px, v.y), moved = true;
+        } else {
+            double dyaw = (held(GLFW_KEY_LEFT) ? 1 : 0) - (held(GLFW_KEY_RIGHT) ? 1 : 0);
+            double dpitch = (held(GLFW_KEY_DOWN) ? 1 : 0) - (held(GLFW_KEY_UP) ? 1 : 0);
+            if (dyaw != 0 || dpitch != 0) orbit_.orbit(dyaw * step, dpitch * step), moved = true;
+        }
+        double z = 1.0 + 1.5 * std::min(dt, 0.1);
+        if (held(GLFW_KEY_W) || held(GLFW_KEY_PAGE_UP) || held(GLFW_KEY_EQUAL) || held(GLFW_KEY_KP_ADD))
+            orbit_.zoom(1.0 / z), moved = true;
+        if (held(GLFW_KEY_S) || held(GLFW_KEY_PAGE_DOWN) || held(GLFW_KEY_MINUS) || held(GLFW_KEY_KP_SUBTRACT))
+            orbit_.zoom(z), moved = true;
+        if (pressed(GLFW_KEY_R)) orbit_ = home_;
+        if (pressed(GLFW_KEY_F)) orbit_.fit(clipBounds(), static_cast<double>(v.x) / v.y);
+        if (pressed(GLFW_KEY_L)) st_.freeze = !st_.freeze;
+        if (pressed(GLFW_KEY_SPACE)) {
+            if (st_.compare != Compare::AB) st_.compare = Compare::AB;
+            else st_.abShowsParallax = !st_.abShowsParallax;
+        }
+        if (pressed(GLFW_KEY_B))
+            st_.compare = st_.compare == Compare::None ? Compare::Split
+                          : st_.compare == Compare::Split ? Compare::AB
+                                                          : Compare::None;
+        if (pressed(GLFW_KEY_1)) st_.mode = RenderMode::Displaced;
+        if (pressed(GLFW_KEY_2) && heightTex_) st_.mode = RenderMode::Parallax;
+        if (pressed(GLFW_KEY_3)) st_.mode = RenderMode::NormalMap;
+        if (pressed(GLFW_KEY_4)) st_.mode = RenderMode::Flat;
+        if (pressed(GLFW_KEY_G)) st_.wireframe = !st_.wireframe;
+        if (pressed(GLFW_KEY_M))
+            st_.heat = st_.heat == Heat::None ? Heat::Rates : st_.heat == Heat::Rates ? Heat::Error : Heat::None;
+        if (pressed(GLFW_KEY_E)) st_.edges = !st_.edges;
+        if (pressed(GLFW_KEY_C)) st_.culledTint = !st_.culledTint;
+        if (pressed(GLFW_KEY_N)) st_.normals = !st_.normals;
+        if (pressed(GLFW_KEY_H) || pressed(GLFW_KEY_TAB)) st_.showPanel = !st_.showPanel;
+        if (pressed(GLFW_KEY_P) || pressed(GLFW_KEY_F12)) screenshotRequested_ = true;
+        if (pressed(GLFW_KEY_ESCAPE) || pressed(GLFW_KEY_Q)) glfwSetWindowShouldClose(ctx_->window(), GLFW_TRUE);
+    }
+    return moved || dragging_;
+}
+
+void Viewer::handleDrop(const std::string& path) {
+    Scene current = scene_;
+    current.height.scale = st_.heightScale;
+    current.height.midlevel = st_.midlevel;
+    auto s = sceneWithDrop(current, path, ps_->controlBounds);
+    if (!s) {
+        message(s.error().message, true);
+        return;
+    }
+    LodRequest r = desiredRequest(false);
+    r.heightScale = s->height.scale;
+    r.midlevel = s->height.midlevel;
+    r.load = s.value();
+    lastRequest_ = r;
+    lastRequest_->load.reset();
+    worker_->submit(std::move(r));
+    message("loading " + std::filesystem::path(path).filename().string() + " ...");
+}
+
+LodRequest Viewer::desiredRequest(bool interacting) const {
+    LodRequest r;
+    glm::ivec2 v = viewSize(lastFb_);
+    r.camera = frozen_ ? *frozen_ : viewCamera(v.x, v.y);
+    r.lod = cli::lodOptions(args_.lod, scene_);
+    r.lod.tolerancePx = std::max(0.05, static_cast<double>(st_.tolerance));
+    r.lod.maxRate = std::clamp(st_.maxRate, 1, 4096);
+    r.lod.cull = static_cast<CullMode>(std::clamp(st_.cull, 0, 2));
+    r.lod.measure = st_.measure && !(interacting && st_.preview && !frozen_);
+    r.lod.patchLevel = st_.patchLevel;
+    r.lod.threads = st_.threads;
+    r.heightScale = st_.heightScale;
+    r.midlevel = st_.midlevel;
+    // Both surfaces, always: switching modes or A/B then needs no new job
+    // (the undisplaced adaptive tessellation is cheap next to the displaced one).
+    r.displaced = true;
+    r.undisplaced = true;
+    r.baseRates = st_.baseRates;
+    r.edgeSegments = 6;
+    return r;
+}
+
+void Viewer::maybeSubmit(bool interacting) {
+    LodRequest r = desiredRequest(interacting);
+    if (lastRequest_ && sameRequest(*lastRequest_, r)) return;
+    lastRequest_ = r;
+    worker_->submit(std::move(r));
+}
+
+// ---- results -> GPU -------------------------------------------------------------
+
+void Viewer::uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const LodResult& res, JobRecord& rec) {
+    auto build = std::make_shared<const SurfaceBuild>(std::move(*b));
+    // The mesh depends only on the surface and the rates: the same rates on
+    // the same surface give the same mesh, and the GPU copy stays.
+    bool same = g.build && g.scene == res.scene.get() && g.displaced == build->displaced &&
+                (!build->displaced ||
+                 (g.heightScale == res.request.heightScale && g.midlevel == res.request.midlevel)) &&
+                sameRates(g.build->rates, build->rates);
+    if (!same) {
+        auto m = GpuMesh::upload(build->mesh);
+        if (!m) {
+            message(m.error().message, true);
+            return;
+        }
+        g.mesh = std::move(m.value());
+        g.glyphsValid = false;
+        rec.uploaded = true;
+    }
+    if (auto t = TriangleTint::upload(build->culledTri)) g.culled = std::move(t.value());
+    else message(t.error().message, true);
+    if (auto l = GpuLines::upload(build->edgeLines.points, build->edgeLines.colors)) g.edges = std::move(l.value());
+    else message(l.error().message, true);
+    g.build = std::move(build);
+    g.valuesValid = false;
+    g.scene = res.scene.get();
+    g.heightScale = res.request.heightScale;
+    g.midlevel = res.request.midlevel;
+    g.displaced = g.build->displaced;
+}
+
+void Viewer::integrate(std::unique_ptr<LodResult> res) {
+    if (!res->error.empty()) {
+        message(res->error, true);
+        return;
+    }
+    if (res->sceneChanged) {
+        bool newMesh = res->scene->scene.mesh != scene_.mesh;
+        bool newScene = res->scene->scene.path != scene_.path;
+        ps_ = res->scene;
+        scene_ = ps_->scene;
+        st_.heightScale = static_cast<float>(res->request.heightScale);
+        st_.midlevel = static_cast<float>(res->request.midlevel);
+        baseDiag_ = std::max(ps_->controlBounds.diagonal(), 1e-9);
+        heightTex_.reset();
+        if (ps_->height) {
+            auto h = HeightTexture::create(*ps_->height, st_.heightScale, st_.midlevel);
+            if (h) heightTex_ = std::move(h.value());
+            else message(makeError(scene_.height.map, h.error().message).message, true);
+        }
+        if (!heightTex_ && st_.mode == RenderMode::Parallax) st_.mode = RenderMode::Displaced;
+        if (newScene) {
+            if (auto m = Material::load(scene_.material)) material_ = std::move(m.value());
+            else message(m.error().message, true);
+            for (auto& e : envs_) e.reset();
+            st_.envType = envTypeOf(scene_.environment.type);
+            if (st_.envType != EnvironmentType::None) {
+                if (auto e = Environment::load(scene_.environment)) envs_[static_cast<int>(st_.envType)] = std::move(e.value());
+                else message(e.error().message, true);
+            }
+        }
+        if (newScene || newMesh) {
+            if (auto cam = sceneCamera(*ps_); cam && newScene) orbit_ = OrbitCamera::fromCamera(cam.value());
+            glm::ivec2 v = viewSize(lastFb_);
+            if (newMesh && !newScene) orbit_.fit(clipBounds(), static_cast<double>(v.x) / v.y);
+            orbit_.setDistanceLimits(baseDiag_ * 1e-3, baseDiag_ * 1e3);
+            home_ = orbit_;
+            frozen_.reset();
+            st_.freeze = false;
+        }
+        if (lastRequest_) {
+            lastRequest_->heightScale = res->request.heightScale;
+            lastRequest_->midlevel = res->request.midlevel;
+        }
+        message("loaded " + std::filesystem::path(newScene ? scene_.path : newMesh ? scene_.mesh : scene_.height.map)
+                                .filename()
+                                .string());
+    }
+    patchLevel_ = res->patchLevel;
+    patches_ = res->patches;
+    JobRecord rec;
+    rec.id = res->id;
+    rec.totalMs = res->totalMs;
+    glFinish();
+    auto t0 = Clock::now();
+    if (res->displaced) {
+        const SurfaceBuild& d = *res->displaced;
+        rec.measured = d.measured;
+        rec.displacedMs = d.ms;
+        rec.rateMs = d.lod.rateMs;
+        rec.tessMs = d.lod.tessellateMs;
+        rec.measureMs = d.lod.measureMs;
+        rec.iterations = d.lod.iterations;
+        rec.triangles = d.mesh.numTriangles();
+        rec.maxErrorPx = d.error.maxPx;
+        uploadSurface(displacedGpu_, res->displaced, *res, rec);
+    }
+    if (res->undisplaced) {
+        rec.undisplacedMs = res->undisplaced->ms;
+        rec.incremental = res->undisplaced->incremental;
+        rec.pointsEvaluated = res->undisplaced->pointsEvaluated;
+        uploadSurface(undisplacedGpu_, res->undisplaced, *res, rec);
+    } else {
+        undisplacedGpu_ = {};
+    }
+    glFinish();
+    rec.uploadMs = msSince(t0);
+    lastUploadMs_ = rec.uploadMs;
+    haveSurface_ = displacedGpu_.build != nullptr;
+    jobs_.push_back(rec);
+    while (jobs_.size() > 64) jobs_.pop_front();
+}
+
+void Viewer::refreshValues(GpuSurface& g) {
+    if (!g.build) return;
+    if (g.valuesValid && g.valuesShown == st_.heat) return;
+    const std::vector<float>* v = st_.heat == Heat::Rates ? &g.build->rateTri
+                                  : st_.heat == Heat::Error ? &g.build->errorTri
+                                                            : nullptr;
+    Status s = g.mesh.setTriangleValues(v ? std::span<const float>(*v) : std::span<const float>());
+    if (!s) message(s.error().message, true);
+    g.valuesShown = st_.heat;
+    g.valuesValid = true;
+}
+
+// ---- drawing ----------------------------------------------------------------------
+
+Status Viewer::drawScene(glm::ivec2 fb) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb.x, fb.y);
+    GLuint q = queries_[frameIndex_ % queries_.size()];
+    if (frameIndex_ >= queries_.size()) {
+        // The query from queries_.size() frames ago: read it if done (never stall).
+        GLint avail = 0;
+        glGetQueryObjectiv(q, GL_QUERY_RESULT_AVAILABLE, &avail);
+        if (avail) {
+            GLuint64 ns = 0;
+            glGetQueryObjectui64v(q, GL_QUERY_RESULT, &ns);
+            gpuMs_ = ns * 1e-6;
+            sumGpuMs_ += gpuMs_;
+            ++countGpu_;
+        }
+    }
+    glBeginQuery(GL_TIME_ELAPSED, q);
+    Status s = okStatus();
+    if (st_.compare == Compare::Split) {
+        int wl = std::max(1, fb.x / 2);
+        s = drawView(0, wl, fb.y, false, true);
+        if (s) s = drawView(wl, std::max(1, fb.x - wl), fb.y, true, false);
+    } else {
+        bool parallaxSide = st_.compare == Compare::AB && st_.abShowsParallax;
+        s = drawView(0, fb.x, fb.y, parallaxSide, true);
+    }
+    glEndQuery(GL_TIME_ELAPSED);
+    ++frameIndex_;
+    glViewport(0, 0, fb.x, fb.y);
+    return s;
+}
+
+Status Viewer::drawView(int x0, int width, int height, bool parallaxSide, bool first) {
+    RenderMode mode = st_.compare == Compare::None ? st_.mode
+                      : parallaxSide              ? RenderMode::Parallax
+                                                  : RenderMode::Displaced;
+    if (mode == RenderMode::Parallax && !heightTex_) mode = RenderMode::NormalMap;
+    GpuSurface& g = mode == RenderMode::Displaced || !undisplacedGpu_.build ? displacedGpu_ : undisplacedGpu_;
+    Camera cam = viewCamera(width, height);
+    glViewport(x0, 0, width, height);
+
+    RenderSettings s;
+    s.mode = mode;
+    s.parallax = st_.parallax;
+    s.parallaxShadows = st_.shadows;
+    s.wireframe = st_.wireframe;
+    if (st_.normalMap == 1) s.normalMap = true;
+    if (st_.normalMap == 2) s.normalMap = false;
+    s.useAlbedo = st_.albedo;
+    s.useSpecular = st_.specular;
+    s.useAo = st_.ao;
+    s.encodeSrgb = true;
+    s.exposure = st_.exposure;
+    s.clear = first;
+    s.viewport = {0, 0};  // keep ours (the split halves)
+    if (st_.heat != Heat::None && g.build) {
+        refreshValues(g);
+        s.debug = DebugView::Rates;
+        s.rateMin = 0;
+        s.rateMax = st_.heat == Heat::Rates ? g.build->rateMax : std::max(0.05f, st_.tolerance);
+    }
+    DrawInputs in;
+    in.mesh = g.build ? &g.mesh : nullptr;
+    in.material = &material_;
+    in.environment = environment();
+    in.height = heightTex_ ? &*heightTex_ : nullptr;
+    in.camera = cam;
+    in.lights = Lights::fromScene(scene_.light);
+    double az = glm::radians(static_cast<double>(st_.lightAzimuth)),
+           el = glm::radians(static_cast<double>(st_.lightElevation));
+    in.lights.direction = {std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
+    if (Status r = renderer_->draw(in, s); !r) return r;
+    if (!g.build) return okStatus();
+
+    OverlaySettings os;
+    os.encodeSrgb = true;
+    os.exposure = st_.exposure;
+    if (st_.culledTint) {
+        const std::array<glm::vec4, 4> palette = {glm::vec4(1.0f, 0.45f, 0.0f, 0.55f),   // 1 frustum
+                                                  glm::vec4(0.7f, 0.1f, 0.9f, 0.55f),    // 2 back-facing
+                                                  glm::vec4(0.0f), glm::vec4(0.0f)};
+        if (Status r = overlays_->drawTint(g.mesh, g.culled, cam, palette, os); !r) return r;
+    }
+    if (st_.edges)
+        if (Status r = overlays_->drawLines(g.edges, cam, LineStyle{}, os); !r) return r;
+    if (st_.normals || st_.frames) {
+        double len = st_.glyphLength * baseDiag_;
+        if (!g.glyphsValid || g.glyphLength != len || g.glyphTangents != st_.frames) {
+            LineSet gl = frameGlyphs(g.build->mesh, len, 20000, st_.frames);
+            if (auto u = GpuLines::upload(gl.points, gl.colors)) g.glyphs = std::move(u.value());
+            g.glyphsValid = true;
+            g.glyphLength = len;
+            g.glyphTangents = st_.frames;
+        }
+        if (Status r = overlays_->drawLines(g.glyphs, cam, LineStyle{}, os); !r) return r;
+    }
+    if (frozen_) {
+        LineStyle hidden;
+        hidden.hiddenOnly = true;
+        hidden.alpha = 0.3f;
+        if (Status r = overlays_->drawLines(frustum_, cam, hidden, os); !r) return r;
+        if (Status r = overlays_->drawLines(frustum_, cam, LineStyle{}, os); !r) return r;
+    }
+    return okStatus();
+}
+
+// ---- output --------------------------------------------------------------------------
+
+Status Viewer::takeScreenshot(const std::string& path) {
+    glm::ivec2 fb = lastFb_;
+    if (fb.x <= 0 || fb.y <= 0) return makeError(path, "nothing to save (the window is minimised)");
+    std::vector<unsigned char> px(static_cast<size_t>(fb.x) * fb.y * 4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, fb.x, fb.y, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+    if (Status s = gl::checkErrors("reading the window"); !s) return makeError(path, s.error().message);
+    Image img;
+    img.width = fb.x;
+    img.height = fb.y;
+    img.channels = 3;
+    img.texels.resize(static_cast<size_t>(fb.x) * fb.y * 3);
+    for (size_t i = 0; i < static_cast<size_t>(fb.x) * fb.y; ++i)
+        for (int c = 0; c < 3; ++c) img.texels[i * 3 + c] = px[i * 4 + c] / 255.0f;
+    return saveImage(img, path);  // row 0 = bottom, as glReadPixels gives it
+}
+
+bool Viewer::writeStats() {
+    nlohmann::json j;
+    Camera cam = viewCamera(viewSize(lastFb_).x, viewSize(lastFb_).y);
+    j["camera"] = {{"eye", vec3(cam.eye)},  {"target", vec3(cam.target)}, {"up", vec3(cam.up)},
+                   {"fov", cam.fovyDeg},   {"width", cam.width},        {"height", cam.height}};
+    j["framebuffer"] = {lastFb_.x, lastFb_.y};
+    j["panel_visible"] = st_.showPanel;
+    j["panel"] = {panelRect_[0], panelRect_[1], panelRect_[2], panelRect_[3]};
+    j["frames"] = frameIndex_;
+    j["gl_renderer"] = ctx_ ? ctx_->info().renderer : "";
+    j["scene"] = scene_.path;
+    j["mesh"] = scene_.mesh;
+    j["height_map"] = scene_.height.map;
+    j["mode"] = renderModeName(st_.mode);
+    j["compare"] = st_.compare == Compare::Split ? "split" : st_.compare == Compare::AB ? "ab" : "none";
+    j["frozen"] = frozen_.has_value();
+    j["patch_level"] = patchLevel_;
+    j["patches"] = patches_;
+    if (displacedGpu_.build) {
+        const SurfaceBuild& b = *displacedGpu_.build;
+        j["vertices"] = b.mesh.numVertices();
+        j["triangles"] = b.mesh.numTriangles();
+        j["faces_culled_frustum"] = b.lod.facesCulledFrustum;
+        j["faces_culled_backfacing"] = b.lod.facesCulledBackfacing;
+        j["faces_at_max_rate"] = b.lod.facesAtMaxRate;
+        j["max_error_px"] = b.error.maxPx;
+        j["measured"] = b.measured;
+    }
+    j["frame_ms_mean"] = countCpu_ ? sumCpuMs_ / countCpu_ : 0.0;
+    j["gpu_ms_mean"] = countGpu_ ? sumGpuMs_ / countGpu_ : 0.0;
+    j["gpu_ms_last"] = gpuMs_;
+    j["upload_ms_last"] = lastUploadMs_;
+    nlohmann::json jobs = nlohmann::json::array();
+    for (const JobRecord& r : jobs_)
+        jobs.push_back({{"id", r.id},
+                        {"measured", r.measured},
+                        {"total_ms", r.totalMs},
+                        {"displaced_ms", r.displacedMs},
+                        {"undisplaced_ms", r.undisplacedMs},
+                        {"rate_ms", r.rateMs},
+                        {"tessellate_ms", r.tessMs},
+                        {"measure_ms", r.measureMs},
+                        {"iterations", r.iterations},
+                        {"upload_ms", r.uploadMs},
+                        {"uploaded", r.uploaded},
+                        {"incremental_base", r.incremental},
+                        {"base_points_evaluated", r.pointsEvaluated},
+                        {"triangles", r.triangles},
+                        {"max_error_px", r.maxErrorPx}});
+    j["jobs"] = jobs;
+    nlohmann::json msgs = nlohmann::json::array();
+    for (const auto& [text, error] : messages_) msgs.push_back({{"text", text}, {"error", error}});
+    j["messages"] = msgs;
+    std::ofstream f(args_.stats);
+    if (!f) return fail(args_.stats + ": cannot create file"), false;
+    f << j.dump(2) << "\n";
+    return static_cast<bool>(f);
+}
+
+int runViewer(const ViewerArgs& args) {
+    Viewer v(args);
+    return v.run();
+}
+
+}  // namespace subdisp::view

@@ -1,0 +1,52 @@
+#include "viewer_options.h"
+
+namespace subdisp::view {
+
+void addViewerOptions(CLI::App& app, ViewerArgs& a) {
+    cli::addSceneOptions(app, a.scene);
+    cli::addCameraOptions(app, a.camera);
+    cli::addLodOptions(app, a.lod);
+    app.add_option("--mode", a.mode,
+                   "Initial mode: displaced | parallax | normal (normal map only) | flat. Default: the scene's "
+                   "render.mode")
+        ->check(CLI::IsMember({"displaced", "parallax", "normal", "flat"}));
+    app.add_option("--parallax", a.parallax, "Parallax variant: offset | steep | pom (default: the scene's, else pom)")
+        ->check(CLI::IsMember({"offset", "steep", "pom"}));
+    app.add_option("--compare", a.compare,
+                   "Displaced vs parallax: none, split (displaced left, parallax right), ab (Space swaps)")
+        ->check(CLI::IsMember({"none", "split", "ab"}));
+    app.add_option("--normal-map", a.normalMap, "Normal map on top of the surface normal: auto | on | off")
+        ->check(CLI::IsMember({"auto", "on", "off"}));
+    app.add_option("--overlay", a.overlays,
+                   "Overlays, comma separated: wireframe, rates (per-face rate heatmap), error (measured error "
+                   "heatmap), edges (per-edge rate curves), culled (culled-faces tint), normals, frames (normal + "
+                   "tangent + bitangent glyphs)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"wireframe", "rates", "error", "edges", "culled", "normals", "frames"}));
+    app.add_option("--base-rates", a.baseRates,
+                   "Undisplaced tessellation for parallax/normal/flat: adaptive (its own rates, as subdisp render) "
+                   "or same (the displaced surface's rates, incremental Tessellator)")
+        ->check(CLI::IsMember({"adaptive", "same"}));
+    app.add_option("--msaa", a.msaa, "Window multisampling (1 = off; default: the scene's render.msaa)")
+        ->check(CLI::Range(1, 16));
+    app.add_flag("--freeze", a.freeze, "Freeze the LOD at the initial camera (the view can move; the frustum is drawn)");
+    app.add_flag("--no-preview", a.noPreview,
+                 "While the camera moves, still run the full error measurement (default: an unmeasured estimate "
+                 "while moving, measured once the camera rests)");
+    app.add_option("--env-sphere", a.envSphere, "Also load a sphere (mirror-ball) environment map");
+    app.add_option("--env-equirect", a.envEquirect, "Also load an equirectangular environment map");
+    app.add_option("--env-cube", a.envCube, "Also load a cube environment map: +X,-X,+Y,-Y,+Z,-Z")
+        ->delimiter(',')
+        ->expected(6);
+    app.add_option("--frames", a.frames,
+                   "Scripted mode: draw N frames and exit (the last one waits for the tessellation of its camera)")
+        ->check(CLI::Range(1, 100000));
+    app.add_option("--orbit", a.orbit, "Scripted mode: orbit by DEG degrees of yaw per frame");
+    app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel) as PNG");
+    app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits");
+    app.add_option("--screenshot-dir", a.screenshotDir, "Folder for screenshots taken with the P key (default .)");
+    app.add_flag("--no-panel", a.noPanel, "Start with the panel and HUD hidden (H shows them)");
+    app.add_option("--drop", a.drops, "Handle FILE as if dropped on the window in the first frame (mesh or height map)");
+}
+
+}  // namespace subdisp::view
