@@ -12,7 +12,10 @@
 // bytes written per output vertex.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstring>
+
+#include <glm/trigonometric.hpp>
 
 #include <opensubdiv/bfr/tessellation.h>
 
@@ -95,6 +98,61 @@ void TessellateDisplace(benchmark::State& state) {
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
 }
 BENCHMARK(TessellateDisplace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Before/after the regular-patch kernels: the same tessellation with every
+// point through Bfr's general evaluation.
+void TessellateDisplaceBfrOnly(benchmark::State& state) {
+    Fixture& fx = fixture();
+    static std::unique_ptr<Subdivision> slow = [&] {
+        auto s = Subdivision::refined(*fx.ps.subdivision, fx.sd->patchLevel());
+        s.value()->setFastEvaluation(false);
+        return std::move(s.value());
+    }();
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    size_t nv = 0;
+    for (auto _ : state) {
+        TessMesh m = tessellate(*slow, fx.adaptive.rates, fx.ps.displacement(), to);
+        nv = m.numVertices();
+        benchmark::DoNotOptimize(m.P.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+}
+BENCHMARK(TessellateDisplaceBfrOnly)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A small orbit step (1 degree about the target): the incremental
+// Tessellator re-evaluates only faces whose rates changed; compare with a
+// full tessellation of the same rates (TessellateDisplace).
+void OrbitStepIncremental(benchmark::State& state) {
+    Fixture& fx = fixture();
+    static TessRates stepped = [&] {
+        Camera c = fx.cam;
+        glm::dvec3 d = c.eye - c.target;
+        double a = glm::radians(1.0);
+        c.eye = c.target + glm::dvec3(std::cos(a) * d.x + std::sin(a) * d.z, d.y, -std::sin(a) * d.x + std::cos(a) * d.z);
+        LodOptions lo;
+        lo.tolerancePx = 1.0;
+        lo.maxRate = fx.ps.scene.maxRate;
+        return tessellateAdaptive(*fx.sd, fx.ps.displacement(), c, lo).rates;
+    }();
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    Tessellator t(*fx.sd, fx.ps.displacement());
+    int64_t evaluated = 0;
+    size_t nv = 0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        t.run(fx.adaptive.rates, to);  // the view before the step
+        state.ResumeTiming();
+        TessStats st;
+        nv = t.run(stepped, to, &st).numVertices();
+        evaluated = st.pointsEvaluated;
+    }
+    state.counters["points_evaluated"] = static_cast<double>(evaluated);
+    state.counters["vertices"] = static_cast<double>(nv);
+}
+BENCHMARK(OrbitStepIncremental)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void RateSelection(benchmark::State& state) {
     Fixture& fx = fixture();

@@ -156,13 +156,18 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
                 n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
             }
             float triErr = 0;
+            // Contour triangle: the UNDISPLACED surface changes facing within
+            // it (the macro silhouette band, where coverage is decided).
+            int front = 0, back = 0;
             for (int a = 0; a <= n; ++a)
                 for (int b = 0; a + b <= n; ++b) {
                     int c3 = n - a - b;
                     if ((a == n) || (b == n) || (c3 == n)) continue;  // the vertices themselves
                     double wa = static_cast<double>(a) / n, wb = static_cast<double>(b) / n, wc = 1.0 - wa - wb;
                     glm::dvec2 uv = space.fromPlane(wa * X[0] + wb * X[1] + wc * X[2]);
-                    glm::dvec3 S = evalSurfacePosition(w.ev, uv.x, uv.y, disp);
+                    glm::dvec3 bn;
+                    glm::dvec3 S = evalSurfacePosition(w.ev, uv.x, uv.y, disp, &bn);
+                    (glm::dot(bn, proj.eye - S) > 0 ? front : back)++;
                     glm::dvec2 ps, pl;
                     if (!proj.project(S, ps) || !proj.inImage(ps)) continue;
                     glm::dvec3 L = wa * P[0] + wb * P[1] + wc * P[2];
@@ -181,9 +186,12 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
             }
             fe.maxPx = std::max(fe.maxPx, triErr);
             if (!boundary) fe.interiorPx = std::max(fe.interiorPx, triErr);
+            const bool contour = front > 0 && back > 0;
+            if (contour) fe.silhouettePx = std::max(fe.silhouettePx, triErr);
             if (triErr > opts.tolerancePx) ++fe.trianglesOver;
+            const float edgeValue = contour ? static_cast<float>(triErr * opts.contourWeight) : triErr;
             for (int e = 0; e < std::min(nEdges, 32); ++e)
-                if (edgeMask & (1u << e)) edgeErr[e] = std::max(edgeErr[e], triErr);
+                if (edgeMask & (1u << e)) edgeErr[e] = std::max(edgeErr[e], edgeValue);
         }
         faceOut[f] = fe;
     };
@@ -205,6 +213,7 @@ ErrorStats summarize(const std::vector<FaceError>& faces, const std::vector<uint
         if (!faceMask.empty() && !faceMask[f]) continue;
         s.maxPx = std::max(s.maxPx, static_cast<double>(faces[f].maxPx));
         s.seamMaxPx = std::max(s.seamMaxPx, static_cast<double>(faces[f].seamPx));
+        s.silhouetteMaxPx = std::max(s.silhouetteMaxPx, static_cast<double>(faces[f].silhouettePx));
         sum += faces[f].sumPx;
         s.samples += faces[f].samples;
         s.trianglesOverTolerance += faces[f].trianglesOver;

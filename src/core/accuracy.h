@@ -35,6 +35,7 @@ struct FaceError {
     float maxPx = 0;        // non-seam triangles of the face
     float interiorPx = 0;   // non-seam triangles with no vertex on the face boundary
     float seamPx = 0;       // seam triangles
+    float silhouettePx = 0; // non-seam triangles on the contour (the undisplaced surface changes facing inside)
     double sumPx = 0;       // over counted non-seam samples
     int64_t samples = 0;
     int64_t trianglesOver = 0;  // non-seam triangles whose error exceeds `tolerance`
@@ -44,6 +45,9 @@ struct MeasureOptions {
     int threads = 0;
     int minSubdiv = 4, maxSubdiv = 16;
     double tolerancePx = 1.0;   // for trianglesOver / edge flags
+    // Contour triangles' errors enter the per-edge maxima multiplied by this
+    // (the LOD rule's silhouette tolerance); 1 = plain errors.
+    double contourWeight = 1.0;
 };
 
 // Per-vertex flag: the vertex shares its position with a vertex whose UV

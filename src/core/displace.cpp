@@ -110,10 +110,11 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
     }
 }
 
-glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp) {
+glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp,
+                               glm::dvec3* baseNormal) {
     LimitSample s;
     ev.evaluatePositionUV(u, v, s.P, s.Du, s.Dv, s.uv);
-    if (!disp.active()) return s.P;
+    if (!disp.active() && !baseNormal) return s.P;
     glm::dvec3 N = glm::cross(s.Du, s.Dv);
     double sc = std::max(glm::length(s.Du), glm::length(s.Dv));
     double len = glm::length(N);
@@ -124,6 +125,8 @@ glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, cons
         ev.evaluate(u, v, s, true);  // degenerate: the fallback needs second derivatives
         n = limitNormal(s, ev.parameterization(), u, v);
     }
+    if (baseNormal) *baseNormal = n;
+    if (!disp.active()) return s.P;
     return s.P + disp.scale * (disp.map->sample(s.uv.x, s.uv.y) - disp.midlevel) * n;
 }
 

@@ -61,8 +61,10 @@ struct SurfaceDerivs {
 void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement& disp, SurfacePoint& out,
                  bool frame = true, SurfaceDerivs* derivs = nullptr);
 
-// Position only: cheaper (first derivatives only).
-glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp);
+// Position only: cheaper (first derivatives only). `baseNormal` (may be
+// null) receives the unit normal of the undisplaced limit surface there.
+glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp,
+                               glm::dvec3* baseNormal = nullptr);
 
 // Tangent frame from surface derivatives and the UV Jacobian (see above).
 glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const glm::dvec2& stDu,

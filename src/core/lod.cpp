@@ -19,7 +19,11 @@
 //    Where a face's error exceeds 0.9 * tolerance its inner rates, and the
 //    rate of each edge whose adjacent triangles exceed it, are multiplied by
 //    clamp(1.15*sqrt(err/target), 1.5, 4) (chord error falls as 1/rate^2).
-//    Shared edges take the largest rate their faces ask for.
+//    Shared edges take the largest rate their faces ask for. Contour
+//    triangles (the undisplaced limit surface changes facing inside them:
+//    the band where the silhouette is) count with their
+//    error divided by silhouetteFactor (0.5): at a silhouette an error moves
+//    the coverage of whole pixels.
 //    Triangles touching a UV seam across which the height jumps (accuracy.h)
 //    do not drive rates: refinement cannot remove a discontinuity.
 // 4. Verify-and-raise: the independent measurement (accuracy.h at full
@@ -107,6 +111,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
     const int nF = sd.numFaces(), nE = sd.numEdges();
     const Projector proj(cam);
     const double tol = opts.tolerancePx;
+    const double silFactor = std::clamp(opts.silhouetteFactor, 0.05, 1.0);
     const int maxRate = std::max(1, opts.maxRate);
     const double s0 = std::max(1.0, 16.0 * std::sqrt(tol));
     const double maxStep = disp.active() ? disp.map->maxTexelStep() : 0.0;
@@ -260,11 +265,21 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         MeasureOptions mo;
         mo.threads = opts.threads;
         mo.tolerancePx = target;
+        mo.contourWeight = 1.0 / silFactor;
         if (!full) { mo.minSubdiv = 3; mo.maxSubdiv = 6; }
         std::vector<uint8_t> seam = seamVertices(*cur, disp);
         measureFaces(sd, disp, cam, *cur, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
                      full ? &faceSamples : nullptr);
         measureMs += msSince(t0);
+        if (trace) {
+            int worst = -1;
+            for (int f : dirty)
+                if (worst < 0 || faceErr[f].silhouettePx > faceErr[worst].silhouettePx) worst = f;
+            if (worst >= 0)
+                std::fprintf(stderr, "lod:   worst contour face %d: max %.3f contour %.3f interior %.3f, inner %d x %d\n", worst,
+                             faceErr[worst].maxPx, faceErr[worst].silhouettePx, faceErr[worst].interiorPx,
+                             R.rates.inner[2 * worst], R.rates.inner[2 * worst + 1]);
+        }
     };
     // One raise pass; returns the faces to re-measure (those whose rates changed).
     auto raise = [&](double target) {
@@ -273,7 +288,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         for (int f = 0; f < nF; ++f) {
             if (!visible[f]) continue;
             const FaceError& e = faceErr[f];
-            const double err = e.maxPx;
+            // Contour triangles answer to the tighter silhouette tolerance.
+            const double err = std::max<double>(e.maxPx, e.silhouettePx / silFactor);
             if (err <= target) continue;
             // Inner rates follow every error of the face: the triangles along
             // an edge are transition triangles whose size is set by the edge

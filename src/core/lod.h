@@ -35,11 +35,16 @@ struct LodOptions {
     int maxIterations = 6;    // refinement passes after the estimate
     bool measure = true;      // verify with the independent measurement (and report it)
     int patchLevel = -1;      // cage refinement for per-patch rates; -1 = autoPatchLevel()
+    // Contour triangles (where the undisplaced surface changes facing) must meet
+    // tolerancePx * silhouetteFactor: there an error moves coverage, not
+    // just shading. 1 = no special treatment.
+    double silhouetteFactor = 0.5;
 };
 
 struct ErrorStats {
     double maxPx = 0, meanPx = 0, p99Px = 0;  // away from UV seams, in the image
     double seamMaxPx = 0;                     // triangles touching a UV seam
+    double silhouetteMaxPx = 0;               // contour triangles (also in maxPx)
     int64_t samples = 0;                      // surface points that counted
     int64_t trianglesOverTolerance = 0;
 };

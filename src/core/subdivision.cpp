@@ -518,8 +518,8 @@ bool FaceEvaluator::bind(int face) {
         uvPatch_.resize(static_cast<size_t>(uv_.GetNumPatchPoints()) * 2);
         uv_.PreparePatchPoints(sd_->uvValues(), 2, uvPatch_.data(), 2);
     }
-    posKind_ = chooseKind<3>(pos_, posPatch_);
-    uvKind_ = haveUV_ ? chooseKind<2>(uv_, uvPatch_) : 0;
+    posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_) : 0;
+    uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_) : 0;
     fastPos_ = posKind_ != 0;
     return true;
 }

@@ -68,6 +68,11 @@ public:
     static Result<std::unique_ptr<Subdivision>> refined(const Subdivision& base, int level);
 
     int patchLevel() const { return patchMap_.level; }
+    // Whether FaceEvaluator may use subdisp's own regular-patch kernels
+    // (default true). Off: every point goes through Bfr's general path --
+    // the "before" of the benchmarks.
+    void setFastEvaluation(bool on) { fastEvaluation_ = on; }
+    bool fastEvaluation() const { return fastEvaluation_; }
     int baseFaceOf(int f) const { return patchMap_.level ? patchMap_.baseFace[f] : f; }
     glm::dvec2 toBaseParam(int f, glm::dvec2 uv) const;
     int numBaseFaces() const { return patchMap_.level ? baseFaces_ : numFaces(); }
@@ -102,6 +107,7 @@ private:
     TopologySummary summary_;
     PatchMap patchMap_;
     int baseFaces_ = 0;
+    bool fastEvaluation_ = true;
 };
 
 // Everything one evaluation gives: position and derivatives, UV and its

@@ -146,7 +146,7 @@ Runner addSilhouette(CLI::App& app) {
     addSceneOptions(app, a->scene);
     addCameraOptions(app, a->camera);
     addLodOptions(app, a->lod);
-    app.add_option("--views", a->views, "Turntable views (default 6; 0 = none)")->check(CLI::Range(0, 360));
+    app.add_option("--views", a->views, "Turntable views (default 5; 0 = none)")->check(CLI::Range(0, 360));
     app.add_flag("--no-extra-views", a->noExtraViews, "Without the grazing and close-up views");
     app.add_option("--reference-factor", a->referenceFactor,
                    "Reference tolerance = tolerance / this factor (default 4)")
@@ -162,7 +162,7 @@ Runner addSilhouette(CLI::App& app) {
         auto built = buildScene(a->scene, a->camera);
         if (!built) return fail(built.error().message);
         const bool explicitCamera = !a->camera.eye.empty();
-        const int turntable = a->views ? *a->views : (explicitCamera ? 0 : 6);
+        const int turntable = a->views ? *a->views : (explicitCamera ? 0 : 5);
         const bool extras = !a->noExtraViews && !explicitCamera;
         if (turntable == 0 && !explicitCamera && !extras) return fail("silhouette: no views (give --views N >= 1 or a camera)");
         auto ctx = createHeadlessContext();

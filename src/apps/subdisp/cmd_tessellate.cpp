@@ -124,6 +124,7 @@ Runner addTessellate(CLI::App& app) {
             j["mean_error_px"] = res.error.meanPx;
             j["p99_error_px"] = res.error.p99Px;
             j["seam_max_error_px"] = res.error.seamMaxPx;
+            j["silhouette_max_error_px"] = res.error.silhouetteMaxPx;
             j["error_samples"] = res.error.samples;
             j["triangles_over_tolerance"] = res.error.trianglesOverTolerance;
         }

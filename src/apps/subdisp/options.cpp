@@ -50,6 +50,9 @@ void addLodOptions(CLI::App& app, LodArgs& a) {
                    "Refine the cage K times before choosing per-patch rates (-1 = auto: the smallest K <= 3 "
                    "giving >= 2048 patches)")
         ->check(CLI::Range(-1, 4));
+    app.add_option("--silhouette-factor", a.silhouetteFactor,
+                   "Contour triangles must meet tolerance x this factor (default 0.5; 1 = like the rest)")
+        ->check(CLI::Range(0.05, 1.0));
 }
 
 Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
@@ -113,6 +116,7 @@ LodOptions lodOptions(const LodArgs& a, const Scene& scene) {
     o.threads = a.threads;
     o.measure = !a.noMeasure;
     o.patchLevel = a.patchLevel;
+    if (a.silhouetteFactor) o.silhouetteFactor = *a.silhouetteFactor;
     return o;
 }
 

@@ -38,6 +38,7 @@ struct LodArgs {
     int threads = 0;
     bool noMeasure = false;
     int patchLevel = -1;
+    std::optional<double> silhouetteFactor;
 };
 // --tolerance PX --max-rate N --cull reduce|drop|none --threads N --no-measure --patch-level K
 void addLodOptions(CLI::App& app, LodArgs& a);
