@@ -129,10 +129,11 @@ void LodWorker::loop() {
             res = std::make_unique<LodResult>();
             res->id = id;
             res->scene = scene_;
-            res->error = std::string("tessellation failed: ") + e.what();
+            res->errors.push_back(std::string("tessellation failed: ") + e.what());
         }
         {
             std::lock_guard<std::mutex> lock(m_);
+            if (ready_) res->errors.insert(res->errors.begin(), ready_->errors.begin(), ready_->errors.end());
             ready_ = std::move(res);
             running_ = false;
             finished_ = id;
@@ -148,7 +149,7 @@ std::unique_ptr<LodResult> LodWorker::compute(LodRequest req, uint64_t id) {
     if (req.load) {
         auto ps = prepareScene(*req.load);
         if (!ps) {
-            res->error = ps.error().message;
+            res->errors.push_back(ps.error().message);
             res->scene = scene_;
             req.load.reset();
             res->request = std::move(req);
@@ -166,7 +167,7 @@ std::unique_ptr<LodResult> LodWorker::compute(LodRequest req, uint64_t id) {
     int level = req.lod.patchLevel >= 0 ? req.lod.patchLevel : autoPatchLevel(*ps.subdivision);
     auto patches = ps.patches(level);
     if (!patches) {
-        res->error = patches.error().message;
+        res->errors.push_back(patches.error().message);
         return res;
     }
     const Subdivision& sd = *patches.value();

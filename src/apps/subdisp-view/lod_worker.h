@@ -7,7 +7,7 @@
 // buffering). A request submitted while another is pending replaces it (a
 // camera that moved on does not need the old view); a pending scene load is
 // carried into the replacing request so it is never lost. A result not yet
-// taken is replaced by a newer one.
+// taken is replaced by a newer one, which inherits its error messages.
 //
 // Incremental work: tessellateAdaptive keeps one Tessellator across its
 // refinement passes (only faces whose rates a pass changed are evaluated
@@ -78,14 +78,19 @@ struct LodResult {
     uint64_t id = 0;
     LodRequest request;                    // as submitted (load emptied)
     std::shared_ptr<const PreparedScene> scene;  // the scene used (the new one after a load)
-    bool sceneChanged = false;             // request.load succeeded
+    bool sceneChanged = false;             // request.load succeeded (compare `scene` to notice a load
+                                           // made by an earlier request whose result was replaced)
     int patchLevel = 0, patches = 0;       // of the tessellated cage
     // displaced: the displaced surface, or the only one when the scene does
     // not displace (then it serves the undisplaced modes too and
     // `undisplaced` stays empty).
     std::optional<SurfaceBuild> displaced, undisplaced;
     double totalMs = 0;
-    std::string error;                     // one line; set when the load or the cage failed (no builds then)
+    // One-line failures: this request's (a load that failed: the scene
+    // stays; a cage that failed: no builds) and those of earlier results
+    // that were replaced before anyone took them, oldest first.
+    std::vector<std::string> errors;
+    bool ok() const { return displaced.has_value(); }
 };
 
 class LodWorker {

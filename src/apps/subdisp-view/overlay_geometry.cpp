@@ -80,49 +80,52 @@ LineSet frameGlyphs(const TessMesh& mesh, double length, size_t maxGlyphs, bool 
 LineSet edgeRateLines(const Subdivision& sd, const TessRates& rates, const Displacement& disp, int segments,
                       int maxRate) {
     assert(rates.edge.size() == static_cast<size_t>(sd.numEdges()));
-    LineSet s;
     segments = std::max(1, segments);
     const Far::TopologyLevel& L = sd.base();
+    const int nE = sd.numEdges();
     const double denom = std::log2(std::max(2, maxRate));
-    FaceEvaluator ev(sd);
-    s.points.reserve(static_cast<size_t>(sd.numEdges()) * segments * 2);
-    s.colors.reserve(s.points.capacity());
-    // Edges grouped by the face that evaluates them, so each face is bound once.
-    std::vector<int> edgeFace(sd.numEdges(), -1), edgeLocal(sd.numEdges(), -1);
-    for (int e = 0; e < sd.numEdges(); ++e) {
+    // The face (and its local edge index) that evaluates each edge.
+    std::vector<int> edgeFace(nE, -1), edgeLocal(nE, -1);
+    for (int e = 0; e < nE; ++e) {
         for (int f : L.GetEdgeFaces(e)) {
             if (!sd.faceHasLimit(f)) continue;
             auto fe = L.GetFaceEdges(f);
-            for (int i = 0; i < fe.size(); ++i)
-                if (fe[i] == e) {
-                    edgeFace[e] = f;
-                    edgeLocal[e] = i;
-                    break;
-                }
+            for (int i = 0; i < fe.size() && edgeFace[e] < 0; ++i)
+                if (fe[i] == e) edgeFace[e] = f, edgeLocal[e] = i;
             if (edgeFace[e] >= 0) break;
         }
     }
-    std::vector<glm::dvec3> curve(segments + 1);
+    // Evaluated face by face (each face bound once), stored by edge.
+    const size_t per = static_cast<size_t>(segments) + 1;
+    std::vector<glm::dvec3> curves(static_cast<size_t>(nE) * per);
+    FaceEvaluator ev(sd);
     for (int f = 0; f < sd.numFaces(); ++f) {
         bool bound = false;
         auto fe = L.GetFaceEdges(f);
         for (int i = 0; i < fe.size(); ++i) {
             int e = fe[i];
             if (edgeFace[e] != f || edgeLocal[e] != i) continue;
-            if (!bound) {
-                if (!ev.bind(f)) break;
-                bound = true;
+            if (!bound && !ev.bind(f)) {
+                edgeFace[e] = -1;
+                continue;
             }
+            bound = true;
             Bfr::Parameterization param = ev.parameterization();
             for (int k = 0; k <= segments; ++k) {
                 double uv[2];
                 param.GetEdgeCoord(i, static_cast<double>(k) / segments, uv);
-                curve[k] = evalSurfacePosition(ev, uv[0], uv[1], disp);
+                curves[e * per + k] = evalSurfacePosition(ev, uv[0], uv[1], disp);
             }
-            int r = std::max(1, rates.edge[e]);
-            glm::vec4 c(heatRamp(std::log2(static_cast<double>(r)) / denom), 1.0f);
-            for (int k = 0; k < segments; ++k) s.add(curve[k], curve[k + 1], c);
         }
+    }
+    LineSet s;
+    s.points.reserve(static_cast<size_t>(nE) * segments * 2);
+    s.colors.reserve(s.points.capacity());
+    for (int e = 0; e < nE; ++e) {
+        if (edgeFace[e] < 0) continue;
+        int r = std::max(1, rates.edge[e]);
+        glm::vec4 c(heatRamp(std::log2(static_cast<double>(r)) / denom), 1.0f);
+        for (int k = 0; k < segments; ++k) s.add(curves[e * per + k], curves[e * per + k + 1], c);
     }
     return s;
 }

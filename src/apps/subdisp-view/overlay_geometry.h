@@ -49,10 +49,11 @@ LineSet frustumLines(const Camera& cam, double nearDepth, double farDepth, const
 // each `length` object units long, starting at the vertex.
 LineSet frameGlyphs(const TessMesh& mesh, double length, size_t maxGlyphs, bool tangents);
 
-// Every base edge of sd (with a face that has a limit surface) as a
-// polyline of `segments` pieces on the surface displaced by disp, evaluated
-// in the edge's first such face, coloured heatRamp(log2(rate) /
-// log2(maxRate)) by rates.edge. Contract: rates.edge.size() == sd.numEdges().
+// Every base edge of sd (with a face that has a limit surface), in edge
+// order, as a polyline of `segments` consecutive segments on the surface
+// displaced by disp, evaluated in the edge's first such face, coloured
+// heatRamp(log2(rate) / log2(maxRate)) by rates.edge. Contract:
+// rates.edge.size() == sd.numEdges().
 LineSet edgeRateLines(const Subdivision& sd, const TessRates& rates, const Displacement& disp, int segments,
                       int maxRate);
 

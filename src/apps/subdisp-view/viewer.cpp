@@ -74,7 +74,7 @@ nlohmann::json vec3(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 // ---- setup ------------------------------------------------------------------
 
-bool Viewer::displaces() const { return ps_ && ps_->height && st_.heightScale != 0.0f; }
+bool Viewer::displaces() const { return ps_ && ps_->height && st_.heightScale != 0.0; }
 
 Bounds3 Viewer::clipBounds() const {
     Bounds3 b = ps_->controlBounds;
@@ -136,14 +136,14 @@ int Viewer::setup() {
     st_.preview = !args_.noPreview;
     st_.showPanel = !args_.noPanel;
     LodOptions lo = cli::lodOptions(args_.lod, scene_);
-    st_.tolerance = static_cast<float>(lo.tolerancePx);
+    st_.tolerance = lo.tolerancePx;
     st_.maxRate = lo.maxRate;
     st_.cull = static_cast<int>(lo.cull);
     st_.measure = lo.measure;
     st_.patchLevel = lo.patchLevel;
     st_.threads = lo.threads;
-    st_.heightScale = static_cast<float>(scene_.height.scale);
-    st_.midlevel = static_cast<float>(scene_.height.midlevel);
+    st_.heightScale = scene_.height.scale;
+    st_.midlevel = scene_.height.midlevel;
     st_.exposure = static_cast<float>(scene_.exposure);
     st_.shadows = scene_.parallaxShadows;
     glm::dvec3 ld = scene_.light.direction;
@@ -267,7 +267,11 @@ int Viewer::run() {
         if (glfwWindowShouldClose(ctx_->window())) break;
         bool lastFrame = scriptMode() && n + 1 >= static_cast<uint64_t>(args_.frames);
         auto t0 = Clock::now();
-        frame(lastFrame);
+        frame(lastFrame, false);
+        // Scripted: one more frame with the same camera once the last result
+        // is in, so the panel and HUD (sized from the previous frame's
+        // contents) have settled, and the screenshot is taken of that frame.
+        if (lastFrame) frame(false, true);
         if (n > 0 && !lastFrame) {
             // Frame-to-frame wall time (the last frame waits for the worker).
             cpuFrameMs_ = std::chrono::duration<double, std::milli>(t0 - last).count();
@@ -312,7 +316,7 @@ int Viewer::run() {
     return rc;
 }
 
-void Viewer::frame(bool last) {
+void Viewer::frame(bool waitForWorker, bool settle) {
     glfwPollEvents();
     std::vector<std::string> dropped;
     dropped.swap(drops_);
@@ -322,7 +326,10 @@ void Viewer::frame(bool last) {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     bool interacting = handleInput(ImGui::GetIO().DeltaTime);
-    if (scriptMode() && args_.orbit != 0) orbit_.orbit(args_.orbit, 0);
+    if (scriptMode() && !settle) {
+        if (args_.orbit != 0) orbit_.orbit(args_.orbit, 0);
+        if (args_.zoom != 1) orbit_.zoom(args_.zoom);
+    }
 
     glm::ivec2 fb = ctx_->framebufferSize();
     if (fb.x <= 0 || fb.y <= 0) {  // minimised
@@ -343,11 +350,13 @@ void Viewer::frame(bool last) {
         frozen_.reset();
     }
     if (heightTex_) {
-        heightTex_->scale = st_.heightScale;
-        heightTex_->midlevel = st_.midlevel;
+        heightTex_->scale = static_cast<float>(st_.heightScale);
+        heightTex_->midlevel = static_cast<float>(st_.midlevel);
     }
-    maybeSubmit(interacting);
-    if (last && !worker_->waitIdle(600000.0)) message("the tessellation did not finish in 10 minutes", true);
+    // A slider being dragged (tolerance, height scale, ...) counts as
+    // interaction too: previews while it moves, measured when released.
+    maybeSubmit(interacting || ImGui::IsAnyItemActive());
+    if (waitForWorker && !worker_->waitIdle(600000.0)) message("the tessellation did not finish in 10 minutes", true);
     if (auto res = worker_->take()) integrate(std::move(res));
 
     if (Status s = drawScene(fb); !s) message(s.error().message, true);
@@ -367,7 +376,7 @@ void Viewer::frame(bool last) {
         if (Status s = takeScreenshot(path); !s) message(s.error().message, true);
         else message("saved " + path);
     }
-    if (last && !args_.screenshot.empty())
+    if (settle && !args_.screenshot.empty())
         if (Status s = takeScreenshot(args_.screenshot); !s) {
             message(s.error().message, true);
             screenshotFailed_ = true;
@@ -470,7 +479,7 @@ LodRequest Viewer::desiredRequest(bool interacting) const {
     glm::ivec2 v = viewSize(lastFb_);
     r.camera = frozen_ ? *frozen_ : viewCamera(v.x, v.y);
     r.lod = cli::lodOptions(args_.lod, scene_);
-    r.lod.tolerancePx = std::max(0.05, static_cast<double>(st_.tolerance));
+    r.lod.tolerancePx = std::max(0.05, st_.tolerance);
     r.lod.maxRate = std::clamp(st_.maxRate, 1, 4096);
     r.lod.cull = static_cast<CullMode>(std::clamp(st_.cull, 0, 2));
     r.lod.measure = st_.measure && !(interacting && st_.preview && !frozen_);
@@ -527,17 +536,18 @@ void Viewer::uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const 
 }
 
 void Viewer::integrate(std::unique_ptr<LodResult> res) {
-    if (!res->error.empty()) {
-        message(res->error, true);
-        return;
-    }
-    if (res->sceneChanged) {
+    for (const std::string& e : res->errors) message(e, true);
+    // A load made by this request, or by an earlier one whose result this
+    // one replaced: the result's scene is what its meshes belong to.
+    if (res->scene && res->scene != ps_) {
         bool newMesh = res->scene->scene.mesh != scene_.mesh;
         bool newScene = res->scene->scene.path != scene_.path;
         ps_ = res->scene;
         scene_ = ps_->scene;
-        st_.heightScale = static_cast<float>(res->request.heightScale);
-        st_.midlevel = static_cast<float>(res->request.midlevel);
+        // The loaded scene's displacement (a dropped height map's defaults);
+        // when this result was made with other values, the next frame asks again.
+        st_.heightScale = scene_.height.scale;
+        st_.midlevel = scene_.height.midlevel;
         baseDiag_ = std::max(ps_->controlBounds.diagonal(), 1e-9);
         heightTex_.reset();
         if (ps_->height) {
@@ -565,14 +575,11 @@ void Viewer::integrate(std::unique_ptr<LodResult> res) {
             frozen_.reset();
             st_.freeze = false;
         }
-        if (lastRequest_) {
-            lastRequest_->heightScale = res->request.heightScale;
-            lastRequest_->midlevel = res->request.midlevel;
-        }
         message("loaded " + std::filesystem::path(newScene ? scene_.path : newMesh ? scene_.mesh : scene_.height.map)
                                 .filename()
                                 .string());
     }
+    if (!res->ok()) return;
     patchLevel_ = res->patchLevel;
     patches_ = res->patches;
     JobRecord rec;
@@ -681,7 +688,7 @@ Status Viewer::drawView(int x0, int width, int height, bool parallaxSide, bool f
         refreshValues(g);
         s.debug = DebugView::Rates;
         s.rateMin = 0;
-        s.rateMax = st_.heat == Heat::Rates ? g.build->rateMax : std::max(0.05f, st_.tolerance);
+        s.rateMax = st_.heat == Heat::Rates ? g.build->rateMax : static_cast<float>(std::max(0.05, st_.tolerance));
     }
     DrawInputs in;
     in.mesh = g.build ? &g.mesh : nullptr;
@@ -757,6 +764,7 @@ bool Viewer::writeStats() {
     j["framebuffer"] = {lastFb_.x, lastFb_.y};
     j["panel_visible"] = st_.showPanel;
     j["panel"] = {panelRect_[0], panelRect_[1], panelRect_[2], panelRect_[3]};
+    j["hud"] = {hudRect_[0], hudRect_[1], hudRect_[2], hudRect_[3]};
     j["frames"] = frameIndex_;
     j["gl_renderer"] = ctx_ ? ctx_->info().renderer : "";
     j["scene"] = scene_.path;
@@ -798,7 +806,8 @@ bool Viewer::writeStats() {
                         {"base_points_evaluated", r.pointsEvaluated},
                         {"triangles", r.triangles},
                         {"max_error_px", r.maxErrorPx}});
-    j["jobs"] = jobs;
+    j["jobs"] = jobs;  // the results shown (newer requests replace pending ones)
+    j["requests_submitted"] = worker_ ? worker_->lastSubmitted() : 0;
     nlohmann::json msgs = nlohmann::json::array();
     for (const auto& [text, error] : messages_) msgs.push_back({{"text", text}, {"error", error}});
     j["messages"] = msgs;

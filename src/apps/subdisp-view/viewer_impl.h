@@ -35,12 +35,12 @@ struct ViewState {
     bool albedo = true, specular = true, ao = true, environment = true;
     int normalMap = 0;                  // 0 auto (the mode's default), 1 on, 2 off
     EnvironmentType envType = EnvironmentType::None;
-    float heightScale = 0, midlevel = 0;
+    double heightScale = 0, midlevel = 0;  // double: the scene's values exactly (same LOD as subdisp render)
     float lightAzimuth = 0, lightElevation = 45;  // degrees; direction toward the light
     float exposure = 1;
     bool shadows = true;
     // LOD.
-    float tolerance = 1;
+    double tolerance = 1;  // px
     int maxRate = 64;
     int cull = 1;                       // CullMode index: 0 none, 1 reduce, 2 drop
     bool measure = true, preview = true;
@@ -92,7 +92,7 @@ public:
 
 private:
     int setup();
-    void frame(bool last);
+    void frame(bool waitForWorker, bool settle);
     bool handleInput(double dt);
     void handleDrop(const std::string& path);
     LodRequest desiredRequest(bool interacting) const;
@@ -137,6 +137,7 @@ public:
     std::vector<std::string> drops_;
     int patchLevel_ = 0, patches_ = 0;
     float panelRect_[4] = {0, 0, 0, 0};            // x, y, w, h (pixels, top-left origin)
+    float hudRect_[4] = {0, 0, 0, 0};
     // Timing.
     std::array<GLuint, 4> queries_{};
     uint64_t frameIndex_ = 0;

@@ -42,6 +42,8 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
                    "Scripted mode: draw N frames and exit (the last one waits for the tessellation of its camera)")
         ->check(CLI::Range(1, 100000));
     app.add_option("--orbit", a.orbit, "Scripted mode: orbit by DEG degrees of yaw per frame");
+    app.add_option("--zoom", a.zoom, "Scripted mode: multiply the camera distance by F per frame (> 1 moves away)")
+        ->check(CLI::PositiveNumber);
     app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel) as PNG");
     app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits");
     app.add_option("--screenshot-dir", a.screenshotDir, "Folder for screenshots taken with the P key (default .)");

@@ -27,6 +27,7 @@ struct ViewerArgs {
     // Scripted mode.
     int frames = 0;                 // 0 = interactive
     double orbit = 0;               // degrees of yaw per frame
+    double zoom = 1;                // camera distance factor per frame
     std::string screenshot, stats, screenshotDir = ".";
     bool noPanel = false;
     std::vector<std::string> drops;  // files "dropped" on the first frame

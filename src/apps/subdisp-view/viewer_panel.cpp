@@ -65,7 +65,9 @@ void Viewer::drawPanel() {
     }
 
     if (ImGui::CollapsingHeader("Level of detail", ImGuiTreeNodeFlags_DefaultOpen)) {
-        ImGui::SliderFloat("tolerance (px)", &st_.tolerance, 0.25f, 16.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        const double tolLo = 0.25, tolHi = 16.0;
+        ImGui::SliderScalar("tolerance (px)", ImGuiDataType_Double, &st_.tolerance, &tolLo, &tolHi, "%.2f",
+                            ImGuiSliderFlags_Logarithmic);
         tooltip("Maximum screen-space distance between the triangles and the exact displaced surface.");
         ImGui::SliderInt("max rate", &st_.maxRate, 1, 512, "%d", ImGuiSliderFlags_Logarithmic);
         const char* culls[] = {"none", "reduce", "drop"};
@@ -143,9 +145,9 @@ void Viewer::drawPanel() {
             }
         }
         ImGui::BeginDisabled(!hasHeight);
-        float maxScale = static_cast<float>(std::max(4.0 * std::abs(scene_.height.scale), 0.1 * baseDiag_));
-        ImGui::SliderFloat("height scale", &st_.heightScale, 0.0f, maxScale, "%.4f");
-        ImGui::SliderFloat("midlevel", &st_.midlevel, 0.0f, 1.0f, "%.3f");
+        const double zero = 0.0, one = 1.0, maxScale = std::max(4.0 * std::abs(scene_.height.scale), 0.1 * baseDiag_);
+        ImGui::SliderScalar("height scale", ImGuiDataType_Double, &st_.heightScale, &zero, &maxScale, "%.4f");
+        ImGui::SliderScalar("midlevel", ImGuiDataType_Double, &st_.midlevel, &zero, &one, "%.3f");
         ImGui::EndDisabled();
         if (!hasHeight) tooltip("No height map: drop an image on the window.");
         ImGui::SliderFloat("light azimuth", &st_.lightAzimuth, -180.0f, 180.0f, "%.0f deg");
@@ -201,6 +203,8 @@ void Viewer::drawHud() {
     ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                              ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     ImGui::Begin("HUD", nullptr, flags);
+    ImVec2 p = ImGui::GetWindowPos(), sz = ImGui::GetWindowSize();
+    hudRect_[0] = p.x, hudRect_[1] = p.y, hudRect_[2] = sz.x, hudRect_[3] = sz.y;
     const bool split = st_.compare != Compare::None;
     const bool parallaxShown = st_.compare == Compare::None ? st_.mode != RenderMode::Displaced
                                                             : st_.compare == Compare::AB && st_.abShowsParallax;

@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# subdisp-view scripted, under Xvfb (tests/cli/with_xvfb.sh runs this):
+#  1. with the panel and 2. without it, orbiting 6 frames: the screenshot
+#     without the panel equals a headless `subdisp render` of the same camera
+#     and LOD settings (the model is there, where the renderer puts it), its
+#     coverage is neither empty nor full, and the panel/HUD change the pixels
+#     inside their rectangles and nowhere else;
+#  3. frozen LOD: one tessellation for the whole orbit (camera moves do not
+#     re-dice; the unfrozen run does), and the dicing frustum is drawn;
+#  4. dropped files: a bad mesh and a missing file give messages in the UI
+#     (not a crash; the model stays), a good mesh replaces the model.
+set -eu
+view=$1; cli=$2; scene=$3; out=$4; data=$5; models=$6
+mkdir -p "$out"
+rm -f "$out"/*.png "$out"/*.json
+common=(--scene "$scene" --size 480x270 --tolerance 4 --max-rate 16 --msaa 1)
+"$view" "${common[@]}" --frames 6 --orbit 5 --screenshot "$out/panel.png" --stats "$out/panel.json"
+"$view" "${common[@]}" --frames 6 --orbit 5 --no-panel --screenshot "$out/plain.png" --stats "$out/plain.json"
+cam=$(/usr/bin/python3 -c "
+import json,sys; c=json.load(open(sys.argv[1]))['camera']; f=lambda v: ','.join(repr(x) for x in v)
+print(f(c['eye']), f(c['target']), f(c['up']), repr(c['fov']))" "$out/plain.json")
+read -r eye target up fov <<< "$cam"
+"$cli" render "${common[@]}" --eye "$eye" --target "$target" --up "$up" --fov "$fov" \
+  --out "$out/ref.png" --mask "$out/ref_mask.png" > /dev/null
+"$view" "${common[@]}" --frames 6 --orbit 10 --freeze --no-panel --screenshot "$out/frozen.png" --stats "$out/frozen.json"
+"$view" "${common[@]}" --frames 3 --no-panel --drop "$data/bad/nan_coordinate.obj" --drop "$out/nonexistent.png" \
+  --screenshot "$out/bad_drop.png" --stats "$out/bad_drop.json"
+"$view" "${common[@]}" --frames 3 --no-panel --drop "$models/opensubdiv/catmark_cube.obj" \
+  --screenshot "$out/cube_drop.png" --stats "$out/cube_drop.json"
+
+/usr/bin/python3 - "$out" <<'PY'
+import json, struct, sys, zlib, os
+out = sys.argv[1]
+def png(path):
+    d = open(path, "rb").read()
+    assert d[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat = 8, b""
+    while pos < len(d):
+        n, = struct.unpack(">I", d[pos:pos+4]); typ = d[pos+4:pos+8]; body = d[pos+8:pos+8+n]; pos += 12 + n
+        if typ == b"IHDR":
+            w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
+            assert depth == 8, (path, depth)
+            ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
+        elif typ == b"IDAT": idat += body
+    raw = zlib.decompress(idat); stride = w * ch; rows = []; prev = bytearray(stride); i = 0
+    for y in range(h):
+        f = raw[i]; line = bytearray(raw[i+1:i+1+stride]); i += 1 + stride
+        if f == 1:
+            for x in range(ch, stride): line[x] = (line[x] + line[x-ch]) & 255
+        elif f == 2:
+            for x in range(stride): line[x] = (line[x] + prev[x]) & 255
+        elif f == 3:
+            for x in range(stride): line[x] = (line[x] + ((line[x-ch] if x >= ch else 0) + prev[x]) // 2) & 255
+        elif f == 4:
+            for x in range(stride):
+                a = line[x-ch] if x >= ch else 0; b = prev[x]; c = prev[x-ch] if x >= ch else 0
+                p = a + b - c; pa, pb, pc = abs(p-a), abs(p-b), abs(p-c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(line); prev = line
+    return w, h, ch, rows
+def rgb(img, x, y):
+    w, h, ch, rows = img
+    return tuple(rows[y][x*ch:x*ch+3])
+def stats(name): return json.load(open(os.path.join(out, name + ".json")))
+W, H = 480, 270
+plain, panel, ref = (png(os.path.join(out, n + ".png")) for n in ("plain", "panel", "ref"))
+mask = png(os.path.join(out, "ref_mask.png"))
+for n, img in (("plain", plain), ("panel", panel), ("ref", ref)):
+    assert img[:2] == (W, H), (n, img[:2])
+px = [(x, y) for y in range(H) for x in range(W)]
+fg = [mask[3][y][x * mask[2]] >= 128 for x, y in px]
+cover = sum(fg) / len(px)
+assert 0.05 < cover < 0.95, ("model coverage in the reference", cover)
+# 1. The viewer shows what the renderer shows for that camera.
+diffs = [max(abs(a - b) for a, b in zip(rgb(plain, x, y), rgb(ref, x, y))) for x, y in px]
+mean = sum(diffs) / len(diffs)
+big = sum(d > 8 for d in diffs) / len(diffs)
+print(f"viewer vs headless render: mean max-channel diff {mean:.3f}/255, {100*big:.3f}% of pixels off by > 8")
+assert mean < 1.0 and big < 0.005, (mean, big)
+# ... and the model is not the background: foreground and background colours differ.
+def meancol(sel):
+    s = [rgb(plain, x, y) for (x, y), k in zip(px, fg) if k == sel]
+    return [sum(c[i] for c in s) / len(s) for i in range(3)]
+mf, mb = meancol(True), meancol(False)
+assert max(abs(a - b) for a, b in zip(mf, mb)) > 10, ("model indistinguishable from the background", mf, mb)
+# 2. The panel and HUD: inside their rectangles the pixels change, outside they do not.
+s = stats("panel")
+assert s["panel_visible"] and s["framebuffer"] == [W, H], s
+def inside(r, x, y): return r[0] <= x < r[0] + r[2] and r[1] <= y < r[1] + r[3]
+pr, hr = s["panel"], s["hud"]
+assert pr[2] > 100 and pr[3] > 100 and hr[2] > 50, (pr, hr)
+changed_in = [max(abs(a - b) for a, b in zip(rgb(panel, x, y), rgb(plain, x, y))) > 8
+              for x, y in px if inside(pr, x, y)]
+changed_out = [max(abs(a - b) for a, b in zip(rgb(panel, x, y), rgb(plain, x, y))) > 2
+               for x, y in px if not inside(pr, x, y) and not inside(hr, x, y)]
+fin, fout = sum(changed_in) / len(changed_in), sum(changed_out) / max(1, len(changed_out))
+print(f"panel: {100*fin:.1f}% of its pixels differ from the picture; {100*fout:.3f}% elsewhere")
+assert fin > 0.5 and fout < 0.002, (fin, fout)
+p = stats("plain")
+assert p["triangles"] > 0 and p["measured"] and p["frames"] >= 6 and p["jobs"], p
+assert p["camera"]["width"] == W and p["camera"]["height"] == H
+# Every orbit step asks for a new tessellation; the one shown is the last camera's.
+assert p["requests_submitted"] >= 6 and p["jobs"][-1]["id"] == p["requests_submitted"], \
+    (p["requests_submitted"], [j["id"] for j in p["jobs"]])
+# 3. Frozen LOD: one tessellation, and yellow frustum lines in the picture.
+fz = stats("frozen")
+assert fz["frozen"] and fz["requests_submitted"] == 1 and len(fz["jobs"]) == 1, \
+    (fz["frozen"], fz["requests_submitted"], len(fz["jobs"]))
+frozen = png(os.path.join(out, "frozen.png"))
+yellow = sum(1 for x, y in px if (lambda c: c[0] > 240 and 200 < c[1] < 250 and 90 < c[2] < 160)(rgb(frozen, x, y)))
+assert yellow > 100, ("no frustum lines drawn", yellow)
+# 4. Drops.
+bd = stats("bad_drop")
+errs = [m["text"] for m in bd["messages"] if m["error"]]
+assert any("nan_coordinate.obj" in e for e in errs) and any("nonexistent.png: no such file" in e for e in errs), errs
+assert bd["mesh"].endswith("catmark_torus.obj") and bd["triangles"] > 0, bd["mesh"]
+cd = stats("cube_drop")
+assert cd["mesh"].endswith("catmark_cube.obj") and cd["triangles"] > 0, cd["mesh"]
+assert not [m for m in cd["messages"] if m["error"]], cd["messages"]
+print("viewer ok: screenshot matches the renderer, panel visible, frozen LOD, drops")
+PY

@@ -1,0 +1,37 @@
+# subdisp-view (issue 7): unit tests of its window-free pieces (tests/view/),
+# its one-line errors, and scripted runs under a private Xvfb whose
+# screenshots are checked against headless renders (check_viewer.sh).
+if(TARGET subdisp-view)
+file(GLOB VIEW_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/test_*.cpp)
+foreach(src ${VIEW_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  subdisp_gtest(view_${name} ${src})
+  target_link_libraries(view_${name} PRIVATE subdisp_view_lib OpenMeshCore)
+endforeach()
+
+set(VIEW $<TARGET_FILE:subdisp-view>)
+set(VIEW_SCENE ${SUBDISP_MODELS}/default_scene.json)
+set(VOUT ${CMAKE_BINARY_DIR}/cli_out/view)
+
+add_test(NAME view.help COMMAND ${EXPECT} 0 "--screenshot" -- ${VIEW} --help)
+add_test(NAME view.missing_scene
+         COMMAND ${EXPECT} 1 "^subdisp-view: .*nope\\.json: no such file$"
+                 -- ${VIEW} --scene ${SUBDISP_TEST_DATA}/render/nope.json)
+add_test(NAME view.bad_mesh
+         COMMAND ${EXPECT} 1 "^subdisp-view: .*nan_coordinate\\.obj"
+                 -- ${VIEW} --mesh ${SUBDISP_TEST_DATA}/bad/nan_coordinate.obj)
+add_test(NAME view.bad_flag COMMAND ${EXPECT} 1 "^subdisp-view: .*--bogus.*\\(see --help\\)$" -- ${VIEW} --bogus)
+# No display: the one line says so and points to the headless renderer.
+add_test(NAME view.no_display
+         COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+                 ${EXPECT} 1 "^subdisp-view: cannot open a window: .*DISPLAY.*subdisp render"
+                 -- ${VIEW} --scene ${VIEW_SCENE} --size 64x36)
+
+find_program(XVFB_EXECUTABLE Xvfb)
+if(XVFB_EXECUTABLE)
+  add_test(NAME view.scripted_under_xvfb
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer.sh
+                   ${VIEW} ${SUBDISP_CLI} ${VIEW_SCENE} ${VOUT} ${SUBDISP_TEST_DATA} ${SUBDISP_MODELS})
+  set_tests_properties(view.scripted_under_xvfb PROPERTIES TIMEOUT 600)
+endif()
+endif()
