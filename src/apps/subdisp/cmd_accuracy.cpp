@@ -38,6 +38,7 @@ struct AccuracyArgs {
     int threads = 0, reps = 5;
     bool quick = false, plots = false;
     double maxVertices = 4e6;
+    double referenceVertices = 8e6;
     int64_t hausdorffSamples = 200000;
     std::vector<double> tolerances{0.25, 0.5, 1, 2, 4, 8};
     std::vector<double> dicing{0.5, 1, 2, 4};
@@ -79,7 +80,7 @@ Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
     json j;
     try {
         j = json::parse(in, nullptr, true, true);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
         return makeError(path, std::string("invalid JSON: ") + e.what());
     }
     std::vector<SceneSpec> out;
@@ -169,6 +170,9 @@ Runner addAccuracy(CLI::App& app) {
     app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
     app.add_option("--reps", a->reps, "Repetitions per timing (median reported)")->check(CLI::Range(1, 100))->capture_default_str();
     app.add_option("--max-vertices", a->maxVertices, "Stop uniform/Far levels beyond this many vertices")->capture_default_str();
+    app.add_option("--reference-vertices", a->referenceVertices,
+                   "Vertex budget of the dense uniform reference for the Hausdorff distance")
+        ->capture_default_str();
     app.add_option("--hausdorff-samples", a->hausdorffSamples, "Random surface samples per Hausdorff direction (0 = skip)")
         ->capture_default_str();
     app.add_option("--tolerances", a->tolerances, "Adaptive tolerances in px")->delimiter(',');
@@ -191,6 +195,7 @@ Runner addAccuracy(CLI::App& app) {
         if (a->quick) {
             a->reps = 1;
             a->maxVertices = std::min(a->maxVertices, 2e5);
+            a->referenceVertices = std::min(a->referenceVertices, 2e5);
             a->hausdorffSamples = std::min<int64_t>(a->hausdorffSamples, 5000);
             a->tolerances = {1, 4};
             a->dicing = {2};
@@ -224,7 +229,7 @@ Runner addAccuracy(CLI::App& app) {
             TessMesh ref;
             if (a->hausdorffSamples > 0) {
                 int L = 0;
-                while (L < 10 && static_cast<double>(base.numFaces()) * std::pow(4.0, L + 1) * 1.1 <= a->maxVertices) ++L;
+                while (L < 10 && static_cast<double>(base.numFaces()) * std::pow(4.0, L + 1) * 1.1 <= a->referenceVertices) ++L;
                 std::fprintf(stderr, "subdisp: %s: reference = uniform L%d\n", spec.name.c_str(), L);
                 ref = tessellate(base, uniformRates(base, 1 << L), disp);
                 refQuery = std::make_unique<ClosestPointQuery>(ref.P, ref.indices, center);
