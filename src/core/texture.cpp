@@ -95,8 +95,13 @@ double HeightMap::bilinear(const Level& L, double s, double t) const {
     fx0 = std::clamp(fx0, -1e9, 1e9);
     fy0 = std::clamp(fy0, -1e9, 1e9);
     int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-    int xa = wrapIndex(x0, L.w), xb = wrapIndex(x0 + 1, L.w);
-    int ya = wrapIndex(y0, L.h), yb = wrapIndex(y0 + 1, L.h);
+    int xa, xb, ya, yb;
+    if (x0 >= 0 && x0 + 1 < L.w && y0 >= 0 && y0 + 1 < L.h) {  // inside: no wrapping (no divisions)
+        xa = x0; xb = x0 + 1; ya = y0; yb = y0 + 1;
+    } else {
+        xa = wrapIndex(x0, L.w); xb = wrapIndex(x0 + 1, L.w);
+        ya = wrapIndex(y0, L.h); yb = wrapIndex(y0 + 1, L.h);
+    }
     const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
     const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
     double a = r0[xa] + (r0[xb] - r0[xa]) * fx;
@@ -133,11 +138,15 @@ HeightSample HeightMap::catmullRom(double s, double t) const {
     double wx[4], dx[4], wy[4], dy[4];
     crWeights(fx, wx, dx);
     crWeights(fy, wy, dy);
-    int xs[4];
-    for (int i = 0; i < 4; ++i) xs[i] = wrapIndex(x0 - 1 + i, L.w);
+    int xs[4], ys[4];
+    if (x0 >= 1 && x0 + 2 < L.w && y0 >= 1 && y0 + 2 < L.h) {  // inside: no wrapping (no divisions)
+        for (int i = 0; i < 4; ++i) { xs[i] = x0 - 1 + i; ys[i] = y0 - 1 + i; }
+    } else {
+        for (int i = 0; i < 4; ++i) { xs[i] = wrapIndex(x0 - 1 + i, L.w); ys[i] = wrapIndex(y0 - 1 + i, L.h); }
+    }
     double h = 0, gx = 0, gy = 0;
     for (int j = 0; j < 4; ++j) {
-        const float* row = L.v.data() + static_cast<size_t>(wrapIndex(y0 - 1 + j, L.h)) * L.w;
+        const float* row = L.v.data() + static_cast<size_t>(ys[j]) * L.w;
         double r = 0, rd = 0;
         for (int i = 0; i < 4; ++i) {
             r += wx[i] * row[xs[i]];
@@ -169,8 +178,13 @@ HeightSample HeightMap::sampleGrad(double s, double t) const {
     double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
     double fx = x - std::floor(x), fy = y - std::floor(y);
     int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-    int xa = wrapIndex(x0, L.w), xb = wrapIndex(x0 + 1, L.w);
-    int ya = wrapIndex(y0, L.h), yb = wrapIndex(y0 + 1, L.h);
+    int xa, xb, ya, yb;
+    if (x0 >= 0 && x0 + 1 < L.w && y0 >= 0 && y0 + 1 < L.h) {
+        xa = x0; xb = x0 + 1; ya = y0; yb = y0 + 1;
+    } else {
+        xa = wrapIndex(x0, L.w); xb = wrapIndex(x0 + 1, L.w);
+        ya = wrapIndex(y0, L.h); yb = wrapIndex(y0 + 1, L.h);
+    }
     double h00 = L.v[static_cast<size_t>(ya) * L.w + xa], h10 = L.v[static_cast<size_t>(ya) * L.w + xb];
     double h01 = L.v[static_cast<size_t>(yb) * L.w + xa], h11 = L.v[static_cast<size_t>(yb) * L.w + xb];
     double a = h00 + (h10 - h00) * fx, b = h01 + (h11 - h01) * fx;
