@@ -8,7 +8,9 @@
 #  3. frozen LOD: one tessellation for the whole orbit (camera moves do not
 #     re-dice; the unfrozen run does), and the dicing frustum is drawn;
 #  4. dropped files: a bad mesh and a missing file give messages in the UI
-#     (not a crash; the model stays), a good mesh replaces the model.
+#     (not a crash; the model stays), a good mesh replaces the model;
+#  5. a window resized after the first frame: the screenshot and the dicing
+#     camera take the new size.
 set -eu
 view=$1; cli=$2; scene=$3; out=$4; data=$5; models=$6
 mkdir -p "$out"
@@ -27,6 +29,8 @@ read -r eye target up fov <<< "$cam"
   --screenshot "$out/bad_drop.png" --stats "$out/bad_drop.json"
 "$view" "${common[@]}" --frames 3 --no-panel --drop "$models/opensubdiv/catmark_cube.obj" \
   --screenshot "$out/cube_drop.png" --stats "$out/cube_drop.json"
+
+"$view" "${common[@]}" --frames 4 --no-panel --resize 400x300 --screenshot "$out/resized.png" --stats "$out/resized.json"
 
 /usr/bin/python3 - "$out" <<'PY'
 import json, struct, sys, zlib, os
@@ -117,5 +121,9 @@ assert bd["mesh"].endswith("catmark_torus.obj") and bd["triangles"] > 0, bd["mes
 cd = stats("cube_drop")
 assert cd["mesh"].endswith("catmark_cube.obj") and cd["triangles"] > 0, cd["mesh"]
 assert not [m for m in cd["messages"] if m["error"]], cd["messages"]
-print("viewer ok: screenshot matches the renderer, panel visible, frozen LOD, drops")
+# 5. Resize.
+rs = stats("resized")
+assert png(os.path.join(out, "resized.png"))[:2] == (400, 300) and rs["framebuffer"] == [400, 300], rs["framebuffer"]
+assert (rs["dicing_camera"]["width"], rs["dicing_camera"]["height"]) == (400, 300), rs["dicing_camera"]
+print("viewer ok: screenshot matches the renderer, panel visible, frozen LOD, drops, resize")
 PY

@@ -169,7 +169,9 @@ int Viewer::setup() {
     wo.title = "subdisp-view - " + (scene_.path.empty() ? scene_.mesh : scene_.path);
     wo.width = scene_.width;
     wo.height = scene_.height_px;
-    int msaa = args_.msaa ? *args_.msaa : std::max(1, scene_.msaa);
+    // Not the scene's render.msaa (that is for offscreen pictures): llvmpipe
+    // draws a 4x MSAA window about 5x slower (docs/viewer.md).
+    int msaa = args_.msaa ? *args_.msaa : 1;
     wo.samples = msaa > 1 ? msaa : 0;
     wo.vsync = !scriptMode();
     auto ctx = createWindowContext(wo);
@@ -251,6 +253,14 @@ int Viewer::setup() {
     glfwSetDropCallback(ctx_->window(), dropCallback);
     glCreateQueries(GL_TIME_ELAPSED, static_cast<GLsizei>(queries_.size()), queries_.data());
     for (const std::string& d : args_.drops) drops_.push_back(d);
+    if (!args_.resize.empty()) {
+        int w = 0, h = 0;
+        char x = 0, rest = 0;
+        if (std::sscanf(args_.resize.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
+            w <= 0 || h <= 0 || w > 16384 || h > 16384)
+            return fail("--resize '" + args_.resize + "' is not WxH (e.g. 640x360)");
+        resizeTo_ = {w, h};
+    }
     return 0;
 }
 
@@ -263,23 +273,30 @@ int Viewer::run() {
     }
     int rc = 0;
     auto last = Clock::now();
+    double prevWaitMs = 0;
     for (uint64_t n = 0;; ++n) {
         if (glfwWindowShouldClose(ctx_->window())) break;
         bool lastFrame = scriptMode() && n + 1 >= static_cast<uint64_t>(args_.frames);
         auto t0 = Clock::now();
-        frame(lastFrame, false);
-        // Scripted: one more frame with the same camera once the last result
-        // is in, so the panel and HUD (sized from the previous frame's
-        // contents) have settled, and the screenshot is taken of that frame.
-        if (lastFrame) frame(false, true);
-        if (n > 0 && !lastFrame) {
-            // Frame-to-frame wall time (the last frame waits for the worker).
-            cpuFrameMs_ = std::chrono::duration<double, std::milli>(t0 - last).count();
+        frame(lastFrame || (scriptMode() && args_.sync), false);
+        // Frame time: from one frame's start to the next's, less the time
+        // spent waiting for the worker (scripted --sync and the last frame).
+        if (n > 0) {
+            cpuFrameMs_ = std::chrono::duration<double, std::milli>(t0 - last).count() - prevWaitMs;
             sumCpuMs_ += cpuFrameMs_;
             ++countCpu_;
         }
+        prevWaitMs = waitMs_;
         last = t0;
-        if (lastFrame) break;
+        // Scripted: one more frame with the same camera once the last result
+        // is in, so the panel and HUD (sized from the previous frame's
+        // contents) have settled, and the screenshot is taken of that frame.
+        if (lastFrame) {
+            t0 = Clock::now();
+            frame(false, true);
+            cpuFrameMs_ = msSince(t0);  // includes the screenshot's readback and PNG
+            break;
+        }
     }
     // The last frame's GPU time (blocking read: we are done).
     if (frameIndex_ > 0) {
@@ -317,7 +334,12 @@ int Viewer::run() {
 }
 
 void Viewer::frame(bool waitForWorker, bool settle) {
-    glfwPollEvents();
+    // Idle (nothing moved, nothing new for a few frames): sleep until an
+    // event instead of redrawing, which on llvmpipe would take the CPU the
+    // LOD worker needs. A finished tessellation wakes us within 0.1 s.
+    if (quietFrames_ >= 3 && !scriptMode()) glfwWaitEventsTimeout(worker_->busy() ? 0.1 : 0.5);
+    else glfwPollEvents();
+    bool changed = !drops_.empty();
     std::vector<std::string> dropped;
     dropped.swap(drops_);
     for (const std::string& d : dropped) handleDrop(d);
@@ -326,6 +348,7 @@ void Viewer::frame(bool waitForWorker, bool settle) {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     bool interacting = handleInput(ImGui::GetIO().DeltaTime);
+    if (scriptMode() && frameIndex_ == 1 && resizeTo_.x > 0) glfwSetWindowSize(ctx_->window(), resizeTo_.x, resizeTo_.y);
     if (scriptMode() && !settle) {
         if (args_.orbit != 0) orbit_.orbit(args_.orbit, 0);
         if (args_.zoom != 1) orbit_.zoom(args_.zoom);
@@ -356,14 +379,23 @@ void Viewer::frame(bool waitForWorker, bool settle) {
     // A slider being dragged (tolerance, height scale, ...) counts as
     // interaction too: previews while it moves, measured when released.
     maybeSubmit(interacting || ImGui::IsAnyItemActive());
+    auto w0 = Clock::now();
     if (waitForWorker && !worker_->waitIdle(600000.0)) message("the tessellation did not finish in 10 minutes", true);
-    if (auto res = worker_->take()) integrate(std::move(res));
+    waitMs_ = waitForWorker ? msSince(w0) : 0.0;
+    if (auto res = worker_->take()) {
+        integrate(std::move(res));
+        changed = true;
+    }
+    changed = changed || interacting || ImGui::IsAnyItemActive() || screenshotRequested_ || fb != prevFb_;
+    quietFrames_ = changed ? 0 : quietFrames_ + 1;
+    prevFb_ = fb;
 
     if (Status s = drawScene(fb); !s) message(s.error().message, true);
     if (st_.showPanel) {
         drawPanel();
         drawHud();
     }
+    drawLabels();
     ImGui::Render();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb.x, fb.y);
@@ -580,6 +612,7 @@ void Viewer::integrate(std::unique_ptr<LodResult> res) {
                                 .string());
     }
     if (!res->ok()) return;
+    shownDicing_ = res->request.camera;
     patchLevel_ = res->patchLevel;
     patches_ = res->patches;
     JobRecord rec;
@@ -762,6 +795,7 @@ bool Viewer::writeStats() {
     j["camera"] = {{"eye", vec3(cam.eye)},  {"target", vec3(cam.target)}, {"up", vec3(cam.up)},
                    {"fov", cam.fovyDeg},   {"width", cam.width},        {"height", cam.height}};
     j["framebuffer"] = {lastFb_.x, lastFb_.y};
+    j["dicing_camera"] = {{"eye", vec3(shownDicing_.eye)}, {"width", shownDicing_.width}, {"height", shownDicing_.height}};
     j["panel_visible"] = st_.showPanel;
     j["panel"] = {panelRect_[0], panelRect_[1], panelRect_[2], panelRect_[3]};
     j["hud"] = {hudRect_[0], hudRect_[1], hudRect_[2], hudRect_[3]};

@@ -89,6 +89,7 @@ public:
     // viewer_panel.cpp
     void drawPanel();
     void drawHud();
+    void drawLabels();
 
 private:
     int setup();
@@ -141,12 +142,15 @@ public:
     // Timing.
     std::array<GLuint, 4> queries_{};
     uint64_t frameIndex_ = 0;
-    double gpuMs_ = -1, cpuFrameMs_ = 0, lastUploadMs_ = 0;
+    double gpuMs_ = -1, cpuFrameMs_ = 0, lastUploadMs_ = 0, waitMs_ = 0;
     double sumCpuMs_ = 0, sumGpuMs_ = 0;
     int countCpu_ = 0, countGpu_ = 0;
     bool screenshotRequested_ = false, screenshotFailed_ = false;
     int screenshotCounter_ = 0;
-    glm::ivec2 lastFb_{0, 0};
+    glm::ivec2 lastFb_{0, 0}, prevFb_{0, 0};
+    int quietFrames_ = 0;                          // frames in a row without any change
+    glm::ivec2 resizeTo_{0, 0};                    // --resize
+    Camera shownDicing_;                           // dicing camera of the meshes on screen
     bool dragging_ = false;
     double baseDiag_ = 1;
 };

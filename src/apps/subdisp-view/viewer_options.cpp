@@ -27,7 +27,9 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
                    "Undisplaced tessellation for parallax/normal/flat: adaptive (its own rates, as subdisp render) "
                    "or same (the displaced surface's rates, incremental Tessellator)")
         ->check(CLI::IsMember({"adaptive", "same"}));
-    app.add_option("--msaa", a.msaa, "Window multisampling (1 = off; default: the scene's render.msaa)")
+    app.add_option("--msaa", a.msaa,
+                   "Window multisampling samples (default 1 = off: llvmpipe draws 4x about 5x slower; the scene's "
+                   "render.msaa is for subdisp render)")
         ->check(CLI::Range(1, 16));
     app.add_flag("--freeze", a.freeze, "Freeze the LOD at the initial camera (the view can move; the frustum is drawn)");
     app.add_flag("--no-preview", a.noPreview,
@@ -44,6 +46,10 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
     app.add_option("--orbit", a.orbit, "Scripted mode: orbit by DEG degrees of yaw per frame");
     app.add_option("--zoom", a.zoom, "Scripted mode: multiply the camera distance by F per frame (> 1 moves away)")
         ->check(CLI::PositiveNumber);
+    app.add_option("--resize", a.resize, "Scripted mode: resize the window to WxH after the first frame");
+    app.add_flag("--sync", a.sync,
+                 "Scripted mode: every frame waits for the tessellation of its camera (to measure each camera "
+                 "step; without it the worker skips cameras that are already outdated)");
     app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel) as PNG");
     app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits");
     app.add_option("--screenshot-dir", a.screenshotDir, "Folder for screenshots taken with the P key (default .)");

@@ -29,7 +29,9 @@ struct ViewerArgs {
     double orbit = 0;               // degrees of yaw per frame
     double zoom = 1;                // camera distance factor per frame
     std::string screenshot, stats, screenshotDir = ".";
+    std::string resize;             // scripted: resize the window to WxH after the first frame
     bool noPanel = false;
+    bool sync = false;              // scripted: every frame waits for its own tessellation
     std::vector<std::string> drops;  // files "dropped" on the first frame
 };
 

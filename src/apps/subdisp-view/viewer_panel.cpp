@@ -126,11 +126,13 @@ void Viewer::drawPanel() {
         const char* nms[] = {"auto", "on", "off"};
         ImGui::Combo("normal map", &st_.normalMap, nms, 3);
         tooltip("auto: on in 'normal map only' mode, off elsewhere (the displaced mesh has its own normals).");
-        ImGui::TextUnformatted("environment type");
+        ImGui::TextDisabled("environment map:");
+        bool firstType = true;
         for (EnvironmentType t : {EnvironmentType::Sphere, EnvironmentType::Cube, EnvironmentType::Equirect}) {
             int i = static_cast<int>(t);
             bool have = envs_[i].has_value();
-            ImGui::SameLine();
+            if (!firstType) ImGui::SameLine();
+            firstType = false;
             ImGui::BeginDisabled(!have);
             if (ImGui::RadioButton(envTypeLabel(t), st_.envType == t)) st_.envType = t;
             ImGui::EndDisabled();
@@ -235,11 +237,33 @@ void Viewer::drawHud() {
                         static_cast<long long>(r.pointsEvaluated));
         ImGui::Text("upload %.1f ms%s", r.uploadMs, r.uploaded ? "" : " (same rates: mesh kept)");
     }
-    ImGui::Text("frame %.1f ms, GPU %.1f ms (timer query)", cpuFrameMs_, gpuMs_);
+    if (gpuMs_ >= 0) ImGui::Text("frame %.1f ms, GPU %.1f ms (timer query)", cpuFrameMs_, gpuMs_);
+    else ImGui::Text("frame %.1f ms, GPU n/a (timer query pending)", cpuFrameMs_);
     ImGui::TextDisabled("%s", ctx_->info().renderer.c_str());
     if (worker_->busy()) ImGui::TextColored(ImVec4(0.4f, 0.9f, 1.0f, 1.0f), "tessellating...");
     if (frozen_) ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.2f, 1.0f), "LOD frozen (L)");
     ImGui::End();
+}
+
+// Which side is which (split and A/B), drawn even with the panel hidden.
+void Viewer::drawLabels() {
+    ImGuiIO& io = ImGui::GetIO();
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    auto label = [&](float x, const char* text) {
+        ImVec2 ts = ImGui::CalcTextSize(text);
+        ImVec2 at(x - 0.5f * ts.x, io.DisplaySize.y - ts.y - 8);
+        dl->AddRectFilled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + ts.x + 4, at.y + ts.y + 2), IM_COL32(0, 0, 0, 160));
+        dl->AddText(at, IM_COL32(255, 220, 80, 255), text);
+    };
+    const char* pk = st_.parallax == ParallaxKind::Offset ? "parallax: offset"
+                     : st_.parallax == ParallaxKind::Steep ? "parallax: steep"
+                                                           : "parallax: POM";
+    if (st_.compare == Compare::Split) {
+        label(io.DisplaySize.x * 0.25f, "displaced");
+        label(io.DisplaySize.x * 0.75f, pk);
+    } else if (st_.compare == Compare::AB) {
+        label(io.DisplaySize.x * 0.5f, st_.abShowsParallax ? pk : "displaced");
+    }
 }
 
 }  // namespace subdisp::view
