@@ -23,8 +23,9 @@ endif()
 # compiled with them.
 add_library(subdisp_warnings INTERFACE)
 target_compile_options(subdisp_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor -Wcast-align
-  -Woverloaded-virtual -Wno-unused-parameter)
+  -Wall -Wextra -Wpedantic -Wnon-virtual-dtor -Wcast-align
+  -Woverloaded-virtual -Wno-unused-parameter
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)  # GCC's spelling; clang (sanitizer/fuzz builds) has no equivalent
 if(SUBDISP_WERROR)
   target_compile_options(subdisp_warnings INTERFACE -Werror)
 endif()

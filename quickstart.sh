@@ -21,9 +21,16 @@ case "$verb" in
     ctest --output-on-failure -j"$(nproc)" "$@"
     ;;
   sanitize)
-    SUBDISP_BUILD=build-asan SUBDISP_CMAKE_ARGS="-DSUBDISP_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DSUBDISP_BUILD_BENCHMARKS=OFF" subdisp_setup
-    cd build-asan
-    ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" "$@"
+    # ASan + UBSan with clang (see SUBDISP_SANITIZE_CMAKE_ARGS in scripts/setup.sh
+    # for what is left out and why); SUBDISP_BUILD overrides the directory.
+    root=$PWD
+    asan_build="${SUBDISP_BUILD:-build-asan}"
+    SUBDISP_BUILD="$asan_build" SUBDISP_CMAKE_ENV="env CC=clang CXX=clang++" \
+      SUBDISP_CMAKE_ARGS="$SUBDISP_SANITIZE_CMAKE_ARGS" subdisp_setup
+    cd "$asan_build"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+    LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0" \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" "$@"
     ;;
   bench)
     subdisp_setup

@@ -11,6 +11,16 @@ SUBDISP_PACKAGES=(
   clang libclang-rt-14-dev
 )
 
+# The sanitizer build (./quickstart.sh sanitize, tests/fuzz/run.sh, .ci/run):
+# clang with ASan + UBSan, the libFuzzer targets, RelWithDebInfo (-O2 keeps
+# the suite fast; -g gives line numbers). Renderer, viewer and benchmarks
+# are left out: Mesa's llvmpipe (uninstrumented, JIT) is what the GL tests
+# exercise, and under ASan it is several times slower and reports its own
+# driver allocations; the renderer's CPU-side formulas live in the core and
+# are tested there.
+SUBDISP_SANITIZE_CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBDISP_SANITIZE=ON -DSUBDISP_BUILD_FUZZERS=ON \
+  -DSUBDISP_BUILD_RENDER=OFF -DSUBDISP_BUILD_VIEWER=OFF -DSUBDISP_BUILD_BENCHMARKS=OFF"
+
 subdisp_install_packages() {
   local missing=()
   for p in "${SUBDISP_PACKAGES[@]}"; do
@@ -28,6 +38,6 @@ subdisp_install_packages() {
 subdisp_setup() {
   subdisp_install_packages
   SUBDISP_BUILD="${SUBDISP_BUILD:-build}"
-  cmake -S . -B "$SUBDISP_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo ${SUBDISP_CMAKE_ARGS:-} >/dev/null
+  ${SUBDISP_CMAKE_ENV:-} cmake -S . -B "$SUBDISP_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo ${SUBDISP_CMAKE_ARGS:-} >/dev/null
   cmake --build "$SUBDISP_BUILD" -j"$(nproc)"
 }

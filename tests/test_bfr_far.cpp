@@ -190,7 +190,7 @@ const Tol kTol[NumClasses] = {
     {1e-13, 1e-11, 2e-3, 1e-12},  // far from the origin: as above, plus the rounding allowance
     {1e-4, 1e-11, 5e-2, 1e-12},   // dart: measured 4.2e-5 / 0.027 (catmark_inf_crease0; dart_pole5 agrees)
     {5e-5, 1e-11, 2e-2, 1e-12},   // semi-sharp: measured 1.7e-5 / 0.01 (crease_loop_pole6_semi)
-    {0.1, 1.0, 2.0, 0.1},         // valence-2: measured 0.066 / 0.6 / 0.96 / 0.065 (catmark_val2_interior)
+    {1e-13, 1e-11, 1e-9, 1e-12},  // valence-2: rounding (the configuration Bfr 3.5.0 gets wrong is refused)
 };
 
 struct Measured {
@@ -378,11 +378,9 @@ const std::map<std::string, Row>& allResults() {
         for (const json& c : manifest()["meshes"]) {
             if (c["expect"] != "ok") continue;
             std::string name = c["name"].get<std::string>();
-            // Face 48 of catmark_val2_interior crashes Bfr (see
-            // test_hardcases' DISABLED_Val2InteriorFace48DoesNotCrash); its
-            // other faces are compared.
+            // (catmark_val2_interior is refused by Subdivision::create: its faces
+            // 48 and 49 crash Bfr 3.5.0; val2_interior_uncreased stands in.)
             std::set<int> skip;
-            if (name == "catmark_val2_interior") skip = {48};
             CaseResult r = compareCase(loadCase(c), skip);
             EXPECT_EQ(r.unmatched, 0) << name;
             Row row;

@@ -97,7 +97,10 @@ TEST_P(HardMesh, ReadSubdivideTessellateUniform) {
     MeshReadOptions o;
     o.scheme = schemeOf(c);
     auto r = readMesh(path(c["file"].get<std::string>()), o);
-    if (c["expect"] == "error") {
+    // Rejected by the reader, or (stage "subdivision") read whole and then
+    // refused by Subdivision::create().
+    const bool rejectedLater = c.value("stage", "") == "subdivision";
+    if (c["expect"] == "error" && !rejectedLater) {
         ASSERT_FALSE(r.ok()) << "must be rejected";
         const std::string& msg = r.error().message;
         EXPECT_TRUE(matches(msg, c["error"].get<std::string>())) << msg;
@@ -109,16 +112,28 @@ TEST_P(HardMesh, ReadSubdivideTessellateUniform) {
     ASSERT_EQ(m.numFaces(), c["faces"].get<int>()) << "the reader dropped or invented faces";
     std::vector<std::string> warnings;
     auto sdr = Subdivision::create(m, &warnings);
+    if (c["expect"] == "error") {
+        ASSERT_FALSE(sdr.ok()) << "must be rejected";
+        const std::string& msg = sdr.error().message;
+        EXPECT_TRUE(matches(msg, c["error"].get<std::string>())) << msg;
+        EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+        return;
+    }
     ASSERT_TRUE(sdr.ok()) << sdr.error().message;
     const Subdivision& sd = *sdr.value();
     for (const std::string& w : warnings) EXPECT_EQ(w.find('\n'), std::string::npos) << w;
     EXPECT_EQ(sd.numFaces(), c["faces"].get<int>());
     const int noLimit = c["faces"].get<int>() - c["limit_faces"].get<int>();
     EXPECT_EQ(sd.summary().facesWithoutLimit, noLimit);
-    // Far tags the faces that boundary interpolation "none" leaves without a
-    // limit as holes, and the summary counts them as such (see
-    // DISABLED_BoundaryNoneFacesAreWarnedNotCountedAsHoles).
-    EXPECT_EQ(sd.summary().holes, sd.mesh().boundary == BoundaryInterp::None ? noLimit : c["holes"].get<int>());
+    // Holes as the file tags them (not Far's, which include the faces that
+    // boundary interpolation "none" leaves without a limit), and a warning
+    // for every face without a limit that is not a hole.
+    EXPECT_EQ(sd.summary().holes, c["holes"].get<int>());
+    if (noLimit > sd.summary().holes) {
+        bool warned = false;
+        for (const std::string& w : warnings) warned |= w.find("have no limit surface") != std::string::npos;
+        EXPECT_TRUE(warned);
+    }
     const int openEdges = c["open_edges"].get<int>(), selfEdges = c["self_edges"].get<int>();
     for (int rate : {1, 2, 5}) {
         TessRates rates = uniformRates(sd, rate);
@@ -172,9 +187,7 @@ TEST_P(HardMesh, AdaptiveThroughThePipeline) {
         ASSERT_TRUE(ps.ok()) << ps.error().message;
         auto cam = sceneCamera(ps.value());
         ASSERT_TRUE(cam.ok()) << cam.error().message;
-        // Loop meshes stay on their control faces: Subdivision::refined()
-        // crashes on them (HardKnownBugs.DISABLED_LoopPatchesDoNotCrash).
-        const int level = ps->subdivision->mesh().scheme == Scheme::Loop ? 0 : autoPatchLevel(*ps->subdivision);
+        const int level = autoPatchLevel(*ps->subdivision);
         auto patches = ps->patches(level);
         ASSERT_TRUE(patches.ok()) << patches.error().message;
         const Subdivision& sd = *patches.value();
@@ -320,6 +333,38 @@ TEST(HardTextureValues, SixteenBitAndOddSizes) {
     EXPECT_FLOAT_EQ(wide->at(500, 2, 0), static_cast<float>((500 * 255 / 999) / 255.0));
 }
 
+// More channels than a picture has (5, as EXR allows): the height is still
+// the Rec. 709 luminance of the first three; a single-channel float EXR
+// keeps values far outside [0, 1].
+TEST(HardTextureValues, FiveChannelsAndUnboundedFloats) {
+    Image img;
+    img.width = 3;
+    img.height = 2;
+    img.channels = 5;
+    for (int i = 0; i < 6; ++i)
+        for (float v : {1.0f, 0.5f, 0.25f, 7.0f, -3.0f}) img.texels.push_back(v * (i + 1));
+    const std::string p = dir() + "/five_channels.exr";
+    ASSERT_TRUE(saveImage(img, p).ok());
+    auto back = loadImage(p);
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->channels, 5);
+    auto hm = HeightMap::fromImage(back.value());
+    ASSERT_TRUE(hm.ok());
+    const double lum = 0.2126 * 1.0 + 0.7152 * 0.5 + 0.0722 * 0.25;
+    EXPECT_NEAR(hm->minValue(), lum * 1, 1e-6);
+    EXPECT_NEAR(hm->maxValue(), lum * 6, 1e-6);
+    Image one;
+    one.width = one.height = 2;
+    one.channels = 1;
+    one.texels = {-1e6f, 0.0f, 3.5f, 1e6f};
+    const std::string q = dir() + "/unbounded.exr";
+    ASSERT_TRUE(saveImage(one, q).ok());
+    auto h1 = HeightMap::fromImage(loadImage(q).value());
+    ASSERT_TRUE(h1.ok());
+    EXPECT_EQ(h1->minValue(), -1e6);
+    EXPECT_EQ(h1->maxValue(), 1e6);
+}
+
 // ---- views ----------------------------------------------------------------------
 
 namespace {
@@ -418,23 +463,34 @@ TEST(HardThreads, SameBitsForOneAndManyThreads) {
     }
 }
 
-// ---- known bugs outside this area (see docs/hard_cases.md) ------------------------
+// ---- bugs found by this suite, fixed (and one still open) -------------------------
 
 // OpenSubdiv 3.5.0's Bfr::IrregularPatchBuilder reads uninitialised memory
-// for face 48 of catmark_val2_interior (line 292: a hexagon with valence-2
-// vertices, a boundary and sharpness-5 creases; OpenSubdiv PR 1301 fixed it
-// upstream). FaceEvaluator::bind() on that face segfaults in about half of
-// the runs (`subdisp tessellate --mesh models/opensubdiv/catmark_val2_interior.obj
-// --uniform 2` exits with SIGSEGV 6 times out of 10; valgrind shows the
-// uninitialised reads in Vtr::Level::findEdge on every run). The fix belongs
-// in src/core/subdivision.cpp (detect the configuration and evaluate such
-// faces another way, or reject the mesh with one clear line).
-TEST(HardKnownBugs, DISABLED_Val2InteriorFace48DoesNotCrash) {
+// for faces 48 and 49 of catmark_val2_interior (lines 292-293: a hexagon and
+// its neighbour, with valence-2 vertices, a boundary and sharpness-5 creases;
+// OpenSubdiv PR 1301 fixed it upstream); FaceEvaluator::bind() on those
+// faces segfaulted in about half of the runs. bfrUnsafeFaces() finds exactly
+// these two on every regression shape and hard case (the manifest's other
+// meshes go through), and Subdivision::create() refuses the mesh with one
+// line instead of crashing.
+TEST(HardFixedBugs, Val2InteriorFaces48And49AreRefusedNotCrashed) {
     ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_val2_interior.obj");
-    for (int run = 0; run < 20; ++run) {
-        auto sd = Subdivision::create(m);
-        ASSERT_TRUE(sd.ok());
-        TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), 4), Displacement{});
+    auto refiner = createRefiner(m);
+    ASSERT_TRUE(refiner.ok());
+    EXPECT_EQ(bfrUnsafeFaces(refiner.value()->GetLevel(0)), (std::vector<int>{48, 49}));
+    auto sd = Subdivision::create(m);
+    ASSERT_FALSE(sd.ok());
+    EXPECT_NE(sd.error().message.find("faces 48, 49: a valence-2 interior vertex"), std::string::npos)
+        << sd.error().message;
+    EXPECT_EQ(sd.error().message.find('\n'), std::string::npos);
+    // Without the three sharpness-5 creases every face evaluates, run after run.
+    std::erase_if(m.creases, [](const Crease& c) { return c.sharpness == 5.0f; });
+    ASSERT_EQ(m.creases.size(), 4u);
+    for (int run = 0; run < 5; ++run) {
+        auto ok = Subdivision::create(m);
+        ASSERT_TRUE(ok.ok()) << ok.error().message;
+        TessMesh tm = tessellate(*ok.value(), uniformRates(*ok.value(), 4), Displacement{});
+        EXPECT_EQ(tm.faceTriStart.back(), tm.indices.size() / 3);
         EXPECT_TRUE(allFinite(tm));
     }
 }
@@ -459,13 +515,10 @@ TEST(HardKnownBugs, DISABLED_SelfEdgesFoldShut) {
 
 // With `t interpolateboundary 1/0/0 0` (boundary interpolation none) the 12
 // boundary faces of a 4x4 plane have no limit surface and emit nothing. Far
-// tags them as holes, so Subdivision's summary says holes = 12 (the file
-// tags none; `subdisp tessellate --stats` reports "holes": 12) and the
-// warning "12 boundary faces have no limit surface" is never given
-// (subdivision.cpp computes it as facesWithoutLimit - holes = 0): 12 of 16
-// faces vanish silently. The fix belongs in src/core/subdivision.cpp (count
-// the mesh's hole tags, not Far's IsFaceHole).
-TEST(HardKnownBugs, DISABLED_BoundaryNoneFacesAreWarnedNotCountedAsHoles) {
+// tags them as holes, so the summary used to say holes = 12 (the file tags
+// none) and the warning "12 boundary faces have no limit surface" was never
+// given. The summary now counts the mesh's own hole tags.
+TEST(HardFixedBugs, BoundaryNoneFacesAreWarnedNotCountedAsHoles) {
     std::vector<std::string> warnings;
     auto sd = Subdivision::create(loadCase(entry("meshes", "boundary_none")), &warnings);
     ASSERT_TRUE(sd.ok());
@@ -476,14 +529,13 @@ TEST(HardKnownBugs, DISABLED_BoundaryNoneFacesAreWarnedNotCountedAsHoles) {
     EXPECT_TRUE(warned);
 }
 
-// Subdivision::refined() (the patches of the adaptive rule) reads
+// Subdivision::refined() (the patches of the adaptive rule) read
 // Refinement::_faceChildVertIndex out of range on a Loop mesh (Loop faces
-// have no child vertex; subdivision.cpp:289 asks every face for one) and
-// segfaults: `subdisp tessellate --mesh tris_loop.obj --scheme loop` (the
-// default adaptive mode, auto patch level 3) dies with SIGSEGV; with
-// --patch-level 0 it works. The fix belongs in src/core/subdivision.cpp
-// (skip face children for Loop).
-TEST(HardKnownBugs, DISABLED_LoopPatchesDoNotCrash) {
+// have no child vertex) and segfaulted: `subdisp tessellate --mesh
+// tris_loop.obj --scheme loop` (default adaptive mode, auto patch level 3)
+// died with SIGSEGV. Face children are now only asked for by Catmark and
+// Bilinear; each Loop level splits every triangle in four.
+TEST(HardFixedBugs, LoopPatchesDoNotCrash) {
     auto sd = Subdivision::create(loadCase(entry("meshes", "tris_loop")));
     ASSERT_TRUE(sd.ok());
     for (int level : {1, 2, 3}) {

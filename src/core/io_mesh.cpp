@@ -55,12 +55,17 @@ Status validate(const ControlMesh& m) {
             if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
                 return makeError(file, "texture coordinate is not finite");
     }
-    for (const Crease& c : m.creases)
-        if (c.v0 < 0 || c.v1 < 0 || c.v0 >= m.numVertices() || c.v1 >= m.numVertices() || !std::isfinite(c.sharpness))
+    for (const Crease& c : m.creases) {
+        if (c.v0 < 0 || c.v1 < 0 || c.v0 >= m.numVertices() || c.v1 >= m.numVertices())
             return makeError(file, "crease references a vertex out of range");
-    for (const Corner& c : m.corners)
-        if (c.v < 0 || c.v >= m.numVertices() || !std::isfinite(c.sharpness))
-            return makeError(file, "corner references a vertex out of range");
+        if (!(c.sharpness >= 0) || !std::isfinite(c.sharpness))
+            return makeError(file, "crease sharpness is negative or not finite");
+    }
+    for (const Corner& c : m.corners) {
+        if (c.v < 0 || c.v >= m.numVertices()) return makeError(file, "corner references a vertex out of range");
+        if (!(c.sharpness >= 0) || !std::isfinite(c.sharpness))
+            return makeError(file, "corner sharpness is negative or not finite");
+    }
     for (int32_t h : m.holes)
         if (h < 0 || h >= m.numFaces()) return makeError(file, "hole references face " + std::to_string(h) + " out of range");
     return okStatus();

@@ -50,6 +50,12 @@ bool parseInt(std::string_view t, long long& out) {
     return r.ec == std::errc() && r.ptr == e;
 }
 
+// Sharpness as Sdc stores it: a float, where 10 and above mean infinitely
+// sharp. Clamped first, because a double beyond float's range (1e300) has no
+// float value (the conversion is undefined, in practice inf, which validate()
+// would reject).
+float sharpnessValue(double s) { return static_cast<float>(std::min(s, 10.0)); }
+
 std::string quoted(std::string_view t) { return "'" + std::string(t.substr(0, 40)) + "'"; }
 
 class ObjParser {
@@ -280,7 +286,7 @@ private:
                 if (!vertexIndex(ints[k], cr.v0) || !vertexIndex(ints[k + 1], cr.v1)) return false;
                 double s = floats[nf == 1 ? 0 : k];
                 if (s < 0) return fail(lineNo, "crease sharpness is negative");
-                cr.sharpness = static_cast<float>(s);
+                cr.sharpness = sharpnessValue(s);
                 m.creases.push_back(cr);
                 creaseLines_.push_back(lineNo);
             }
@@ -292,7 +298,7 @@ private:
                 if (!vertexIndex(ints[k], co.v)) return false;
                 double s = floats[nf == 1 ? 0 : k];
                 if (s < 0) return fail(lineNo, "corner sharpness is negative");
-                co.sharpness = static_cast<float>(s);
+                co.sharpness = sharpnessValue(s);
                 m.corners.push_back(co);
             }
         } else if (name == "hole") {

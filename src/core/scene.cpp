@@ -84,11 +84,13 @@ Result<Scene> loadScene(const std::string& path) {
     json j;
     try {
         j = json::parse(in, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
         // nlohmann gives "[json.exception.parse_error.101] parse error at line L, column C: ..."
+        // or, for a number beyond double (1e999), "[json.exception.out_of_range.406] number
+        // overflow parsing '1e999'" -- not a parse_error (found by tests/fuzz/fuzz_scene).
         std::string w = e.what();
-        size_t p = w.find("parse error");
-        return makeError(path, "invalid JSON: " + (p == std::string::npos ? w : w.substr(p)));
+        size_t p = w.find("] ");
+        return makeError(path, "invalid JSON: " + (p == std::string::npos ? w : w.substr(p + 2)));
     }
     std::error_code ec;  // absolute() throws when the working directory is gone
     fs::path abs = fs::absolute(path, ec);

@@ -131,6 +131,33 @@ Result<std::unique_ptr<Far::TopologyRefiner>> createRefiner(const ControlMesh& m
     return refiner;
 }
 
+std::vector<int> bfrUnsafeFaces(const Far::TopologyLevel& L) {
+    // OpenSubdiv 3.5.0's Bfr::IrregularPatchBuilder mishandles the
+    // self-overlapping neighbourhood of a face with a valence-2 interior
+    // corner when the face also has a boundary edge and a crease around it
+    // (upstream PR 1301). The test is what valgrind separates on the
+    // regression shapes: of catmark_val2_interior's 19 faces with a valence-2
+    // corner only faces 48 and 49 read uninitialised memory -- the two with a
+    // boundary edge of their own and creases in their corner rings (faces 18
+    // and 19 have creases but the boundary only in the ring; faces 37..47 a
+    // boundary edge but no crease). Making those creases infinitely sharp
+    // still fails; removing them does not.
+    std::vector<int> out;
+    for (int f = 0; f < L.GetNumFaces(); ++f) {
+        auto fv = L.GetFaceVertices(f);
+        bool val2 = false, boundary = false, sharp = false;
+        for (int v : fv) val2 |= !L.IsVertexBoundary(v) && L.GetVertexEdges(v).size() == 2;
+        for (int e : L.GetFaceEdges(f)) boundary |= L.IsEdgeBoundary(e);
+        if (!val2 || !boundary) continue;
+        for (int v : fv)
+            for (int g : L.GetVertexFaces(v))
+                for (int e : L.GetFaceEdges(g))  // Far makes boundary edges sharp too
+                    sharp |= !L.IsEdgeBoundary(e) && !L.IsEdgeNonManifold(e) && L.GetEdgeSharpness(e) > 0.0f;
+        if (boundary && sharp) out.push_back(f);
+    }
+    return out;
+}
+
 Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& mesh, std::vector<std::string>* warnings) {
     auto refiner = createRefiner(mesh, warnings);
     if (!refiner) return refiner.error();
@@ -148,11 +175,27 @@ Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& mesh
     sd->factory_ = std::make_unique<Factory>(*sd->refiner_, fo);
 
     const Far::TopologyLevel& L = sd->base();
+    std::vector<int> unsafe = bfrUnsafeFaces(L);
+    if (!unsafe.empty()) {
+        std::string list;
+        for (size_t i = 0; i < unsafe.size() && i < 8; ++i) list += (i ? ", " : "") + std::to_string(unsafe[i]);
+        if (unsafe.size() > 8) list += ", ... (" + std::to_string(unsafe.size()) + " faces)";
+        return makeError(mesh.sourcePath,
+                         "faces " + list +
+                             ": a valence-2 interior vertex next to a boundary and a crease, which "
+                             "OpenSubdiv 3.5.0's Bfr cannot evaluate (it reads uninitialised memory; fixed upstream "
+                             "in OpenSubdiv PR 1301); remove the creases around them");
+    }
     TopologySummary& S = sd->summary_;
+    // Holes as the mesh tags them: Far also reports the faces that boundary
+    // interpolation 'none' leaves without a limit as holes.
+    std::vector<uint8_t> tagged(L.GetNumFaces(), 0);
+    for (int32_t h : mesh.holes)
+        if (h >= 0 && h < L.GetNumFaces()) tagged[h] = 1;
     sd->hasLimit_.resize(L.GetNumFaces());
     for (int f = 0; f < L.GetNumFaces(); ++f) {
         sd->hasLimit_[f] = sd->factory_->FaceHasLimitSurface(f) ? 1 : 0;
-        if (L.IsFaceHole(f)) ++S.holes;
+        if (tagged[f]) ++S.holes;
         if (!sd->hasLimit_[f]) ++S.facesWithoutLimit;
         S.maxFaceSize = std::max(S.maxFaceSize, L.GetFaceVertices(f).size());
     }
@@ -285,10 +328,13 @@ Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& bas
             int c = P.GetEdgeChildVertex(e);
             if (c >= 0) { kind[c] = 1; parent[c] = e; }
         }
-        for (int f = 0; f < P.GetNumFaces(); ++f) {
-            int c = P.GetFaceChildVertex(f);
-            if (c >= 0) { kind[c] = 2; parent[c] = f; }
-        }
+        // Loop refinement splits triangles without a face vertex (Vtr has no
+        // face-child table to ask then).
+        if (R.GetSchemeType() != Sdc::SCHEME_LOOP)
+            for (int f = 0; f < P.GetNumFaces(); ++f) {
+                int c = P.GetFaceChildVertex(f);
+                if (c >= 0) { kind[c] = 2; parent[c] = f; }
+            }
         std::vector<int32_t> cBase(C.GetNumFaces());
         std::vector<glm::dvec2> cCorners(4 * static_cast<size_t>(C.GetNumFaces()));
         std::vector<uint8_t> cN(C.GetNumFaces());
@@ -458,6 +504,50 @@ inline void evalBSpline(const double* cp, double u, double v, double* P, double*
     }
 }
 
+// The v-pass of evalBSpline alone: rows[0..2][j] = sum_i {B, B', B''}(v)_i cp[i][j].
+template <int DIM>
+inline void bsplineRows(const double* cp, double v, double rows[3][4][DIM]) {
+    double bv[4], dv[4], ddv[4];
+    bsplineBasis(v, bv, dv, ddv);
+    for (int j = 0; j < 4; ++j)
+        for (int c = 0; c < DIM; ++c) rows[0][j][c] = rows[1][j][c] = rows[2][j][c] = 0.0;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            for (int c = 0; c < DIM; ++c) {
+                double p = cp[(4 * i + j) * DIM + c];
+                rows[0][j][c] += bv[i] * p;
+                rows[1][j][c] += dv[i] * p;
+                rows[2][j][c] += ddv[i] * p;
+            }
+}
+
+// The u-pass: the same sums as the second half of evalBSpline.
+template <int DIM>
+inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, double* Du, double* Dv, double* Duu,
+                           double* Duv, double* Dvv) {
+    double bu[4], du[4], ddu[4];
+    bsplineBasis(u, bu, du, ddu);
+    for (int c = 0; c < DIM; ++c) {
+        double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
+        for (int j = 0; j < 4; ++j) {
+            p += bu[j] * rows[0][j][c];
+            pu += du[j] * rows[0][j][c];
+            pv += bu[j] * rows[1][j][c];
+            puu += ddu[j] * rows[0][j][c];
+            puv += du[j] * rows[1][j][c];
+            pvv += bu[j] * rows[2][j][c];
+        }
+        P[c] = p;
+        Du[c] = pu;
+        Dv[c] = pv;
+        if (Duu) {
+            Duu[c] = puu;
+            Duv[c] = puv;
+            Dvv[c] = pvv;
+        }
+    }
+}
+
 template <int DIM>
 inline void evalBilinear(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
     for (int c = 0; c < DIM; ++c) {
@@ -518,6 +608,7 @@ bool FaceEvaluator::bind(int face) {
         uvPatch_.resize(static_cast<size_t>(uv_.GetNumPatchPoints()) * 2);
         uv_.PreparePatchPoints(sd_->uvValues(), 2, uvPatch_.data(), 2);
     }
+    rowV_ = rowUV_ = -1.0;
     posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_) : 0;
     uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_) : 0;
     fastPos_ = posKind_ != 0;
@@ -527,9 +618,13 @@ bool FaceEvaluator::bind(int face) {
 void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) const {
     const double uv[2] = {u, v};
     if (posKind_ == 1) {
-        if (second) evalBSpline<3>(posPatch_.data(), u, v, &s.P.x, &s.Du.x, &s.Dv.x, &s.Duu.x, &s.Duv.x, &s.Dvv.x);
+        if (v != rowV_) {
+            bsplineRows<3>(posPatch_.data(), v, rowP_);
+            rowV_ = v;
+        }
+        if (second) bsplineColumns<3>(rowP_, u, &s.P.x, &s.Du.x, &s.Dv.x, &s.Duu.x, &s.Duv.x, &s.Dvv.x);
         else {
-            evalBSpline<3>(posPatch_.data(), u, v, &s.P.x, &s.Du.x, &s.Dv.x, nullptr, nullptr, nullptr);
+            bsplineColumns<3>(rowP_, u, &s.P.x, &s.Du.x, &s.Dv.x, nullptr, nullptr, nullptr);
             s.Duu = s.Duv = s.Dvv = glm::dvec3(0);
         }
     } else if (second) {
@@ -539,7 +634,11 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
         s.Duu = s.Duv = s.Dvv = glm::dvec3(0);
     }
     if (uvKind_ == 1) {
-        evalBSpline<2>(uvPatch_.data(), u, v, &s.uv.x, &s.uvDu.x, &s.uvDv.x, nullptr, nullptr, nullptr);
+        if (v != rowUV_) {
+            bsplineRows<2>(uvPatch_.data(), v, rowT_);
+            rowUV_ = v;
+        }
+        bsplineColumns<2>(rowT_, u, &s.uv.x, &s.uvDu.x, &s.uvDv.x, nullptr, nullptr, nullptr);
     } else if (uvKind_ == 2) {
         evalBilinear<2>(uvPatch_.data(), u, v, &s.uv.x, &s.uvDu.x, &s.uvDv.x);
     } else if (haveUV_) {

@@ -34,6 +34,12 @@ namespace Far = OpenSubdiv::Far;
 // and by code that needs to refine independently (Far cross-checks).
 // `warnings` receives OpenSubdiv's topology warnings and ours (crease edges
 // that are not mesh edges, non-manifold edges/vertices, ...).
+// Faces that OpenSubdiv 3.5.0's Bfr cannot build a surface for without
+// reading uninitialised memory (a valence-2 interior corner with a boundary
+// and a crease around it); Subdivision::create() rejects meshes
+// that have any.
+std::vector<int> bfrUnsafeFaces(const Far::TopologyLevel& level);
+
 Result<std::unique_ptr<Far::TopologyRefiner>> createRefiner(const ControlMesh& mesh,
                                                             std::vector<std::string>* warnings = nullptr);
 
@@ -154,6 +160,11 @@ private:
     // row-major order, face corners at points 5, 6, 10, 9), 2 = bilinear on 4.
     int posKind_ = 0, uvKind_ = 0;
     bool fastPos_ = false;
+    // Row cache of the B-spline kernels: the four v-curves (value, d/dv,
+    // d2/dv2) of the last v evaluated. Bfr's interior points come in rows of
+    // constant v, so a tessellation pays the v-pass once per row.
+    mutable double rowV_ = -1.0, rowUV_ = -1.0;
+    mutable double rowP_[3][4][3], rowT_[3][4][2];
 };
 
 // Unit normal of the limit surface at a sample. Regular when

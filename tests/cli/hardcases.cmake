@@ -35,11 +35,10 @@ foreach(line ${hard_cases})
   endif()
 endforeach()
 
-# Known crash outside this area, kept visible as a disabled test:
-# Subdivision::refined() segfaults on Loop meshes, so the default adaptive
-# mode (auto patch level) dies on any Loop input
-# (HardKnownBugs.DISABLED_LoopPatchesDoNotCrash).
-add_test(NAME hard.cli.known_loop_adaptive_patches
+# Subdivision::refined() used to segfault on Loop meshes, so the default
+# adaptive mode (auto patch level) died on any Loop input
+# (HardFixedBugs.LoopPatchesDoNotCrash).
+add_test(NAME hard.cli.loop_adaptive_patches
          COMMAND ${EXPECT} 0 "watertight" -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_HARD}/meshes/tris_loop.obj
                  --scheme loop --size 160x120 --no-measure)
-set_tests_properties(hard.cli.known_loop_adaptive_patches PROPERTIES DISABLED TRUE LABELS hard)
+set_tests_properties(hard.cli.loop_adaptive_patches PROPERTIES LABELS hard)

@@ -549,6 +549,10 @@ for s, tag in ((0.3, "0_3"), (1.5, "1_5"), (10.0, "10")):
     for i in range(4):
         cb.crease(ring[i], ring[(i + 1) % 4], s)
     add_mesh("crease_%s" % tag, "sharpness", "box with a crease of sharpness %g around the +Z side" % s, cb)
+hs = box()
+hs.crease(0, 1, 1e300)
+hs.corner(2, 1e39)
+add_mesh("sharpness_1e300", "sharpness", "crease 1e300 and corner 1e39 (beyond float): infinitely sharp", hs)
 cc = box()
 for v in range(len(cc.v)):
     p = cc.v[v]
@@ -648,10 +652,31 @@ for fn in sorted(os.listdir(os.path.join(MODELS, "opensubdiv"))):
     if o.vt:
         c["height"] = {"map": BUMPS, "scale": 0.02, "midlevel": 0.5}
     if fn == "catmark_val2_interior.obj":
-        c["disabled"] = ("OpenSubdiv 3.5.0 Bfr reads uninitialised memory building the surface of face 48 (line 292, a "
-                         "hexagon with valence-2 vertices, a boundary and sharpness-5 creases; fixed upstream by "
-                         "OpenSubdiv PR 1301) and crashes in about half of the runs: "
-                         "HardKnownBugs.DISABLED_Val2InteriorFace48DoesNotCrash")
+        # OpenSubdiv 3.5.0's Bfr reads uninitialised memory building the
+        # surfaces of faces 48 and 49 (lines 292-293: valence-2 vertices, a
+        # boundary and sharpness-5 creases; fixed upstream by OpenSubdiv PR
+        # 1301) and crashed in about half of the runs: Subdivision::create()
+        # rejects the configuration with one line. The same mesh without
+        # those creases (below) is evaluated everywhere.
+        c.update(expect="error", stage="subdivision",
+                 error=r"catmark_val2_interior\.obj: faces 48, 49: a valence-2 interior vertex next to a boundary "
+                       r"and a crease, which OpenSubdiv 3\.5\.0's Bfr cannot evaluate")
+        cases.append(c)
+        src = os.path.join(MODELS, "opensubdiv", fn)
+        dst = os.path.join(OUT, "meshes", "val2_interior_uncreased.obj")
+        with open(src) as fi, open(dst, "w") as fo:
+            for line in fi:
+                w = line.split()
+                if len(w) == 6 and w[:2] == ["t", "crease"] and float(w[5]) == 5.0:
+                    continue
+                fo.write(line)
+        o = parse_obj(dst)
+        faces = [vs for vs, _ in o.f]
+        limit, open_edges, self_edges = predictions(faces, o.holes, o.boundary)
+        c = dict(c, name="val2_interior_uncreased", file="meshes/val2_interior_uncreased.obj", expect="ok", limit_faces=limit, open_edges=open_edges,
+                 self_edges=self_edges, coincident=coincident(o, faces),
+                 what="catmark_val2_interior without its three sharpness-5 creases (faces 48 and 49 evaluable)")
+        del c["error"], c["stage"]
     cases.append(c)
 
 # Textures (applied to the pole5 sphere) ---------------------------------------------

@@ -1,0 +1,77 @@
+// Replays the fuzzers' seed corpus (tests/fuzz/corpus/<target>/) and every
+// input a fuzzer ever crashed on (tests/fuzz/regressions/<target>/) through
+// the same bodies the libFuzzer targets run (tests/fuzz/fuzz_targets.h), in
+// every build: a regression stays fixed without clang. The regressions also
+// get their specific outcome checked.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#define SUBDISP_FUZZ_IN_GTEST 1
+#include "fuzz/fuzz_targets.h"
+
+using namespace subdisp;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kFuzzDir = SUBDISP_TEST_DATA "/../fuzz";
+
+std::vector<uint8_t> bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs `body` on every file of corpus/<target> and regressions/<target>;
+// returns how many there were.
+int replay(const std::string& target, void (*body)(const uint8_t*, size_t)) {
+    int n = 0;
+    for (const char* kind : {"corpus", "regressions"}) {
+        fs::path d = fs::path(kFuzzDir) / kind / target;
+        if (!fs::exists(d)) continue;
+        for (const auto& e : fs::directory_iterator(d)) {
+            if (!e.is_regular_file() || e.path().filename().string()[0] == '.') continue;
+            SCOPED_TRACE(e.path().string());
+            std::vector<uint8_t> b = bytes(e.path());
+            body(b.data(), b.size());
+            ++n;
+        }
+    }
+    return n;
+}
+}  // namespace
+
+TEST(FuzzCorpus, Obj) { EXPECT_GE(replay("obj", fuzz::obj), 30); }
+TEST(FuzzCorpus, Scene) { EXPECT_GE(replay("scene", fuzz::scene), 10); }
+TEST(FuzzCorpus, Image) { EXPECT_GE(replay("image", fuzz::image), 15); }
+
+// fuzz_scene: a number beyond double (1e999 and the like) made nlohmann throw
+// out_of_range, not parse_error, and loadScene() let it escape: std::terminate,
+// `subdisp tessellate --scene` died with SIGABRT.
+TEST(FuzzRegressions, SceneNumberOverflowIsOneError) {
+    auto r = loadScene(kFuzzDir + "/regressions/scene/number_overflow_terminate.json");
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("number_overflow_terminate.json: invalid JSON: number overflow parsing"),
+              std::string::npos)
+        << r.error().message;
+}
+
+// Found while fuzzing fuzz_obj: a sharpness beyond float's range (1e300) was
+// converted to float (undefined; inf in practice) and then rejected with the
+// wrong message "crease references a vertex out of range". Sharpness >= 10
+// means infinitely sharp, so it is clamped to 10.
+TEST(FuzzRegressions, SharpnessBeyondFloatIsInfinitelySharp) {
+    auto r = readMesh(kFuzzDir + "/regressions/obj/sharpness_beyond_float.obj");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ASSERT_EQ(r->mesh.creases.size(), 1u);
+    EXPECT_EQ(r->mesh.creases[0].sharpness, 10.0f);
+    ASSERT_EQ(r->mesh.corners.size(), 1u);
+    EXPECT_EQ(r->mesh.corners[0].sharpness, 10.0f);
+    ControlMesh m = r->mesh;
+    m.creases[0].sharpness = std::numeric_limits<float>::infinity();
+    Status st = validate(m);
+    ASSERT_FALSE(st.ok());
+    EXPECT_NE(st.error().message.find("crease sharpness is negative or not finite"), std::string::npos);
+}
