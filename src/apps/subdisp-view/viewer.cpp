@@ -488,9 +488,13 @@ bool Viewer::handleInput(double dt) {
 }
 
 void Viewer::handleDrop(const std::string& path) {
-    Scene current = scene_;
-    current.height.scale = st_.heightScale;
-    current.height.midlevel = st_.midlevel;
+    // On top of a load still on its way: a mesh and a height map dropped
+    // together both apply.
+    Scene current = pendingLoad_ ? *pendingLoad_ : scene_;
+    if (!pendingLoad_) {
+        current.height.scale = st_.heightScale;
+        current.height.midlevel = st_.midlevel;
+    }
     auto s = sceneWithDrop(current, path, ps_->controlBounds);
     if (!s) {
         message(s.error().message, true);
@@ -500,6 +504,7 @@ void Viewer::handleDrop(const std::string& path) {
     r.heightScale = s->height.scale;
     r.midlevel = s->height.midlevel;
     r.load = s.value();
+    pendingLoad_ = s.value();
     lastRequest_ = r;
     lastRequest_->load.reset();
     worker_->submit(std::move(r));
@@ -569,6 +574,7 @@ void Viewer::uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const 
 
 void Viewer::integrate(std::unique_ptr<LodResult> res) {
     for (const std::string& e : res->errors) message(e, true);
+    if (!worker_->busy()) pendingLoad_.reset();  // every load made so far has been answered
     // A load made by this request, or by an earlier one whose result this
     // one replaced: the result's scene is what its meshes belong to.
     if (res->scene && res->scene != ps_) {

@@ -136,6 +136,7 @@ public:
     std::deque<JobRecord> jobs_;
     std::deque<std::pair<std::string, bool>> messages_;  // text, is error
     std::vector<std::string> drops_;
+    std::optional<Scene> pendingLoad_;             // the scene the loads submitted so far will give
     int patchLevel_ = 0, patches_ = 0;
     float panelRect_[4] = {0, 0, 0, 0};            // x, y, w, h (pixels, top-left origin)
     float hudRect_[4] = {0, 0, 0, 0};
