@@ -4,6 +4,7 @@
 //                          at the same points the tessellator evaluates: the
 //                          baseline the issue names
 //   TessellateDisplace   - tessellate + displace + normals + tangents
+//   RegularKernelRows    - the bicubic kernels with and without row-cache hits
 //   RateSelection        - the adaptive rule's initial estimate (no loop)
 //   AdaptiveRule         - the whole rule (estimate + verify loops)
 //   MeasureError         - the independent error measurement
@@ -153,6 +154,37 @@ void OrbitStepIncremental(benchmark::State& state) {
     state.counters["vertices"] = static_cast<double>(nv);
 }
 BENCHMARK(OrbitStepIncremental)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The B-spline kernels' row cache: a 17x17 grid on every fast-path face of
+// the fixture, visited row by row (constant v: the v-pass is computed once per
+// row, as in a tessellation) or column by column (v changes at every point:
+// the cache never hits, which is the cost before it landed).
+void RegularKernelRows(benchmark::State& state) {
+    Fixture& fx = fixture();
+    const bool rows = state.range(0) != 0;
+    FaceEvaluator ev(*fx.sd);
+    std::vector<int> faces;
+    for (int f = 0; f < fx.sd->numFaces() && faces.size() < 4000; ++f)
+        if (ev.bind(f) && ev.fastPositions()) faces.push_back(f);
+    constexpr int n = 17;
+    double sink = 0;
+    for (auto _ : state) {
+        for (int f : faces) {
+            ev.bind(f);
+            LimitSample s;
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    double a = i / double(n - 1), b = j / double(n - 1);
+                    if (rows) ev.evaluate(b, a, s, false);
+                    else ev.evaluate(a, b, s, false);
+                    sink += s.P.x + s.Du.y + s.uv.x;
+                }
+        }
+    }
+    benchmark::DoNotOptimize(sink);
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(faces.size()) * n * n);
+}
+BENCHMARK(RegularKernelRows)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void RateSelection(benchmark::State& state) {
     Fixture& fx = fixture();
