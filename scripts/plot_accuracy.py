@@ -4,10 +4,12 @@
 usage: plot_accuracy.py results.csv OUTDIR
 
 Writes OUTDIR/error_vs_vertices.png, error_vs_time.png, hausdorff_vs_vertices.png
-(one panel per scene/view, one curve per method, log-log) and OUTDIR/summary.md:
-per view, the vertices each method needs to reach a measured max error of 1 px
-(log-log interpolation between the two runs that bracket 1 px) and the ratios
-adaptive/uniform and adaptive/edge-length.
+(in view), hausdorff_whole_vs_vertices.png (one panel per scene/view, one curve
+per method, log-log) and OUTDIR/summary.md: per view, the vertices each method
+needs to reach a measured max error of 1 px (log-log interpolation between the
+two runs that bracket 1 px), the ratios adaptive/uniform and
+adaptive/edge-length, and the first uniform run that is within 1 px (an actual
+run, no interpolation) with the times of both.
 """
 import csv
 import math
@@ -91,22 +93,30 @@ def main():
            os.path.join(out, "error_vs_vertices.png"))
     panels(rows, "tess_ms", "max_error_px", "tessellation time (ms, median)", "measured max error (px)",
            os.path.join(out, "error_vs_time.png"))
-    panels(rows, "vertices", "hausdorff_rel", "vertices", "Hausdorff / bbox diagonal",
-           os.path.join(out, "hausdorff_vs_vertices.png"), filt=lambda r: r["hausdorff_rel"] >= 0)
+    # Object-space Hausdorff against the dense reference: of the parts in the
+    # view (what a screen-space rule is for), and of the whole object (which
+    # for the adaptive rule is bounded by the culled, rate-1 patches).
+    panels(rows, "vertices", "hausdorff_in_view_rel", "vertices", "Hausdorff in view / bbox diagonal",
+           os.path.join(out, "hausdorff_vs_vertices.png"), filt=lambda r: r["hausdorff_in_view_rel"] >= 0)
+    panels(rows, "vertices", "hausdorff_rel", "vertices", "Hausdorff, whole object / bbox diagonal",
+           os.path.join(out, "hausdorff_whole_vs_vertices.png"), filt=lambda r: r["hausdorff_rel"] >= 0)
 
     by_view = defaultdict(list)
     for r in rows:
         by_view[(r["scene"], r["view"])].append(r)
-    lines = ["| scene / view | adaptive @1px | uniform @1px | edge-length @1px | adaptive/uniform | adaptive/edge-length |",
-             "|---|---:|---:|---:|---:|---:|"]
+    lines = ["| scene / view | adaptive @1px | uniform @1px | edge-length @1px | adaptive/uniform | adaptive/edge-length "
+             "| first uniform run <= 1 px | adaptive ms (rule + tess) | that uniform run's ms |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for (scene, view), rs in sorted(by_view.items()):
         ad = [r for r in rs if r["method"] == "adaptive" and r["param"] == 1.0]
         if not ad:
             continue
         va = ad[0]["vertices"]
         ok_a = ad[0]["max_error_px"] <= 1.0
-        vu, ok_u = vertices_at([(r["vertices"], r["max_error_px"]) for r in rs if r["method"] == "uniform"])
+        uni = sorted((r for r in rs if r["method"] == "uniform"), key=lambda r: r["vertices"])
+        vu, ok_u = vertices_at([(r["vertices"], r["max_error_px"]) for r in uni])
         ve, ok_e = vertices_at([(r["vertices"], r["max_error_px"]) for r in rs if r["method"] == "edge_length"])
+        first = next((r for r in uni if r["max_error_px"] <= 1.0), None)
 
         def fmt(v, ok):
             return f"{v:,.0f}" if ok else f"> {v:,.0f} (not reached)"
@@ -114,8 +124,15 @@ def main():
         def ratio(v, ok):
             return f"{va / v:.3f}" if ok else f"< {va / v:.3f}"
 
+        run = (f"L{first['param']:.0f}: {first['vertices']:,.0f} ({first['max_error_px']:.2f} px; ratio "
+               f"{va / first['vertices']:.3f})" if first else "none")
         lines.append(f"| {scene} / {view} | {va:,.0f}{'' if ok_a else ' (max > 1 px!)'} | {fmt(vu, ok_u)} | "
-                     f"{fmt(ve, ok_e)} | {ratio(vu, ok_u)} | {ratio(ve, ok_e)} |")
+                     f"{fmt(ve, ok_e)} | {ratio(vu, ok_u)} | {ratio(ve, ok_e)} | {run} | "
+                     f"{ad[0]['rule_ms']:.0f} + {ad[0]['tess_ms']:.0f} | "
+                     f"{first['tess_ms']:.0f} |" if first else
+                     f"| {scene} / {view} | {va:,.0f}{'' if ok_a else ' (max > 1 px!)'} | {fmt(vu, ok_u)} | "
+                     f"{fmt(ve, ok_e)} | {ratio(vu, ok_u)} | {ratio(ve, ok_e)} | none | "
+                     f"{ad[0]['rule_ms']:.0f} + {ad[0]['tess_ms']:.0f} | - |")
     with open(os.path.join(out, "summary.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -17,17 +17,6 @@ double Displacement::maxOffset() const {
 }
 double Displacement::maxAbsOffset() const { return std::max(std::abs(minOffset()), std::abs(maxOffset())); }
 
-namespace {
-
-glm::dvec3 safeNormalize(const glm::dvec3& v, const glm::dvec3& fallback) {
-    double l = glm::length(v);
-    if (!(l > 0) || !std::isfinite(l)) return fallback;
-    glm::dvec3 r = v / l;
-    return std::isfinite(r.x + r.y + r.z) ? r : fallback;
-}
-
-}  // namespace
-
 glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const glm::dvec2& stDu,
                         const glm::dvec2& stDv, const glm::dvec3& N) {
     double det = stDu.x * stDv.y - stDv.x * stDu.y;
@@ -39,7 +28,8 @@ glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const gl
         T = (dSdu * stDv.y - dSdv * stDu.y) / det;
         B = (-dSdu * stDv.x + dSdv * stDu.x) / det;
         glm::dvec3 Tp = T - N * glm::dot(N, T);
-        if (glm::length(Tp) <= 1e-12 * glm::length(T) || !std::isfinite(glm::length(Tp))) ok = false;
+        const double lp = glm::length(Tp);
+        if (lp <= 1e-12 * glm::length(T) || !std::isfinite(lp)) ok = false;
         else {
             T = Tp;
             w = glm::dot(glm::cross(N, T), B) < 0.0 ? -1.0 : 1.0;
@@ -50,10 +40,15 @@ glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const gl
         if (!(glm::length(T) > 1e-300)) T = dSdv - N * glm::dot(N, dSdv);
         w = 1.0;
     }
+    // The common case without the fallback's cross product and square root.
+    const double l = glm::length(T);
+    if (l > 0 && std::isfinite(l)) {
+        glm::dvec3 r = T / l;
+        if (std::isfinite(r.x + r.y + r.z)) return {r, w};
+    }
     // Last resort: any unit vector perpendicular to N.
     glm::dvec3 a = std::abs(N.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-    glm::dvec3 Tn = safeNormalize(T, glm::normalize(glm::cross(a, N)));
-    return {Tn, w};
+    return {glm::normalize(glm::cross(a, N)), w};
 }
 
 void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement& disp, SurfacePoint& out,

@@ -95,6 +95,10 @@ double HeightMap::bilinear(const Level& L, double s, double t) const {
     fx0 = std::clamp(fx0, -1e9, 1e9);
     fy0 = std::clamp(fy0, -1e9, 1e9);
     int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    if (wrap_ == Wrap::Repeat) {  // the same texels one period over: tiled UVs take the fast path below
+        x0 = wrapIndex(x0, L.w);
+        y0 = wrapIndex(y0, L.h);
+    }
     int xa, xb, ya, yb;
     if (x0 >= 0 && x0 + 1 < L.w && y0 >= 0 && y0 + 1 < L.h) {  // inside: no wrapping (no divisions)
         xa = x0; xb = x0 + 1; ya = y0; yb = y0 + 1;
@@ -135,6 +139,10 @@ HeightSample HeightMap::catmullRom(double s, double t) const {
     double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
     double fx = x - std::floor(x), fy = y - std::floor(y);
     int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    if (wrap_ == Wrap::Repeat) {  // as in bilinear(): one period over, same texels
+        x0 = wrapIndex(x0, L.w);
+        y0 = wrapIndex(y0, L.h);
+    }
     double wx[4], dx[4], wy[4], dy[4];
     crWeights(fx, wx, dx);
     crWeights(fy, wy, dy);
@@ -178,6 +186,10 @@ HeightSample HeightMap::sampleGrad(double s, double t) const {
     double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
     double fx = x - std::floor(x), fy = y - std::floor(y);
     int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    if (wrap_ == Wrap::Repeat) {  // the same texels one period over: tiled UVs take the fast path below
+        x0 = wrapIndex(x0, L.w);
+        y0 = wrapIndex(y0, L.h);
+    }
     int xa, xb, ya, yb;
     if (x0 >= 0 && x0 + 1 < L.w && y0 >= 0 && y0 + 1 < L.h) {
         xa = x0; xb = x0 + 1; ya = y0; yb = y0 + 1;

@@ -38,6 +38,7 @@ struct AccuracyArgs {
     int threads = 0, reps = 5;
     bool quick = false, plots = false;
     double maxVertices = 4e6;
+    double farMaxVertices = 2e6;
     double referenceVertices = 8e6;
     int64_t hausdorffSamples = 200000;
     std::vector<double> tolerances{0.25, 0.5, 1, 2, 4, 8};
@@ -169,7 +170,11 @@ Runner addAccuracy(CLI::App& app) {
     app.add_option("--out", a->out, "Output directory for results.csv / results.json")->capture_default_str();
     app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
     app.add_option("--reps", a->reps, "Repetitions per timing (median reported)")->check(CLI::Range(1, 100))->capture_default_str();
-    app.add_option("--max-vertices", a->maxVertices, "Stop uniform/Far levels beyond this many vertices")->capture_default_str();
+    app.add_option("--max-vertices", a->maxVertices, "Stop uniform levels beyond this many vertices")->capture_default_str();
+    app.add_option("--far-max-vertices", a->farMaxVertices,
+                   "Stop Far uniform + Limit levels beyond this many vertices (they are there for speed; their error "
+                   "equals uniform's)")
+        ->capture_default_str();
     app.add_option("--reference-vertices", a->referenceVertices,
                    "Vertex budget of the dense uniform reference for the Hausdorff distance")
         ->capture_default_str();
@@ -350,7 +355,8 @@ Runner addAccuracy(CLI::App& app) {
                 }
                 // OpenSubdiv classic: Far uniform refinement + limit.
                 for (int L = 1; L <= 8; ++L) {
-                    if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > a->maxVertices) break;
+                    if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > std::min(a->maxVertices, a->farMaxVertices))
+                        break;
                     progress("far L" + std::to_string(L));
                     auto cage = ps->patches(L);
                     if (!cage) return fail(cage.error().message);

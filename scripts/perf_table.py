@@ -1,0 +1,47 @@
+#!/usr/bin/python3
+"""The ratios of docs/performance.md from one Google Benchmark JSON run of
+build/benchmarks/subdisp_bench (all numbers from the same run, so machine
+noise cancels as far as it can).   usage: perf_table.py hotpaths.json"""
+import json
+import sys
+
+d = json.load(open(sys.argv[1]))
+b = {x["name"]: x for x in d["benchmarks"]}
+
+
+def get(name, key):
+    return b[name][key] if name in b else float("nan")
+
+
+naive = get("BfrEvaluateNaive/real_time", "items_per_second")
+t1 = get("TessellateDisplace/1/real_time", "items_per_second")
+t2 = get("TessellateDisplace/2/real_time", "items_per_second")
+slow1 = get("TessellateDisplaceBfrOnly/1/real_time", "items_per_second")
+bw_t2 = get("TessellateDisplace/2/real_time", "bytes_per_second")
+memcpy = get("Memcpy/real_time", "bytes_per_second")
+full2_ms = get("TessellateDisplace/2/real_time", "real_time")
+orbit2_ms = get("OrbitStepIncremental/2/real_time", "real_time")
+orbit_pts = get("OrbitStepIncremental/2/real_time", "points_evaluated")
+orbit_v = get("OrbitStepIncremental/2/real_time", "vertices")
+ctx = d.get("context", {})
+print(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, {ctx.get('date', '')}, "
+      f"library build type {ctx.get('library_build_type')}.")
+print()
+print("| quantity | value | target |")
+print("|---|---:|---:|")
+print(f"| naive Bfr `Surface::Evaluate` loop (P, Du, Dv), 1 thread | {naive / 1e6:.2f} M points/s | |")
+print(f"| tessellate + displace + normals + tangents, 1 thread | {t1 / 1e6:.2f} M vertices/s | |")
+print(f"| tessellate + displace + normals + tangents, 2 threads | {t2 / 1e6:.2f} M vertices/s | |")
+print(f"| ratio to the naive loop (2 threads / 1 thread) | {t2 / naive:.2f}x / {t1 / naive:.2f}x | >= 8x |")
+print(f"| written bandwidth / memcpy bandwidth (2 threads) | {100 * bw_t2 / memcpy:.1f}% ({bw_t2 / 1e9:.2f} of {memcpy / 1e9:.1f} GB/s) | >= 40% |")
+print(f"| thread scaling 1 -> 2 threads | {t2 / t1:.2f}x | >= 1.8x |")
+print(f"| regular-patch kernels: before (Bfr only) -> after, 1 thread | {slow1 / 1e6:.2f} -> {t1 / 1e6:.2f} M vertices/s ({t1 / slow1:.2f}x) | |")
+print(f"| 1-degree orbit step, incremental vs full tessellation (2 threads) | {orbit2_ms:.1f} ms vs {full2_ms:.1f} ms ({orbit2_ms / full2_ms:.2f}); "
+      f"{orbit_pts:.0f} of {orbit_v:.0f} points re-evaluated | |")
+k0 = get("RegularKernelRows/0/real_time", "items_per_second")
+k1 = get("RegularKernelRows/1/real_time", "items_per_second")
+print(f"| bicubic kernel (P, Du, Dv, UV) per point: v-pass every point -> row cache, 1 thread | {k0 / 1e6:.1f} -> {k1 / 1e6:.1f} M points/s ({k1 / k0:.2f}x) | |")
+for name in ("RateSelection/real_time", "AdaptiveRule/iterations:2/real_time", "MeasureError/iterations:2/real_time"):
+    if name in b:
+        extra = f", {b[name]['items_per_second'] / 1e6:.2f} M samples/s" if "items_per_second" in b[name] else ""
+        print(f"| {name.split('/')[0]} | {b[name]['real_time']:.0f} ms{extra} | |")
