@@ -118,17 +118,35 @@ double ClosestPointQuery::distance(const glm::dvec3& q) const {
 
 DistanceStats sampleDistance(const std::vector<glm::dvec3>& aP, const std::vector<uint32_t>& aIdx,
                              const ClosestPointQuery& b, int64_t randomSamples, uint64_t seed,
-                             const std::function<bool(const glm::dvec3&)>& keep) {
-    // Sample points: every vertex, then area-weighted points.
-    std::vector<glm::dvec3> pts(aP.begin(), aP.end());
+                             const std::function<bool(const glm::dvec3&, const glm::dvec3&)>& keep) {
+    // Sample points: the vertices (every vertex, or every k-th when there are
+    // more than randomSamples of them, k the ratio), then area-weighted points.
+    const size_t stride = randomSamples > 0 ? std::max<size_t>(1, aP.size() / static_cast<size_t>(randomSamples)) : 1;
+    std::vector<glm::dvec3> nrm;  // only when filtering
+    if (keep) nrm.assign(aP.size(), glm::dvec3(0));
     const size_t nt = aIdx.size() / 3;
     std::vector<double> cdf(nt);
     double total = 0;
     for (size_t t = 0; t < nt; ++t) {
         const glm::dvec3 &p0 = aP[aIdx[3 * t]], &p1 = aP[aIdx[3 * t + 1]], &p2 = aP[aIdx[3 * t + 2]];
-        total += 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0));
+        const glm::dvec3 c = glm::cross(p1 - p0, p2 - p0);
+        total += 0.5 * glm::length(c);
         cdf[t] = total;
+        if (keep)
+            for (int j = 0; j < 3; ++j) nrm[aIdx[3 * t + j]] += c;  // area-weighted
     }
+    auto unit = [](const glm::dvec3& v) {
+        double l = glm::length(v);
+        return l > 0 && std::isfinite(l) ? v / l : glm::dvec3(0);
+    };
+    std::vector<glm::dvec3> pts;
+    pts.reserve(aP.size() / stride + 1 + static_cast<size_t>(std::max<int64_t>(0, randomSamples)));
+    std::vector<glm::dvec3> ptN;
+    for (size_t i = 0; i < aP.size(); i += stride) {
+        pts.push_back(aP[i]);
+        if (keep) ptN.push_back(unit(nrm[i]));
+    }
+    nrm = std::move(ptN);
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> U(0.0, 1.0);
     if (total > 0)
@@ -138,6 +156,7 @@ DistanceStats sampleDistance(const std::vector<glm::dvec3>& aP, const std::vecto
             double r1 = std::sqrt(U(rng)), r2 = U(rng);
             const glm::dvec3 &p0 = aP[aIdx[3 * t]], &p1 = aP[aIdx[3 * t + 1]], &p2 = aP[aIdx[3 * t + 2]];
             pts.push_back((1 - r1) * p0 + r1 * (1 - r2) * p1 + r1 * r2 * p2);
+            if (keep) nrm.push_back(unit(glm::cross(p1 - p0, p2 - p0)));
         }
     struct Acc {
         double max = 0, sum = 0, sq = 0;
@@ -147,7 +166,7 @@ DistanceStats sampleDistance(const std::vector<glm::dvec3>& aP, const std::vecto
         tbb::blocked_range<size_t>(0, pts.size(), 2048), Acc{},
         [&](const tbb::blocked_range<size_t>& r, Acc a) {
             for (size_t i = r.begin(); i != r.end(); ++i) {
-                if (keep && !keep(pts[i])) continue;
+                if (keep && !keep(pts[i], nrm[i])) continue;
                 double d = b.distance(pts[i]);
                 a.max = std::max(a.max, d);
                 a.sum += d;

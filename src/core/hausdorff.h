@@ -37,9 +37,11 @@ struct DistanceStats {
 };
 
 // Distances from samples on mesh A to mesh B. `keep` (may be empty) filters
-// sample points (e.g. "in view").
+// sample points by position and unit normal of A there (the triangle's for
+// random samples, the area-weighted average of the incident triangles' at
+// vertices), e.g. "in view and facing the camera".
 DistanceStats sampleDistance(const std::vector<glm::dvec3>& aP, const std::vector<uint32_t>& aIdx,
                              const ClosestPointQuery& b, int64_t randomSamples, uint64_t seed,
-                             const std::function<bool(const glm::dvec3&)>& keep = {});
+                             const std::function<bool(const glm::dvec3& p, const glm::dvec3& n)>& keep = {});
 
 }  // namespace subdisp

@@ -257,9 +257,11 @@ Runner addAccuracy(CLI::App& app) {
                 if (!cam) return fail(spec.name + "/" + vs.name + ": " + cam.error().message);
                 const Camera& C = cam.value();
                 const Projector proj(C);
-                auto inView = [&](const glm::dvec3& p) {
+                // What the view models: in the image and facing the camera
+                // (the rest is culled by every screen-space rule).
+                auto inView = [&](const glm::dvec3& p, const glm::dvec3& n) {
                     glm::dvec2 px;
-                    return proj.project(p, px) && proj.inImage(px);
+                    return glm::dot(n, C.eye - p) > 0 && proj.project(p, px) && proj.inImage(px);
                 };
                 auto progress = [&](const std::string& what) {
                     // A live line on a terminal, one line per step in logs.
@@ -270,7 +272,9 @@ Runner addAccuracy(CLI::App& app) {
                 auto finish = [&](Row r, const std::vector<glm::dvec3>& P, const std::vector<uint32_t>& idx) {
                     r.scene = spec.name;
                     r.view = vs.name;
-                    if (refQuery) {
+                    // Against a reference at least twice as dense as the run
+                    // (a run as dense as the reference has no meaningful distance to it).
+                    if (refQuery && static_cast<double>(P.size()) * 2 <= static_cast<double>(ref.P.size())) {
                         ClosestPointQuery q(P, idx, center);
                         DistanceStats ab = sampleDistance(P, idx, *refQuery, a->hausdorffSamples, 1);
                         DistanceStats ba = sampleDistance(ref.P, ref.indices, q, a->hausdorffSamples, 2);
