@@ -344,7 +344,9 @@ Runner addAccuracy(CLI::App& app) {
                 for (double px : a->dicing) {
                     progress("edge-length " + std::to_string(px).substr(0, 4) + " px");
                     auto t0 = Clock::now();
-                    TessRates rates = edgeLengthRates(base, C, px, ps->scene.maxRate);
+                    // The same cap as the adaptive rule's, in base-edge segments:
+                    // its patches are base faces split 2^level times per edge.
+                    TessRates rates = edgeLengthRates(base, C, px, ps->scene.maxRate << level);
                     Row r;
                     r.method = "edge_length";
                     r.param = px;
