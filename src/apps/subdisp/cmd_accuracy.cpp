@@ -347,6 +347,18 @@ Runner addAccuracy(CLI::App& app) {
                     // The same cap as the adaptive rule's, in base-edge segments:
                     // its patches are base faces split 2^level times per edge.
                     TessRates rates = edgeLengthRates(base, C, px, ps->scene.maxRate << level);
+                    double estimate = 0;  // vertices, from the mean edge rate of each face
+                    for (int f = 0; f < base.numFaces(); ++f) {
+                        auto fe = base.base().GetFaceEdges(f);
+                        double mean = 0;
+                        for (int e : fe) mean += rates.edge[e];
+                        mean /= std::max(1, static_cast<int>(fe.size()));
+                        estimate += mean * mean;
+                    }
+                    if (estimate > a->maxVertices) {
+                        progress("edge-length " + std::to_string(px).substr(0, 4) + " px skipped (> --max-vertices)");
+                        continue;
+                    }
                     Row r;
                     r.method = "edge_length";
                     r.param = px;
