@@ -24,8 +24,9 @@ orbit2_ms = get("OrbitStepIncremental/2/real_time", "real_time")
 orbit_pts = get("OrbitStepIncremental/2/real_time", "points_evaluated")
 orbit_v = get("OrbitStepIncremental/2/real_time", "vertices")
 ctx = d.get("context", {})
-print(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, {ctx.get('date', '')}, "
-      f"library build type {ctx.get('library_build_type')}.")
+# (context.library_build_type is Google Benchmark's own library: Debian ships
+# it as "debug"; subdisp itself is built RelWithDebInfo, -O2.)
+print(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, {ctx.get('date', '')}.")
 print()
 print("| quantity | value | target |")
 print("|---|---:|---:|")
