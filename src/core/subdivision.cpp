@@ -466,45 +466,7 @@ inline void bsplineBasis(double t, double b[4], double d[4], double dd[4]) {
     dd[3] = t;
 }
 
-// Tensor-product evaluation of a bicubic B-spline patch of DIM-vectors:
-// rows in v first (4 curves and their v-derivatives), then across u.
-template <int DIM>
-inline void evalBSpline(const double* cp, double u, double v, double* P, double* Du, double* Dv, double* Duu,
-                        double* Duv, double* Dvv) {
-    double bu[4], du[4], ddu[4], bv[4], dv[4], ddv[4];
-    bsplineBasis(u, bu, du, ddu);
-    bsplineBasis(v, bv, dv, ddv);
-    double R[4][DIM] = {}, Rv[4][DIM] = {}, Rvv[4][DIM] = {};
-    for (int i = 0; i < 4; ++i)        // row (v)
-        for (int j = 0; j < 4; ++j)    // column (u)
-            for (int c = 0; c < DIM; ++c) {
-                double p = cp[(4 * i + j) * DIM + c];
-                R[j][c] += bv[i] * p;
-                Rv[j][c] += dv[i] * p;
-                Rvv[j][c] += ddv[i] * p;
-            }
-    for (int c = 0; c < DIM; ++c) {
-        double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
-        for (int j = 0; j < 4; ++j) {
-            p += bu[j] * R[j][c];
-            pu += du[j] * R[j][c];
-            pv += bu[j] * Rv[j][c];
-            puu += ddu[j] * R[j][c];
-            puv += du[j] * Rv[j][c];
-            pvv += bu[j] * Rvv[j][c];
-        }
-        P[c] = p;
-        Du[c] = pu;
-        Dv[c] = pv;
-        if (Duu) {
-            Duu[c] = puu;
-            Duv[c] = puv;
-            Dvv[c] = pvv;
-        }
-    }
-}
-
-// The v-pass of evalBSpline alone: rows[0..2][j] = sum_i {B, B', B''}(v)_i cp[i][j].
+// The v-pass of the bicubic evaluation: rows[0..2][j] = sum_i {B, B', B''}(v)_i cp[i][j].
 template <int DIM>
 inline void bsplineRows(const double* cp, double v, double rows[3][4][DIM]) {
     double bv[4], dv[4], ddv[4];
@@ -521,7 +483,7 @@ inline void bsplineRows(const double* cp, double v, double rows[3][4][DIM]) {
             }
 }
 
-// The u-pass: the same sums as the second half of evalBSpline.
+// The u-pass, from those rows.
 template <int DIM>
 inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, double* Du, double* Dv, double* Duu,
                            double* Duv, double* Dvv) {
@@ -546,6 +508,16 @@ inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, do
             Dvv[c] = pvv;
         }
     }
+}
+
+// Tensor-product evaluation of a bicubic B-spline patch of DIM-vectors:
+// rows in v first (4 curves and their v-derivatives), then across u.
+template <int DIM>
+inline void evalBSpline(const double* cp, double u, double v, double* P, double* Du, double* Dv, double* Duu,
+                        double* Duv, double* Dvv) {
+    double rows[3][4][DIM];
+    bsplineRows<DIM>(cp, v, rows);
+    bsplineColumns<DIM>(rows, u, P, Du, Dv, Duu, Duv, Dvv);
 }
 
 template <int DIM>
