@@ -28,9 +28,11 @@ case "$verb" in
     SUBDISP_BUILD="$asan_build" SUBDISP_CMAKE_ENV="env CC=clang CXX=clang++" \
       SUBDISP_CMAKE_ARGS="$SUBDISP_SANITIZE_CMAKE_ARGS" subdisp_setup
     cd "$asan_build"
+    skip="${SUBDISP_SANITIZE_SKIP-$SUBDISP_SANITIZE_SLOW}"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
     LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0" \
-    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" "$@"
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" \
+      ${skip:+-E "$skip"} "$@"
     ;;
   bench)
     subdisp_setup

@@ -21,6 +21,13 @@ SUBDISP_PACKAGES=(
 SUBDISP_SANITIZE_CMAKE_ARGS="-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBDISP_SANITIZE=ON -DSUBDISP_BUILD_FUZZERS=ON \
   -DSUBDISP_BUILD_RENDER=OFF -DSUBDISP_BUILD_VIEWER=OFF -DSUBDISP_BUILD_BENCHMARKS=OFF"
 
+# Under ASan the adaptive pipeline on the five largest regression shapes and
+# the two tolerance sweeps of test_lod take 2-4 minutes each (15 of the
+# sanitizer run's 25); they run unsanitized in `./quickstart.sh test`, and
+# the same code paths run sanitized on every smaller case. Set
+# SUBDISP_SANITIZE_SKIP= (empty) to run everything.
+SUBDISP_SANITIZE_SLOW='AdaptiveThroughThePipeline/catmark_(pawn|bishop|car|pole360|rook)( |$)|Lod\.LowerToleranceNeverGivesFewerVertices|Lod\.MeasuredErrorMeetsToleranceOnEveryModelAndView'
+
 subdisp_install_packages() {
   local missing=()
   for p in "${SUBDISP_PACKAGES[@]}"; do
