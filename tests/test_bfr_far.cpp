@@ -27,22 +27,14 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include "hardcases/hard_support.h"
+#include "test_support.h"
 
 using namespace subdisp;
 using namespace subdisp::hard;
 
 namespace {
 
-struct V3 {
-    double p[3] = {0, 0, 0};
-    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
-    void AddWithWeight(const V3& s, double w) {
-        p[0] += w * s.p[0];
-        p[1] += w * s.p[1];
-        p[2] += w * s.p[2];
-    }
-    glm::dvec3 vec() const { return {p[0], p[1], p[2]}; }
-};
+using test::V3;
 
 // Far's adaptive patches for a mesh, in double, with UVs when it has them.
 class FarPatches {

@@ -9,16 +9,7 @@ using namespace subdisp;
 
 namespace {
 
-struct V3 {
-    double p[3] = {0, 0, 0};
-    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
-    void AddWithWeight(const V3& s, double w) {
-        p[0] += w * s.p[0];
-        p[1] += w * s.p[1];
-        p[2] += w * s.p[2];
-    }
-    glm::dvec3 vec() const { return {p[0], p[1], p[2]}; }
-};
+using test::V3;
 
 struct FarLimit {
     std::vector<glm::dvec3> P, N;
