@@ -17,16 +17,6 @@ int main(int argc, char** argv) {
     ViewerArgs args;
     addViewerOptions(app, args);
     app.set_version_flag("--version", "subdisp-view 0.1.0");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        return fail(e.what() + std::string(" (see --help)"));
-    }
+    if (std::optional<int> code = subdisp::cli::parseCommandLine(app, argc, argv, fail)) return *code;
     return runViewer(args);
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "options.h"
 
 namespace subdisp::cli {
 
@@ -38,17 +39,7 @@ int main(int argc, char** argv) {
         "silhouette", "Compare displacement, parallax and normal mapping against a dense reference: masks, IoU, contour distance");
     commands.push_back({sil, addSilhouette(*sil)});
 #endif
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        return fail(e.what() + std::string(" (see --help)"));
-    }
+    if (std::optional<int> code = subdisp::cli::parseCommandLine(app, argc, argv, fail)) return *code;
     for (auto& [sub, run] : commands)
         if (sub->parsed()) return run();
     return fail("no command given (see --help)");

@@ -6,6 +6,22 @@
 
 namespace subdisp::cli {
 
+std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv,
+                                    const std::function<int(const std::string&)>& fail) {
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        return fail(e.what() + std::string(" (see --help)"));
+    }
+    return std::nullopt;
+}
+
 void addSceneOptions(CLI::App& app, SceneArgs& a) {
     app.add_option("--scene", a.scene, "Scene file (JSON; see models/*.json). Flags below override its fields");
     app.add_option("--mesh", a.mesh, "Control mesh (.obj with vt and OpenSubdiv 't' tags, .ply, .off)");

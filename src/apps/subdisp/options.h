@@ -3,6 +3,7 @@
 // override the scene file field by field.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,5 +47,11 @@ void addLodOptions(CLI::App& app, LodArgs& a);
 // Scene file (if any) + overrides. Needs --scene or --mesh.
 Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c);
 LodOptions lodOptions(const LodArgs& a, const Scene& scene);
+
+// Parses the command line. Returns nothing to go on, or the exit code to
+// stop with: 0 after --help / --version (printed by CLI11), or what
+// `fail` returns for a bad argument (given "MESSAGE (see --help)").
+std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv,
+                                    const std::function<int(const std::string&)>& fail);
 
 }  // namespace subdisp::cli
