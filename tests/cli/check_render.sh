@@ -21,33 +21,10 @@ for m in normal flat normals tangents uv rates; do run "$m" --mode "$m"; done
 run wireframe --mode flat --wireframe --base-rate 4
 "$bin" render "${common[@]}" --out "$out/linear.exr" > /dev/null
 test -s "$out/depth.exr" && test -s "$out/linear.exr"
-/usr/bin/python3 - "$out" <<'PY'
-import json, struct, sys, zlib, os
+PYTHONPATH="$(dirname "$0")" /usr/bin/python3 - "$out" <<'PY'
+import json, sys, os
 out = sys.argv[1]
-def png(path):
-    d = open(path, "rb").read()
-    assert d[:8] == b"\x89PNG\r\n\x1a\n", path
-    pos, idat, w = 8, b"", None
-    while pos < len(d):
-        n, = struct.unpack(">I", d[pos:pos+4]); typ = d[pos+4:pos+8]; body = d[pos+8:pos+8+n]; pos += 12 + n
-        if typ == b"IHDR":
-            w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
-            assert depth == 8, (path, depth)
-            ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
-        elif typ == b"IDAT": idat += body
-    raw = zlib.decompress(idat); stride = w * ch; rows = []; prev = bytearray(stride); i = 0
-    for y in range(h):
-        f = raw[i]; line = bytearray(raw[i+1:i+1+stride]); i += 1 + stride
-        for x in range(stride):
-            a = line[x-ch] if x >= ch else 0; b = prev[x]; c = prev[x-ch] if x >= ch else 0
-            if f == 1: line[x] = (line[x] + a) & 255
-            elif f == 2: line[x] = (line[x] + b) & 255
-            elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c; pa, pb, pc = abs(p-a), abs(p-b), abs(p-c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append(line); prev = line
-    return w, h, ch, rows
+from pngread import png
 names = ["displaced", "parallax_offset", "parallax_steep", "parallax_pom", "normal", "flat",
          "normals", "tangents", "uv", "rates", "wireframe"]
 for n in names:

@@ -32,36 +32,10 @@ read -r eye target up fov <<< "$cam"
 
 "$view" "${common[@]}" --frames 4 --no-panel --resize 400x300 --screenshot "$out/resized.png" --stats "$out/resized.json"
 
-/usr/bin/python3 - "$out" <<'PY'
-import json, struct, sys, zlib, os
+PYTHONPATH="$(dirname "$0")" /usr/bin/python3 - "$out" <<'PY'
+import json, sys, os
 out = sys.argv[1]
-def png(path):
-    d = open(path, "rb").read()
-    assert d[:8] == b"\x89PNG\r\n\x1a\n", path
-    pos, idat = 8, b""
-    while pos < len(d):
-        n, = struct.unpack(">I", d[pos:pos+4]); typ = d[pos+4:pos+8]; body = d[pos+8:pos+8+n]; pos += 12 + n
-        if typ == b"IHDR":
-            w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
-            assert depth == 8, (path, depth)
-            ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
-        elif typ == b"IDAT": idat += body
-    raw = zlib.decompress(idat); stride = w * ch; rows = []; prev = bytearray(stride); i = 0
-    for y in range(h):
-        f = raw[i]; line = bytearray(raw[i+1:i+1+stride]); i += 1 + stride
-        if f == 1:
-            for x in range(ch, stride): line[x] = (line[x] + line[x-ch]) & 255
-        elif f == 2:
-            for x in range(stride): line[x] = (line[x] + prev[x]) & 255
-        elif f == 3:
-            for x in range(stride): line[x] = (line[x] + ((line[x-ch] if x >= ch else 0) + prev[x]) // 2) & 255
-        elif f == 4:
-            for x in range(stride):
-                a = line[x-ch] if x >= ch else 0; b = prev[x]; c = prev[x-ch] if x >= ch else 0
-                p = a + b - c; pa, pb, pc = abs(p-a), abs(p-b), abs(p-c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append(line); prev = line
-    return w, h, ch, rows
+from pngread import png
 def rgb(img, x, y):
     w, h, ch, rows = img
     return tuple(rows[y][x*ch:x*ch+3])
