@@ -1,5 +1,6 @@
 // Height maps, displacement, analytic normals and tangent frames.
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "core/displace.h"
@@ -248,4 +249,94 @@ TEST(Displacement, ClosedMeshesStayWatertightAndZeroScaleIsTheLimit) {
         for (size_t i = 0; i < a.numVertices(); ++i) worst = std::max(worst, std::abs(glm::length(a.P[i] - none.P[i]) - std::abs(a.offset[i])));
         EXPECT_LT(worst, 1e-9) << path;
     }
+}
+
+// The batch paths (FaceEvaluator::evaluateBatch, HeightMap::sampleGradBatch,
+// evalSurfaceBatch) are the tessellator's hot loop; they must give exactly
+// what the per-point functions give, fallbacks (poles, degenerate UVs,
+// meshes without UVs, Bfr's general path) included. Points come in rows of
+// equal v (the kernels' run case), in Bfr's ring order and on the face
+// borders (where the degenerate cases are).
+TEST(Batch, EvaluationIsBitIdenticalToThePerPointFunctions) {
+    HeightMap rock = rockMap();
+    auto rockCR = HeightMap::fromImage(loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg").value(),
+                                       Wrap::Clamp, HeightFilter::CatmullRom);
+    ASSERT_TRUE(rockCR.ok());
+    std::vector<double> us, vs;
+    for (int j = 0; j <= 8; ++j)
+        for (int i = 0; i <= 8; ++i) {
+            us.push_back(i / 8.0);
+            vs.push_back(j / 8.0);
+        }
+    for (int k = 0; k < 40; ++k) {  // an irregular order, v changing at every point
+        us.push_back(std::fmod(0.618034 * k, 1.0));
+        vs.push_back(std::fmod(0.414214 * k + 0.1, 1.0));
+    }
+    int64_t fast = 0, general = 0, points = 0;
+    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj", "/opensubdiv/catmark_pole64.obj",
+                             "/opensubdiv/catmark_cube.obj", "/opensubdiv/catmark_nonquads.obj", "/opensubdiv/catmark_fvar_bound1.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        auto base = test::makeSubdivision(m);
+        ASSERT_TRUE(base) << path;
+        auto refined = Subdivision::refined(*base, 1);  // more regular patches: the fast kernels
+        ASSERT_TRUE(refined.ok()) << path;
+        for (int which = 0; which < 6; ++which) {
+            const Subdivision* sd = which < 3 ? base.get() : refined.value().get();
+            const HeightMap* hm = which % 3 == 0 ? nullptr : which % 3 == 1 ? &rock : &rockCR.value();
+            Displacement d{hm, hm ? 0.05 : 0.0, 0.5};
+            FaceEvaluator a(*sd), b(*sd);
+            SurfaceBatch batch;
+            for (int f = 0; f < sd->numFaces(); ++f) {
+                if (!a.bind(f) || !b.bind(f)) continue;
+                (a.fastPositions() ? fast : general) += 1;
+                const bool quad = a.parameterization().GetType() == Bfr::Parameterization::QUAD;
+                std::vector<double> fu, fv;
+                for (size_t k = 0; k < us.size(); ++k) {
+                    if (!quad && us[k] + vs[k] > 1) continue;  // the unit triangle (and n-gon sub-face 0)
+                    fu.push_back(us[k]);
+                    fv.push_back(vs[k]);
+                }
+                for (size_t k0 = 0; k0 < fu.size(); k0 += SurfaceBatch::kMax) {
+                    const int n = static_cast<int>(std::min<size_t>(SurfaceBatch::kMax, fu.size() - k0));
+                    evalSurfaceBatch(a, fu.data() + k0, fv.data() + k0, n, d, batch);
+                    for (int k = 0; k < n; ++k) {
+                        SurfacePoint sp;
+                        evalSurface(b, fu[k0 + k], fv[k0 + k], d, sp, true);
+                        const double got[] = {batch.P[0][k], batch.P[1][k], batch.P[2][k], batch.N[0][k], batch.N[1][k],
+                                              batch.N[2][k], batch.T[0][k], batch.T[1][k], batch.T[2][k], batch.T[3][k],
+                                              batch.uv[0][k], batch.uv[1][k], batch.offset[k]};
+                        const double want[] = {sp.P.x, sp.P.y, sp.P.z, sp.N.x, sp.N.y, sp.N.z, sp.T.x,
+                                               sp.T.y, sp.T.z, sp.T.w, sp.uv.x, sp.uv.y, sp.offset};
+                        ASSERT_EQ(0, std::memcmp(got, want, sizeof got))
+                            << path << " face " << f << " (u,v) = (" << fu[k0 + k] << ", " << fv[k0 + k] << ") map " << which;
+                        ++points;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(fast, 1000);    // both kernels were exercised
+    EXPECT_GT(general, 100);
+    EXPECT_GT(points, 100000);
+}
+
+TEST(Batch, HeightSamplesAreBitIdenticalForEveryFilterAndWrap) {
+    std::vector<float> vals(37 * 23);
+    for (size_t i = 0; i < vals.size(); ++i) vals[i] = static_cast<float>(std::sin(0.37 * i) * 0.5 + 0.5);
+    std::vector<double> s, t;
+    for (int k = 0; k < HeightMap::kBatch; ++k) {  // inside, on borders, far outside (wrapped or clamped)
+        s.push_back(-2.3 + 0.077 * k);
+        t.push_back(k % 7 == 0 ? 0.0 : k % 11 == 0 ? 1.0 : std::fmod(0.313 * k, 1.7) - 0.3);
+    }
+    for (Wrap w : {Wrap::Repeat, Wrap::Clamp})
+        for (HeightFilter flt : {HeightFilter::Bilinear, HeightFilter::CatmullRom}) {
+            HeightMap m = HeightMap::fromValues(37, 23, vals, w, flt);
+            double h[HeightMap::kBatch], hs[HeightMap::kBatch], ht[HeightMap::kBatch];
+            m.sampleGradBatch(s.data(), t.data(), HeightMap::kBatch, h, hs, ht);
+            for (int k = 0; k < HeightMap::kBatch; ++k) {
+                HeightSample r = m.sampleGrad(s[k], t[k]);
+                const double got[] = {h[k], hs[k], ht[k]}, want[] = {r.h, r.dhds, r.dhdt};
+                ASSERT_EQ(0, std::memcmp(got, want, sizeof got)) << "point " << k << " (" << s[k] << ", " << t[k] << ")";
+            }
+        }
 }

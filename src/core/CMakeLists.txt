@@ -27,8 +27,11 @@ target_link_libraries(subdisp_core
 target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)
 
 # The evaluation hot paths are compiled with -O3 (loop unrolling and
-# vectorisation of the patch kernels) in optimised builds.
+# vectorisation of the patch kernels) in optimised builds, without errno
+# from sqrt and without FP-trap semantics, so that the batch kernels'
+# loops (sqrt, selects over divisions) vectorise. Neither flag changes a
+# value: results stay bit-identical to the scalar code (tested).
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(subdivision.cpp tessellate.cpp displace.cpp accuracy.cpp texture.cpp lod.cpp
-                              PROPERTIES COMPILE_OPTIONS "-O3")
+                              PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
 endif()

@@ -1,7 +1,10 @@
 #include "core/displace.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -102,6 +105,143 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
     if (derivs) {
         derivs->dSdu = dSdu;
         derivs->dSdv = dSdv;
+    }
+}
+
+namespace {
+// glm's cross, dot and length on structure-of-arrays lanes, the same
+// operations in the same order (so results are bit-identical to glm's).
+struct V3 {
+    double x, y, z;
+};
+inline V3 load(const double (*a)[LimitBatch::kMax], int k) { return {a[0][k], a[1][k], a[2][k]}; }
+inline V3 cross(V3 a, V3 b) { return {a.y * b.z - b.y * a.z, a.z * b.x - b.z * a.x, a.x * b.y - b.x * a.y}; }
+inline double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline double length(V3 a) { return std::sqrt(dot(a, a)); }
+inline V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3 operator*(V3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+inline V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
+inline V3 operator/(V3 a, double s) { return {a.x / s, a.y / s, a.z / s}; }
+inline V3 operator-(V3 a) { return {-a.x, -a.y, -a.z}; }
+inline V3 select(bool c, V3 a, V3 b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
+// std::isfinite, in a form the vectoriser takes (false for NaN and inf).
+inline bool finite(double x) { return std::abs(x) <= std::numeric_limits<double>::max(); }
+inline double maxOf(double a, double b) { return a < b ? b : a; }  // std::max
+// Conditions as 0/1 doubles, one comparison at a time: the form in which
+// GCC if-converts and vectorises a loop over doubles (bools combined with
+// & or && keep it scalar).
+inline double unless(double flag, bool c) { return c ? flag : 1.0; }
+inline double only(double flag, bool c) { return c ? flag : 0.0; }
+
+
+// The common case of evalSurface for points [0, n) of a batch, branch-free
+// (bitwise & and | on the conditions, selects) so that the loop vectorises;
+// slow[k] = 1 where a fallback is needed.
+template <bool ACTIVE>
+void surfaceKernel(const LimitBatch& s, int n, const double* __restrict h, const double* __restrict hs,
+                   const double* __restrict ht, double scale, double mid, SurfaceBatch& out, double* __restrict slow) {
+    for (int k = 0; k < n; ++k) {
+        const V3 Du = load(s.Du, k), Dv = load(s.Dv, k), P = load(s.P, k);
+        // limitNormal(), regular case.
+        const V3 Nr = cross(Du, Dv);
+        const double scale1 = maxOf(length(Du), length(Dv));
+        const double len = length(Nr);
+        double bad = 0;
+        bad = unless(bad, finite(len));
+        bad = unless(bad, len > 1e-12 * scale1 * scale1);
+        bad = unless(bad, len > 0);
+        const V3 nrm = Nr / len;
+        V3 dSdu = Du, dSdv = Dv, Pd = P;
+        double off = 0;
+        if (ACTIVE) {
+            off = scale * (h[k] - mid);
+            Pd = P + off * nrm;
+            const double hu = hs[k] * s.uvDu[0][k] + ht[k] * s.uvDu[1][k];
+            const double hv = hs[k] * s.uvDv[0][k] + ht[k] * s.uvDv[1][k];
+            const V3 Duu = load(s.Duu, k), Duv = load(s.Duv, k), Dvv = load(s.Dvv, k);
+            const V3 Nu = cross(Duu, Dv) + cross(Du, Duv);
+            const V3 Nv = cross(Duv, Dv) + cross(Du, Dvv);
+            const V3 nu = (Nu - nrm * dot(nrm, Nu)) / len;
+            const V3 nv = (Nv - nrm * dot(nrm, Nv)) / len;
+            dSdu = Du + scale * hu * nrm + off * nu;
+            dSdv = Dv + scale * hv * nrm + off * nv;
+        }
+        const V3 Ns = cross(dSdu, dSdv);
+        const double sc = maxOf(length(dSdu), length(dSdv));
+        const double ln = length(Ns);
+        double useNs = 1;
+        useNs = only(useNs, ln > 1e-12 * sc * sc);
+        useNs = only(useNs, finite(ln));
+        const V3 N = select(useNs != 0, Ns / ln, nrm);
+        // tangentFrame(), without its last resort.
+        const double ax = s.uvDu[0][k], ay = s.uvDu[1][k], bx = s.uvDv[0][k], by = s.uvDv[1][k];
+        const double det = ax * by - bx * ay;
+        const double scaleJ = maxOf(maxOf(maxOf(std::abs(ax), std::abs(ay)), std::abs(bx)), std::abs(by));
+        bad = unless(bad, finite(scaleJ));
+        const V3 T0 = (dSdu * by - dSdv * ay) / det;
+        const V3 B0 = (-dSdu * bx + dSdv * ax) / det;
+        const V3 Tp = T0 - N * dot(N, T0);
+        const double lp = length(Tp);
+        double ok = 1;
+        ok = only(ok, std::abs(det) > 1e-12 * scaleJ * scaleJ);
+        ok = only(ok, scaleJ > 0);
+        ok = only(ok, !(lp <= 1e-12 * length(T0)));
+        ok = only(ok, finite(lp));
+        double w = dot(cross(N, Tp), B0) < 0.0 ? -1.0 : 1.0;
+        w = ok != 0 ? w : 1.0;
+        const V3 Tf = dSdu - N * dot(N, dSdu);
+        bad = ok != 0 ? bad : unless(bad, length(Tf) > 1e-300);
+        const V3 T = select(ok != 0, Tp, Tf);
+        const double l = length(T);
+        const V3 r = T / l;
+        bad = unless(bad, l > 0);
+        bad = unless(bad, finite(l));
+        bad = unless(bad, finite(r.x + r.y + r.z));
+        slow[k] = bad;
+        out.P[0][k] = Pd.x;
+        out.P[1][k] = Pd.y;
+        out.P[2][k] = Pd.z;
+        out.N[0][k] = N.x;
+        out.N[1][k] = N.y;
+        out.N[2][k] = N.z;
+        out.T[0][k] = r.x;
+        out.T[1][k] = r.y;
+        out.T[2][k] = r.z;
+        out.T[3][k] = w;
+        out.uv[0][k] = s.uv[0][k];
+        out.uv[1][k] = s.uv[1][k];
+        out.offset[k] = off;
+    }
+}
+}  // namespace
+
+void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v, int n, const Displacement& disp,
+                      SurfaceBatch& out) {
+    constexpr int K = SurfaceBatch::kMax;
+    assert(n <= K);
+    LimitBatch& s = out.limit;
+    ev.evaluateBatch(u, v, n, s);
+    double h[K], hs[K], ht[K];
+    double slow[K];
+    if (disp.active()) {
+        disp.map->sampleGradBatch(s.uv[0], s.uv[1], n, h, hs, ht);
+        surfaceKernel<true>(s, n, h, hs, ht, disp.scale, disp.midlevel, out, slow);
+    } else {
+        surfaceKernel<false>(s, n, h, hs, ht, 0.0, 0.0, out, slow);
+    }
+    for (int k = 0; k < n; ++k) {
+        if (slow[k] == 0) continue;
+        SurfacePoint sp;
+        evalSurface(ev, u[k], v[k], disp, sp, true);
+        for (int c = 0; c < 3; ++c) {
+            out.P[c][k] = sp.P[c];
+            out.N[c][k] = sp.N[c];
+        }
+        for (int c = 0; c < 4; ++c) out.T[c][k] = sp.T[c];
+        out.uv[0][k] = sp.uv.x;
+        out.uv[1][k] = sp.uv.y;
+        out.offset[k] = sp.offset;
     }
 }
 

@@ -61,6 +61,19 @@ struct SurfaceDerivs {
 void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement& disp, SurfacePoint& out,
                  bool frame = true, SurfaceDerivs* derivs = nullptr);
 
+// evalSurface(ev, u[k], v[k], disp, ., true) for k < n <= kMax, bit for bit,
+// in structure-of-arrays form: the common case (regular normal, regular
+// tangent frame) runs in loops over points that vectorise; a point that
+// needs one of the fallbacks is recomputed by evalSurface itself.
+struct SurfaceBatch {
+    static constexpr int kMax = LimitBatch::kMax;
+    double P[3][kMax], N[3][kMax], T[4][kMax], uv[2][kMax], offset[kMax];
+    LimitBatch limit;  // scratch: the limit samples of the points
+};
+static_assert(SurfaceBatch::kMax <= HeightMap::kBatch);
+void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v, int n, const Displacement& disp,
+                      SurfaceBatch& out);
+
 // Position only: cheaper (first derivatives only). `baseNormal` (may be
 // null) receives the unit normal of the undisplaced limit surface there.
 glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp,

@@ -2,6 +2,7 @@
 #include "core/io_mesh.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <mutex>
 #include <shared_mutex>
@@ -510,6 +511,44 @@ inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, do
     }
 }
 
+// bsplineColumns for the points [i0, i1) of one row, the same arithmetic in
+// the same order, written so that the loop over points vectorises.
+template <int DIM, bool SECOND>
+inline void bsplineColumnsBatch(const double rowsIn[3][4][DIM], const double* __restrict u, int i0, int i1,
+                                double (*__restrict P)[LimitBatch::kMax], double (*__restrict Du)[LimitBatch::kMax],
+                                double (*__restrict Dv)[LimitBatch::kMax], double (*__restrict Duu)[LimitBatch::kMax],
+                                double (*__restrict Duv)[LimitBatch::kMax], double (*__restrict Dvv)[LimitBatch::kMax]) {
+    double rows[3][4][DIM];  // a local copy: provably not aliased by the outputs
+    for (int a = 0; a < 3; ++a)
+        for (int j = 0; j < 4; ++j)
+            for (int c = 0; c < DIM; ++c) rows[a][j][c] = rowsIn[a][j][c];
+    for (int k = i0; k < i1; ++k) {
+        double bu[4], du[4], ddu[4];
+        bsplineBasis(u[k], bu, du, ddu);
+        for (int c = 0; c < DIM; ++c) {
+            double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
+            for (int j = 0; j < 4; ++j) {
+                p += bu[j] * rows[0][j][c];
+                pu += du[j] * rows[0][j][c];
+                pv += bu[j] * rows[1][j][c];
+                if (SECOND) {
+                    puu += ddu[j] * rows[0][j][c];
+                    puv += du[j] * rows[1][j][c];
+                    pvv += bu[j] * rows[2][j][c];
+                }
+            }
+            P[c][k] = p;
+            Du[c][k] = pu;
+            Dv[c][k] = pv;
+            if (SECOND) {
+                Duu[c][k] = puu;
+                Duv[c][k] = puv;
+                Dvv[c][k] = pvv;
+            }
+        }
+    }
+}
+
 // Tensor-product evaluation of a bicubic B-spline patch of DIM-vectors:
 // rows in v first (4 curves and their v-derivatives), then across u.
 template <int DIM>
@@ -617,6 +656,64 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
         uv_.Evaluate(uv, uvPatch_.data(), 2, &s.uv.x, &s.uvDu.x, &s.uvDv.x);
     } else {
         s.uv = s.uvDu = s.uvDv = glm::dvec2(0);
+    }
+}
+
+void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, LimitBatch& o) const {
+    assert(n <= LimitBatch::kMax);
+    if (posKind_ == 1) {
+        for (int i = 0; i < n;) {
+            int j = i + 1;
+            while (j < n && v[j] == v[i]) ++j;
+            if (v[i] != rowV_) {
+                bsplineRows<3>(posPatch_.data(), v[i], rowP_);
+                rowV_ = v[i];
+            }
+            bsplineColumnsBatch<3, true>(rowP_, u, i, j, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
+            i = j;
+        }
+    } else {
+        for (int k = 0; k < n; ++k) {
+            const double c[2] = {u[k], v[k]};
+            double P[3], Du[3], Dv[3], Duu[3], Duv[3], Dvv[3];
+            pos_.Evaluate(c, posPatch_.data(), 3, P, Du, Dv, Duu, Duv, Dvv);
+            for (int d = 0; d < 3; ++d) {
+                o.P[d][k] = P[d]; o.Du[d][k] = Du[d]; o.Dv[d][k] = Dv[d];
+                o.Duu[d][k] = Duu[d]; o.Duv[d][k] = Duv[d]; o.Dvv[d][k] = Dvv[d];
+            }
+        }
+    }
+    if (uvKind_ == 1) {
+        for (int i = 0; i < n;) {
+            int j = i + 1;
+            while (j < n && v[j] == v[i]) ++j;
+            if (v[i] != rowUV_) {
+                bsplineRows<2>(uvPatch_.data(), v[i], rowT_);
+                rowUV_ = v[i];
+            }
+            bsplineColumnsBatch<2, false>(rowT_, u, i, j, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
+            i = j;
+        }
+    } else if (uvKind_ == 2) {
+        const double* cp = uvPatch_.data();
+        for (int c = 0; c < 2; ++c) {
+            const double p0 = cp[c], p1 = cp[2 + c], p2 = cp[4 + c], p3 = cp[6 + c];
+            for (int k = 0; k < n; ++k) {  // evalBilinear, per point
+                const double a = u[k], b = v[k];
+                o.uv[c][k] = (1 - a) * (1 - b) * p0 + a * (1 - b) * p1 + a * b * p2 + (1 - a) * b * p3;
+                o.uvDu[c][k] = (1 - b) * (p1 - p0) + b * (p2 - p3);
+                o.uvDv[c][k] = (1 - a) * (p3 - p0) + a * (p2 - p1);
+            }
+        }
+    } else {
+        for (int k = 0; k < n; ++k) {
+            double t[2] = {0, 0}, tu[2] = {0, 0}, tv[2] = {0, 0};
+            if (haveUV_) {
+                const double c[2] = {u[k], v[k]};
+                uv_.Evaluate(c, uvPatch_.data(), 2, t, tu, tv);
+            }
+            for (int d = 0; d < 2; ++d) { o.uv[d][k] = t[d]; o.uvDu[d][k] = tu[d]; o.uvDv[d][k] = tv[d]; }
+        }
     }
 }
 

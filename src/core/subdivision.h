@@ -123,6 +123,14 @@ struct LimitSample {
     glm::dvec2 uv, uvDu, uvDv;
 };
 
+// Structure-of-arrays results of FaceEvaluator::evaluateBatch for up to
+// kMax points: [component][point], so loops over points vectorise.
+struct LimitBatch {
+    static constexpr int kMax = 64;
+    double P[3][kMax], Du[3][kMax], Dv[3][kMax], Duu[3][kMax], Duv[3][kMax], Dvv[3][kMax];
+    double uv[2][kMax], uvDu[2][kMax], uvDv[2][kMax];
+};
+
 // Evaluates one face at a time. Holds the face's Surfaces and patch points;
 // bind() reuses its buffers, so evaluating many faces allocates only when a
 // face needs more patch points than any before. One per thread.
@@ -136,6 +144,10 @@ public:
     Bfr::Parameterization parameterization() const { return pos_.GetParameterization(); }
     // (u, v) must lie in the face's parameter domain.
     void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
+    // evaluate(u[k], v[k], ., true) for k < n <= LimitBatch::kMax, bit for
+    // bit, into out[.][k]. The regular-patch kernels run over runs of points
+    // with equal v (a tessellation's rows) in loops the compiler vectorises.
+    void evaluateBatch(const double* u, const double* v, int n, LimitBatch& out) const;
     // Position, first derivatives and the UV value only (no UV derivatives,
     // no second derivatives): what a position on the displaced surface needs.
     void evaluatePositionUV(double u, double v, glm::dvec3& P, glm::dvec3& Du, glm::dvec3& Dv, glm::dvec2& uv) const;

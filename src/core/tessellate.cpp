@@ -55,6 +55,33 @@ struct VertexData {
     int32_t face;
 };
 
+// Bfr lists a quad's interior points ring by ring, so consecutive points
+// rarely share v. For an interior that is a grid of (ru-1) x (rv-1) points
+// at (i/ru, j/rv), order[] receives them row by row (constant v, u
+// increasing), so that the B-spline kernels compute each row's v-pass once.
+// False (order untouched) when the points are not such a grid.
+bool rowOrder(const double* coords, int n, std::vector<int>& order, std::vector<int>& slot) {
+    if (n < 2) return false;
+    double umin = 2, vmin = 2;
+    for (int c = 0; c < n; ++c) {
+        umin = std::min(umin, coords[2 * c]);
+        vmin = std::min(vmin, coords[2 * c + 1]);
+    }
+    if (!(umin > 0 && vmin > 0)) return false;
+    const long ru = std::lround(1.0 / umin), rv = std::lround(1.0 / vmin);
+    if (ru < 2 || rv < 2 || (ru - 1) * (rv - 1) != n) return false;
+    slot.assign(n, -1);
+    for (int c = 0; c < n; ++c) {
+        const long i = std::lround(coords[2 * c] * ru), j = std::lround(coords[2 * c + 1] * rv);
+        if (i < 1 || i >= ru || j < 1 || j >= rv) return false;
+        int& sl = slot[(j - 1) * (ru - 1) + (i - 1)];
+        if (sl >= 0) return false;
+        sl = c;
+    }
+    order.swap(slot);
+    return true;
+}
+
 }  // namespace
 
 // ---- Tessellator --------------------------------------------------------
@@ -174,6 +201,35 @@ struct Tessellator::Impl {
         return evalBound[f] == 1 ? evals[f].get() : nullptr;
     }
 
+    // evalPoint for coords[2i], coords[2i+1], i < count, into dst(i): the
+    // same values, by evalSurfaceBatch.
+    template <class Dst>
+    static void evalPoints(const FaceEvaluator& ev, int f, const double* coords, int count, const Displacement& disp,
+                           Dst&& dst) {
+        constexpr int K = SurfaceBatch::kMax;
+        SurfaceBatch b;
+        double u[K], v[K];
+        for (int i0 = 0; i0 < count; i0 += K) {
+            const int n = std::min(K, count - i0);
+            for (int k = 0; k < n; ++k) {
+                u[k] = coords[2 * (i0 + k)];
+                v[k] = coords[2 * (i0 + k) + 1];
+            }
+            evalSurfaceBatch(ev, u, v, n, disp, b);
+            for (int k = 0; k < n; ++k) {
+                VertexData& o = dst(i0 + k);
+                o.P = glm::dvec3(b.P[0][k], b.P[1][k], b.P[2][k]);
+                o.N = glm::vec3(static_cast<float>(b.N[0][k]), static_cast<float>(b.N[1][k]), static_cast<float>(b.N[2][k]));
+                o.T = glm::vec4(static_cast<float>(b.T[0][k]), static_cast<float>(b.T[1][k]), static_cast<float>(b.T[2][k]),
+                                static_cast<float>(b.T[3][k]));
+                o.UV = glm::vec2(static_cast<float>(b.uv[0][k]), static_cast<float>(b.uv[1][k]));
+                o.face = f;
+                o.param = glm::vec2(static_cast<float>(u[k]), static_cast<float>(v[k]));
+                o.offset = static_cast<float>(b.offset[k]);
+            }
+        }
+    }
+
     static void evalPoint(const FaceEvaluator& ev, int f, double u, double v, const Displacement& disp,
                           VertexData& out) {
         SurfacePoint sp;
@@ -243,6 +299,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     tbb::task_arena arena(threads);
     tbb::enumerable_thread_specific<std::vector<double>> coordBuf;
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
+    tbb::enumerable_thread_specific<std::vector<int>> orderBuf, scratchInts;
+    tbb::enumerable_thread_specific<std::vector<double>> sortedBuf;
 
     // Boundary coordinates of face f at its current rates (ring order).
     auto boundaryRing = [&](int f, const FaceEvaluator& ev, std::vector<double>& coords, int& nb) {
@@ -279,10 +337,9 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 auto& pts = I.ownerPts[e];
                 pts.resize(std::max(0, r - 1));
                 const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
-                for (int j = 1; j < r; ++j) {
-                    int c = b + j, kk = forward ? j : r - j;
-                    Impl::evalPoint(*ev, f, coords[2 * c], coords[2 * c + 1], I.disp, pts[kk - 1]);
-                }
+                Impl::evalPoints(*ev, f, coords.data() + 2 * (b + 1), r - 1, I.disp, [&](int j) -> VertexData& {
+                    return pts[forward ? j : r - 2 - j];  // point j + 1 of the ring side, kk - 1 of the edge
+                });
                 count += r - 1;
             }
             b += r;
@@ -294,7 +351,20 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             fc.ni = nc - nb;
             fc.nt = tess.GetNumFacets();
             fc.interior.resize(fc.ni);
-            for (int c = nb; c < nc; ++c) Impl::evalPoint(*ev, f, coords[2 * c], coords[2 * c + 1], I.disp, fc.interior[c - nb]);
+            std::vector<int>& order = orderBuf.local();
+            std::vector<double>& sorted = sortedBuf.local();
+            if (ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order, scratchInts.local())) {
+                sorted.resize(2 * static_cast<size_t>(fc.ni));
+                for (int c = 0; c < fc.ni; ++c) {
+                    sorted[2 * c] = coords[2 * (nb + order[c])];
+                    sorted[2 * c + 1] = coords[2 * (nb + order[c]) + 1];
+                }
+                Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp,
+                                 [&](int c) -> VertexData& { return fc.interior[order[c]]; });
+            } else {
+                Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp,
+                                 [&](int c) -> VertexData& { return fc.interior[c]; });
+            }
             count += fc.ni;
             fc.facets.resize(3 * static_cast<size_t>(fc.nt));
             tess.GetFacets(fc.facets.data());

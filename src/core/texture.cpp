@@ -171,6 +171,64 @@ HeightSample HeightMap::catmullRom(double s, double t) const {
     return out;
 }
 
+void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double* __restrict h,
+                                double* __restrict dhds, double* __restrict dhdt) const {
+    if (levels_.empty() || filter_ != HeightFilter::CatmullRom) {
+        for (int k = 0; k < n; ++k) {
+            HeightSample r = sampleGrad(s[k], t[k]);
+            h[k] = r.h;
+            dhds[k] = r.dhds;
+            dhdt[k] = r.dhdt;
+        }
+        return;
+    }
+    // catmullRom(), split in two passes.
+    const Level& L = levels_[0];
+    double fxs[kBatch], fys[kBatch];
+    float tex[16][kBatch];
+    for (int k = 0; k < n; ++k) {
+        double x = s[k] * L.w - 0.5, y = t[k] * L.h - 0.5;
+        double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
+        fxs[k] = x - std::floor(x);
+        fys[k] = y - std::floor(y);
+        int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+        if (wrap_ == Wrap::Repeat) {  // wrapIndex without its division where it is the identity
+            if (x0 < 0 || x0 >= L.w) x0 = wrapIndex(x0, L.w);
+            if (y0 < 0 || y0 >= L.h) y0 = wrapIndex(y0, L.h);
+        }
+        int xs[4], ys[4];
+        if (x0 >= 1 && x0 + 2 < L.w && y0 >= 1 && y0 + 2 < L.h) {
+            for (int i = 0; i < 4; ++i) { xs[i] = x0 - 1 + i; ys[i] = y0 - 1 + i; }
+        } else {
+            for (int i = 0; i < 4; ++i) { xs[i] = wrapIndex(x0 - 1 + i, L.w); ys[i] = wrapIndex(y0 - 1 + i, L.h); }
+        }
+        for (int j = 0; j < 4; ++j) {
+            const float* row = L.v.data() + static_cast<size_t>(ys[j]) * L.w;
+            for (int i = 0; i < 4; ++i) tex[4 * j + i][k] = row[xs[i]];
+        }
+    }
+    const double w = L.w, hh = L.h;
+    for (int k = 0; k < n; ++k) {
+        double wx[4], dx[4], wy[4], dy[4];
+        crWeights(fxs[k], wx, dx);
+        crWeights(fys[k], wy, dy);
+        double hv = 0, gx = 0, gy = 0;
+        for (int j = 0; j < 4; ++j) {
+            double r = 0, rd = 0;
+            for (int i = 0; i < 4; ++i) {
+                r += wx[i] * tex[4 * j + i][k];
+                rd += dx[i] * tex[4 * j + i][k];
+            }
+            hv += wy[j] * r;
+            gx += wy[j] * rd;
+            gy += dy[j] * r;
+        }
+        h[k] = hv;
+        dhds[k] = gx * w;
+        dhdt[k] = gy * hh;
+    }
+}
+
 double HeightMap::sample(double s, double t) const {
     if (levels_.empty()) return 0.0;
     if (filter_ == HeightFilter::CatmullRom) return catmullRom(s, t).h;

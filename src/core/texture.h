@@ -59,6 +59,11 @@ public:
     // Value and its analytic gradient (bilinear: piecewise constant across
     // texel cells, one-sided at cell borders, consistently toward +s/+t).
     HeightSample sampleGrad(double s, double t) const;
+    // sampleGrad(s[k], t[k]) for k < n <= kBatch, bit for bit, into h, dhds,
+    // dhdt: the texel fetches first, then the filter arithmetic in a loop
+    // over points that vectorises.
+    static constexpr int kBatch = 64;
+    void sampleGradBatch(const double* s, const double* t, int n, double* h, double* dhds, double* dhdt) const;
     // Level-0 texel (x, y) with the wrap mode applied to out-of-range indices.
     float texel(int x, int y) const;
     // Trilinear lookup for a footprint of `texels` level-0 texels across.
