@@ -29,9 +29,11 @@ target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)
 # The evaluation hot paths are compiled with -O3 (loop unrolling and
 # vectorisation of the patch kernels) in optimised builds, without errno
 # from sqrt and without FP-trap semantics, so that the batch kernels'
-# loops (sqrt, selects over divisions) vectorise. Neither flag changes a
-# value: results stay bit-identical to the scalar code (tested).
+# loops (sqrt, selects over divisions) vectorise, and without contraction
+# into fused multiply-adds, so that the AVX2 copies of those kernels
+# (simd_dispatch.h) round like the baseline. No flag changes a value:
+# results stay bit-identical to the scalar code (tested).
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(subdivision.cpp tessellate.cpp displace.cpp accuracy.cpp texture.cpp lod.cpp
-                              PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+                              PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 endif()

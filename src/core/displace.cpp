@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "core/simd_dispatch.h"
+
 namespace subdisp {
 
 double Displacement::minOffset() const {
@@ -139,8 +141,9 @@ inline double only(double flag, bool c) { return c ? flag : 0.0; }
 // (bitwise & and | on the conditions, selects) so that the loop vectorises;
 // slow[k] = 1 where a fallback is needed.
 template <bool ACTIVE>
-void surfaceKernel(const LimitBatch& s, int n, const double* __restrict h, const double* __restrict hs,
-                   const double* __restrict ht, double scale, double mid, SurfaceBatch& out, double* __restrict slow) {
+SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, const double* __restrict h,
+                                         const double* __restrict hs, const double* __restrict ht, double scale,
+                                         double mid, SurfaceBatch& __restrict out, double* __restrict slow) {
     for (int k = 0; k < n; ++k) {
         const V3 Du = load(s.Du, k), Dv = load(s.Dv, k), P = load(s.P, k);
         // limitNormal(), regular case.
@@ -214,6 +217,15 @@ void surfaceKernel(const LimitBatch& s, int n, const double* __restrict h, const
         out.offset[k] = off;
     }
 }
+SUBDISP_BATCH_KERNEL void surfaceKernelDisplaced(const LimitBatch& __restrict s, int n, const double* __restrict h,
+                                                 const double* __restrict hs, const double* __restrict ht, double scale,
+                                                 double mid, SurfaceBatch& __restrict out, double* __restrict slow) {
+    surfaceKernel<true>(s, n, h, hs, ht, scale, mid, out, slow);
+}
+SUBDISP_BATCH_KERNEL void surfaceKernelLimit(const LimitBatch& __restrict s, int n, SurfaceBatch& __restrict out,
+                                             double* __restrict slow) {
+    surfaceKernel<false>(s, n, nullptr, nullptr, nullptr, 0.0, 0.0, out, slow);
+}
 }  // namespace
 
 void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v, int n, const Displacement& disp,
@@ -226,9 +238,9 @@ void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v,
     double slow[K];
     if (disp.active()) {
         disp.map->sampleGradBatch(s.uv[0], s.uv[1], n, h, hs, ht);
-        surfaceKernel<true>(s, n, h, hs, ht, disp.scale, disp.midlevel, out, slow);
+        surfaceKernelDisplaced(s, n, h, hs, ht, disp.scale, disp.midlevel, out, slow);
     } else {
-        surfaceKernel<false>(s, n, h, hs, ht, 0.0, 0.0, out, slow);
+        surfaceKernelLimit(s, n, out, slow);
     }
     for (int k = 0; k < n; ++k) {
         if (slow[k] == 0) continue;

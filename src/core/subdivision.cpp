@@ -1,5 +1,6 @@
 #include "core/subdivision.h"
 #include "core/io_mesh.h"
+#include "core/simd_dispatch.h"
 
 #include <algorithm>
 #include <cassert>
@@ -450,7 +451,7 @@ Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& bas
 namespace {
 
 // Uniform cubic B-spline basis and its first two derivatives at t.
-inline void bsplineBasis(double t, double b[4], double d[4], double dd[4]) {
+SUBDISP_ALWAYS_INLINE void bsplineBasis(double t, double b[4], double d[4], double dd[4]) {
     constexpr double k6 = 1.0 / 6.0;
     const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
     b[0] = s * s * s * k6;
@@ -514,7 +515,7 @@ inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, do
 // bsplineColumns for the points [i0, i1) of one row, the same arithmetic in
 // the same order, written so that the loop over points vectorises.
 template <int DIM, bool SECOND>
-inline void bsplineColumnsBatch(const double rowsIn[3][4][DIM], const double* __restrict u, int i0, int i1,
+SUBDISP_ALWAYS_INLINE void bsplineColumnsBatch(const double rowsIn[3][4][DIM], const double* __restrict u, int i0, int i1,
                                 double (*__restrict P)[LimitBatch::kMax], double (*__restrict Du)[LimitBatch::kMax],
                                 double (*__restrict Dv)[LimitBatch::kMax], double (*__restrict Duu)[LimitBatch::kMax],
                                 double (*__restrict Duv)[LimitBatch::kMax], double (*__restrict Dvv)[LimitBatch::kMax]) {
@@ -545,6 +546,29 @@ inline void bsplineColumnsBatch(const double rowsIn[3][4][DIM], const double* __
                 Duv[c][k] = puv;
                 Dvv[c][k] = pvv;
             }
+        }
+    }
+}
+
+// The batch kernels, compiled for SSE2 and AVX2 (simd_dispatch.h).
+SUBDISP_BATCH_KERNEL void positionColumns(const double rows[3][4][3], const double* __restrict u, int i0, int i1,
+                                          LimitBatch& __restrict o) {
+    bsplineColumnsBatch<3, true>(rows, u, i0, i1, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
+}
+SUBDISP_BATCH_KERNEL void uvColumns(const double rows[3][4][2], const double* __restrict u, int i0, int i1,
+                                    LimitBatch& __restrict o) {
+    bsplineColumnsBatch<2, false>(rows, u, i0, i1, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
+}
+// evalBilinear<2> per point.
+SUBDISP_BATCH_KERNEL void uvBilinear(const double* cp, const double* __restrict u, const double* __restrict v, int n,
+                                     LimitBatch& __restrict o) {
+    for (int c = 0; c < 2; ++c) {
+        const double p0 = cp[c], p1 = cp[2 + c], p2 = cp[4 + c], p3 = cp[6 + c];
+        for (int k = 0; k < n; ++k) {
+            const double a = u[k], b = v[k];
+            o.uv[c][k] = (1 - a) * (1 - b) * p0 + a * (1 - b) * p1 + a * b * p2 + (1 - a) * b * p3;
+            o.uvDu[c][k] = (1 - b) * (p1 - p0) + b * (p2 - p3);
+            o.uvDv[c][k] = (1 - a) * (p3 - p0) + a * (p2 - p1);
         }
     }
 }
@@ -669,7 +693,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
                 bsplineRows<3>(posPatch_.data(), v[i], rowP_);
                 rowV_ = v[i];
             }
-            bsplineColumnsBatch<3, true>(rowP_, u, i, j, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
+            positionColumns(rowP_, u, i, j, o);
             i = j;
         }
     } else {
@@ -691,20 +715,11 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
                 bsplineRows<2>(uvPatch_.data(), v[i], rowT_);
                 rowUV_ = v[i];
             }
-            bsplineColumnsBatch<2, false>(rowT_, u, i, j, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
+            uvColumns(rowT_, u, i, j, o);
             i = j;
         }
     } else if (uvKind_ == 2) {
-        const double* cp = uvPatch_.data();
-        for (int c = 0; c < 2; ++c) {
-            const double p0 = cp[c], p1 = cp[2 + c], p2 = cp[4 + c], p3 = cp[6 + c];
-            for (int k = 0; k < n; ++k) {  // evalBilinear, per point
-                const double a = u[k], b = v[k];
-                o.uv[c][k] = (1 - a) * (1 - b) * p0 + a * (1 - b) * p1 + a * b * p2 + (1 - a) * b * p3;
-                o.uvDu[c][k] = (1 - b) * (p1 - p0) + b * (p2 - p3);
-                o.uvDv[c][k] = (1 - a) * (p3 - p0) + a * (p2 - p1);
-            }
-        }
+        uvBilinear(uvPatch_.data(), u, v, n, o);
     } else {
         for (int k = 0; k < n; ++k) {
             double t[2] = {0, 0}, tu[2] = {0, 0}, tv[2] = {0, 0};

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/simd_dispatch.h"
+
 namespace subdisp {
 
 HeightMap HeightMap::fromValues(int width, int height, std::vector<float> values, Wrap wrap, HeightFilter filter) {
@@ -120,7 +122,7 @@ float HeightMap::texel(int x, int y) const {
 
 namespace {
 // Catmull-Rom weights for the 4 texels around t in [0,1) and their derivatives.
-inline void crWeights(double t, double w[4], double d[4]) {
+SUBDISP_ALWAYS_INLINE void crWeights(double t, double w[4], double d[4]) {
     const double t2 = t * t, t3 = t2 * t;
     w[0] = -0.5 * t3 + t2 - 0.5 * t;
     w[1] = 1.5 * t3 - 2.5 * t2 + 1.0;
@@ -171,6 +173,33 @@ HeightSample HeightMap::catmullRom(double s, double t) const {
     return out;
 }
 
+namespace {
+// The arithmetic of catmullRom() on fetched 4x4 texel blocks, per point.
+SUBDISP_BATCH_KERNEL void catmullRomFilter(const double* __restrict fxs, const double* __restrict fys,
+                                           const float (*__restrict tex)[HeightMap::kBatch], int n, double w, double hh,
+                                           double* __restrict h, double* __restrict dhds, double* __restrict dhdt) {
+    for (int k = 0; k < n; ++k) {
+        double wx[4], dx[4], wy[4], dy[4];
+        crWeights(fxs[k], wx, dx);
+        crWeights(fys[k], wy, dy);
+        double hv = 0, gx = 0, gy = 0;
+        for (int j = 0; j < 4; ++j) {
+            double r = 0, rd = 0;
+            for (int i = 0; i < 4; ++i) {
+                r += wx[i] * tex[4 * j + i][k];
+                rd += dx[i] * tex[4 * j + i][k];
+            }
+            hv += wy[j] * r;
+            gx += wy[j] * rd;
+            gy += dy[j] * r;
+        }
+        h[k] = hv;
+        dhds[k] = gx * w;
+        dhdt[k] = gy * hh;
+    }
+}
+}  // namespace
+
 void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double* __restrict h,
                                 double* __restrict dhds, double* __restrict dhdt) const {
     if (levels_.empty() || filter_ != HeightFilter::CatmullRom) {
@@ -207,26 +236,7 @@ void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double*
             for (int i = 0; i < 4; ++i) tex[4 * j + i][k] = row[xs[i]];
         }
     }
-    const double w = L.w, hh = L.h;
-    for (int k = 0; k < n; ++k) {
-        double wx[4], dx[4], wy[4], dy[4];
-        crWeights(fxs[k], wx, dx);
-        crWeights(fys[k], wy, dy);
-        double hv = 0, gx = 0, gy = 0;
-        for (int j = 0; j < 4; ++j) {
-            double r = 0, rd = 0;
-            for (int i = 0; i < 4; ++i) {
-                r += wx[i] * tex[4 * j + i][k];
-                rd += dx[i] * tex[4 * j + i][k];
-            }
-            hv += wy[j] * r;
-            gx += wy[j] * rd;
-            gy += dy[j] * r;
-        }
-        h[k] = hv;
-        dhds[k] = gx * w;
-        dhdt[k] = gy * hh;
-    }
+    catmullRomFilter(fxs, fys, tex, n, L.w, L.h, h, dhds, dhdt);
 }
 
 double HeightMap::sample(double s, double t) const {
