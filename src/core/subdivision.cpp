@@ -470,7 +470,7 @@ SUBDISP_ALWAYS_INLINE void bsplineBasis(double t, double b[4], double d[4], doub
 
 // The v-pass of the bicubic evaluation: rows[0..2][j] = sum_i {B, B', B''}(v)_i cp[i][j].
 template <int DIM>
-inline void bsplineRows(const double* cp, double v, double rows[3][4][DIM]) {
+SUBDISP_ALWAYS_INLINE void bsplineRows(const double* cp, double v, double rows[3][4][DIM]) {
     double bv[4], dv[4], ddv[4];
     bsplineBasis(v, bv, dv, ddv);
     for (int j = 0; j < 4; ++j)
@@ -559,6 +559,8 @@ SUBDISP_BATCH_KERNEL void uvColumns(const double rows[3][4][2], const double* __
                                     LimitBatch& __restrict o) {
     bsplineColumnsBatch<2, false>(rows, u, i0, i1, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
 }
+SUBDISP_BATCH_KERNEL void positionRows(const double* cp, double v, double rows[3][4][3]) { bsplineRows<3>(cp, v, rows); }
+SUBDISP_BATCH_KERNEL void uvRows(const double* cp, double v, double rows[3][4][2]) { bsplineRows<2>(cp, v, rows); }
 // evalBilinear<2> per point.
 SUBDISP_BATCH_KERNEL void uvBilinear(const double* cp, const double* __restrict u, const double* __restrict v, int n,
                                      LimitBatch& __restrict o) {
@@ -690,7 +692,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
             int j = i + 1;
             while (j < n && v[j] == v[i]) ++j;
             if (v[i] != rowV_) {
-                bsplineRows<3>(posPatch_.data(), v[i], rowP_);
+                positionRows(posPatch_.data(), v[i], rowP_);
                 rowV_ = v[i];
             }
             positionColumns(rowP_, u, i, j, o);
@@ -712,7 +714,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
             int j = i + 1;
             while (j < n && v[j] == v[i]) ++j;
             if (v[i] != rowUV_) {
-                bsplineRows<2>(uvPatch_.data(), v[i], rowT_);
+                uvRows(uvPatch_.data(), v[i], rowT_);
                 rowUV_ = v[i];
             }
             uvColumns(rowT_, u, i, j, o);

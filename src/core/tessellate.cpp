@@ -454,7 +454,12 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     std::vector<Src> srcs;
     std::vector<int32_t> posIds;
     TessMesh& out = mesh_;
-    out = TessMesh{};
+    // Cleared, not replaced: a run after the first reuses the capacity
+    // (no fresh pages to fault in for a camera move).
+    for (auto* v : {&out.faceTriStart, &out.faceVertStart}) v->clear();
+    out.P.clear(); out.N.clear(); out.T.clear(); out.UV.clear(); out.face.clear(); out.param.clear();
+    out.posId.clear(); out.offset.clear(); out.indices.clear();
+    out.numPositions = 0;
     out.faceTriStart.assign(nF + 1, 0);
     out.faceVertStart.assign(nF + 1, 0);
     std::vector<int32_t> keyOut(I.keys.size(), -1), basePos(L.GetNumVertices(), -1);

@@ -198,6 +198,19 @@ SUBDISP_BATCH_KERNEL void catmullRomFilter(const double* __restrict fxs, const d
         dhdt[k] = gy * hh;
     }
 }
+// The cell and fractions of catmullRom() per point (floor() is an
+// instruction in the AVX2 copy, a library call in the baseline one).
+SUBDISP_BATCH_KERNEL void catmullRomCells(const double* __restrict s, const double* __restrict t, int n, int w, int h,
+                                          double* __restrict fxs, double* __restrict fys, double* __restrict cx,
+                                          double* __restrict cy) {
+    for (int k = 0; k < n; ++k) {
+        const double x = s[k] * w - 0.5, y = t[k] * h - 0.5;
+        cx[k] = std::clamp(std::floor(x), -1e9, 1e9);
+        cy[k] = std::clamp(std::floor(y), -1e9, 1e9);
+        fxs[k] = x - std::floor(x);
+        fys[k] = y - std::floor(y);
+    }
+}
 }  // namespace
 
 void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double* __restrict h,
@@ -213,14 +226,11 @@ void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double*
     }
     // catmullRom(), split in two passes.
     const Level& L = levels_[0];
-    double fxs[kBatch], fys[kBatch];
+    double fxs[kBatch], fys[kBatch], cx[kBatch], cy[kBatch];
     float tex[16][kBatch];
+    catmullRomCells(s, t, n, L.w, L.h, fxs, fys, cx, cy);
     for (int k = 0; k < n; ++k) {
-        double x = s[k] * L.w - 0.5, y = t[k] * L.h - 0.5;
-        double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
-        fxs[k] = x - std::floor(x);
-        fys[k] = y - std::floor(y);
-        int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+        int x0 = static_cast<int>(cx[k]), y0 = static_cast<int>(cy[k]);
         if (wrap_ == Wrap::Repeat) {  // wrapIndex without its division where it is the identity
             if (x0 < 0 || x0 >= L.w) x0 = wrapIndex(x0, L.w);
             if (y0 < 0 || y0 >= L.h) y0 = wrapIndex(y0, L.h);
