@@ -4,6 +4,9 @@
 //                          at the same points the tessellator evaluates: the
 //                          baseline the issue names
 //   TessellateDisplace   - tessellate + displace + normals + tangents
+//                          (PerPoint: without the batch path; BfrOnly:
+//                          without subdisp's patch kernels)
+//   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   RegularKernelRows    - the bicubic kernels with and without row-cache hits
 //   RateSelection        - the adaptive rule's initial estimate (no loop)
 //   AdaptiveRule         - the whole rule (estimate + verify loops)
@@ -99,6 +102,23 @@ void TessellateDisplace(benchmark::State& state) {
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
 }
 BENCHMARK(TessellateDisplace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Before/after the batch path: one evalSurface call per point.
+void TessellateDisplacePerPoint(benchmark::State& state) {
+    Fixture& fx = fixture();
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    to.batch = false;
+    size_t nv = 0;
+    for (auto _ : state) {
+        TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, fx.ps.displacement(), to);
+        nv = m.numVertices();
+        benchmark::DoNotOptimize(m.P.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+}
+BENCHMARK(TessellateDisplacePerPoint)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Before/after the regular-patch kernels: the same tessellation with every
 // point through Bfr's general evaluation.
@@ -214,6 +234,30 @@ void MeasureError(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * samples);
 }
 BENCHMARK(MeasureError)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+
+// Where a full tessellation's time goes, on one Tessellator whose faces'
+// Bfr surfaces stay bound: /0/T re-runs the same rates (nothing evaluated:
+// change detection, output numbering and gather only), /1/T re-evaluates
+// every point (cache cleared, surfaces kept). T = threads.
+void TessellatorRerun(benchmark::State& state) {
+    Fixture& fx = fixture();
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(1));
+    Tessellator t(*fx.sd, fx.ps.displacement());
+    t.run(fx.adaptive.rates, to);
+    const bool evaluate = state.range(0) != 0;
+    size_t nv = 0;
+    for (auto _ : state) {
+        if (evaluate) {
+            state.PauseTiming();
+            t.clearCache();
+            state.ResumeTiming();
+        }
+        nv = t.run(fx.adaptive.rates, to).numVertices();
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
+}
+BENCHMARK(TessellatorRerun)->Args({0, 1})->Args({0, 2})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void Memcpy(benchmark::State& state) {
     const size_t n = 256u << 20;  // 256 MiB, well beyond the caches

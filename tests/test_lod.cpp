@@ -90,7 +90,9 @@ TEST(Lod, MeasuredErrorMeetsToleranceOnEveryModelAndView) {
                 EXPECT_GT(a.error.samples, 1000);
                 EXPECT_EQ(countBoundaryEdges(a.mesh), 0);
                 EXPECT_TRUE(allFinite(a.mesh));
-                if (std::string(v.name) == "offscreen") EXPECT_GT(a.lod.facesCulledFrustum, 0);
+                if (std::string(v.name) == "offscreen") {
+                    EXPECT_GT(a.lod.facesCulledFrustum, 0);
+                }
             }
         }
 }
@@ -170,8 +172,12 @@ TEST(Lod, CulledFacesAreOffScreenOrFacingAway) {
                             }
                         }
                 }
-                if (!displaced && std::string(v.name) == "front") EXPECT_GT(back, 0) << m.mesh;
-                if (std::string(v.name) == "offscreen") EXPECT_GT(frustum, 0) << m.mesh;
+                if (!displaced && std::string(v.name) == "front") {
+                    EXPECT_GT(back, 0) << m.mesh;
+                }
+                if (std::string(v.name) == "offscreen") {
+                    EXPECT_GT(frustum, 0) << m.mesh;
+                }
             }
         }
 }
@@ -195,5 +201,7 @@ TEST(Lod, DropModeOmitsCulledFaces) {
     EXPECT_GT(b.lod.facesCulledFrustum, 0);
     EXPECT_LT(b.mesh.numTriangles(), a.mesh.numTriangles());
     for (int f = 0; f < r.sd->numFaces(); ++f)
-        if (b.faceCulled[f]) ASSERT_EQ(b.mesh.faceTriStart[f + 1], b.mesh.faceTriStart[f]);
+        if (b.faceCulled[f]) {
+            ASSERT_EQ(b.mesh.faceTriStart[f + 1], b.mesh.faceTriStart[f]);
+        }
 }

@@ -2,6 +2,7 @@
 #include <map>
 #include <set>
 
+#include "core/image.h"
 #include "core/tessellate.h"
 #include "test_support.h"
 
@@ -124,6 +125,41 @@ TEST(Tessellate, SameBitsForOneAndManyThreads) {
     EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0])));
     EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0])));
     EXPECT_EQ(a.indices, b.indices);
+}
+
+// The batch path (rows reordered, vectorised kernels) against one
+// evalSurface call per point, on the default scene's mesh and map at the
+// patch level the pipeline uses, with non-uniform rates (so interiors are
+// rectangular grids and edges differ from their faces' inner rates), and on
+// Spot (UV seams, extraordinary vertices, no fast kernels at level 0).
+TEST(Tessellate, BatchAndPerPointEvaluationGiveTheSameBits) {
+    auto img = loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
+    ASSERT_TRUE(img.ok());
+    auto hm = HeightMap::fromImage(img.value(), Wrap::Repeat, HeightFilter::CatmullRom);
+    ASSERT_TRUE(hm.ok());
+    const Displacement disp{&hm.value(), 0.05, 0.5};
+    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        auto base = test::makeSubdivision(m);
+        auto patches = Subdivision::refined(*base, 2);
+        ASSERT_TRUE(patches.ok());
+        for (const Subdivision* sd : {base.get(), patches.value().get()}) {
+            TessRates r = uniformRates(*sd, 1);
+            for (size_t e = 0; e < r.edge.size(); ++e) r.edge[e] = 1 + static_cast<int>((e * 7) % 11);
+            for (size_t i = 0; i < r.inner.size(); ++i) r.inner[i] = 2 + static_cast<int>((i * 5) % 13);
+            TessOptions perPoint;
+            perPoint.batch = false;
+            TessMesh a = tessellate(*sd, r, disp), b = tessellate(*sd, r, disp, perPoint);
+            ASSERT_EQ(a.numVertices(), b.numVertices()) << path;
+            EXPECT_GT(a.numVertices(), 1000u);
+            EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0]))) << path;
+            EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0]))) << path;
+            EXPECT_EQ(0, std::memcmp(a.T.data(), b.T.data(), a.T.size() * sizeof(a.T[0]))) << path;
+            EXPECT_EQ(0, std::memcmp(a.UV.data(), b.UV.data(), a.UV.size() * sizeof(a.UV[0]))) << path;
+            EXPECT_EQ(a.offset, b.offset) << path;
+            EXPECT_EQ(a.indices, b.indices) << path;
+        }
+    }
 }
 
 TEST(Tessellate, HolesAndDroppedFacesEmitNothing) {

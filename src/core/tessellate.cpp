@@ -205,7 +205,11 @@ struct Tessellator::Impl {
     // same values, by evalSurfaceBatch.
     template <class Dst>
     static void evalPoints(const FaceEvaluator& ev, int f, const double* coords, int count, const Displacement& disp,
-                           Dst&& dst) {
+                           bool batch, Dst&& dst) {
+        if (!batch) {
+            for (int i = 0; i < count; ++i) evalPoint(ev, f, coords[2 * i], coords[2 * i + 1], disp, dst(i));
+            return;
+        }
         constexpr int K = SurfaceBatch::kMax;
         SurfaceBatch b;
         double u[K], v[K];
@@ -337,7 +341,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 auto& pts = I.ownerPts[e];
                 pts.resize(std::max(0, r - 1));
                 const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
-                Impl::evalPoints(*ev, f, coords.data() + 2 * (b + 1), r - 1, I.disp, [&](int j) -> VertexData& {
+                Impl::evalPoints(*ev, f, coords.data() + 2 * (b + 1), r - 1, I.disp, opts.batch, [&](int j) -> VertexData& {
                     return pts[forward ? j : r - 2 - j];  // point j + 1 of the ring side, kk - 1 of the edge
                 });
                 count += r - 1;
@@ -353,16 +357,16 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             fc.interior.resize(fc.ni);
             std::vector<int>& order = orderBuf.local();
             std::vector<double>& sorted = sortedBuf.local();
-            if (ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order, scratchInts.local())) {
+            if (opts.batch && ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order, scratchInts.local())) {
                 sorted.resize(2 * static_cast<size_t>(fc.ni));
                 for (int c = 0; c < fc.ni; ++c) {
                     sorted[2 * c] = coords[2 * (nb + order[c])];
                     sorted[2 * c + 1] = coords[2 * (nb + order[c]) + 1];
                 }
-                Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp,
+                Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp, true,
                                  [&](int c) -> VertexData& { return fc.interior[order[c]]; });
             } else {
-                Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp,
+                Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp, opts.batch,
                                  [&](int c) -> VertexData& { return fc.interior[c]; });
             }
             count += fc.ni;

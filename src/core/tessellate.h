@@ -62,6 +62,10 @@ struct TessMesh {
 
 struct TessOptions {
     int threads = 0;  // 0 = all hardware threads
+    // Evaluate edge and interior points in batches (evalSurfaceBatch, rows
+    // of equal v first); false: one evalSurface call per point, the "before"
+    // of the benchmarks. The output is bit-identical either way.
+    bool batch = true;
 };
 
 struct TessStats {
