@@ -17,6 +17,7 @@ naive = get("BfrEvaluateNaive/real_time", "items_per_second")
 t1 = get("TessellateDisplace/1/real_time", "items_per_second")
 t2 = get("TessellateDisplace/2/real_time", "items_per_second")
 slow1 = get("TessellateDisplaceBfrOnly/1/real_time", "items_per_second")
+pp1 = get("TessellateDisplacePerPoint/1/real_time", "items_per_second")
 bw_t2 = get("TessellateDisplace/2/real_time", "bytes_per_second")
 memcpy = get("Memcpy/real_time", "bytes_per_second")
 full2_ms = get("TessellateDisplace/2/real_time", "real_time")
@@ -36,7 +37,13 @@ print(f"| tessellate + displace + normals + tangents, 2 threads | {t2 / 1e6:.2f}
 print(f"| ratio to the naive loop (2 threads / 1 thread) | {t2 / naive:.2f}x / {t1 / naive:.2f}x | >= 8x |")
 print(f"| written bandwidth / memcpy bandwidth (2 threads) | {100 * bw_t2 / memcpy:.1f}% ({bw_t2 / 1e9:.2f} of {memcpy / 1e9:.1f} GB/s) | >= 40% |")
 print(f"| thread scaling 1 -> 2 threads | {t2 / t1:.2f}x | >= 1.8x |")
-print(f"| regular-patch kernels: before (Bfr only) -> after, 1 thread | {slow1 / 1e6:.2f} -> {t1 / 1e6:.2f} M vertices/s ({t1 / slow1:.2f}x) | |")
+print(f"| batch path: before (one evalSurface per point) -> after, 1 thread | {pp1 / 1e6:.2f} -> {t1 / 1e6:.2f} M vertices/s ({t1 / pp1:.2f}x) | |")
+print(f"| regular-patch kernels: before (Bfr only, per point) -> after (per point), 1 thread | {slow1 / 1e6:.2f} -> {pp1 / 1e6:.2f} M vertices/s ({pp1 / slow1:.2f}x) | |")
+for a in (0, 1):
+    r1 = get(f"TessellatorRerun/{a}/1/real_time", "real_time")
+    r2 = get(f"TessellatorRerun/{a}/2/real_time", "real_time")
+    what = "bookkeeping only (same rates: nothing evaluated)" if a == 0 else "every point re-evaluated (surfaces kept)"
+    print(f"| Tessellator re-run, {what}, 1 / 2 threads | {r1:.1f} / {r2:.1f} ms | |")
 print(f"| 1-degree orbit step, incremental vs full tessellation (2 threads) | {orbit2_ms:.1f} ms vs {full2_ms:.1f} ms ({orbit2_ms / full2_ms:.2f}); "
       f"{orbit_pts:.0f} of {orbit_v:.0f} points re-evaluated | |")
 k0 = get("RegularKernelRows/0/real_time", "items_per_second")

@@ -173,8 +173,9 @@ private:
     int posKind_ = 0, uvKind_ = 0;
     bool fastPos_ = false;
     // Row cache of the B-spline kernels: the four v-curves (value, d/dv,
-    // d2/dv2) of the last v evaluated. Bfr's interior points come in rows of
-    // constant v, so a tessellation pays the v-pass once per row.
+    // d2/dv2) of the last v evaluated, so points of equal v pay the v-pass
+    // once. Bfr lists a face's interior points ring by ring (few neighbours
+    // share v); the tessellator reorders a grid interior into rows first.
     mutable double rowV_ = -1.0, rowUV_ = -1.0;
     mutable double rowP_[3][4][3], rowT_[3][4][2];
 };

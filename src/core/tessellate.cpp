@@ -457,6 +457,9 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     };
     std::vector<Src> srcs;
     std::vector<int32_t> posIds;
+    // About as many vertices as the last run (a camera move changes few).
+    srcs.reserve(mesh_.P.size() + mesh_.P.size() / 8);
+    posIds.reserve(srcs.capacity());
     TessMesh& out = mesh_;
     // Cleared, not replaced: a run after the first reuses the capacity
     // (no fresh pages to fault in for a camera move).
