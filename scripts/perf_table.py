@@ -6,7 +6,13 @@ import json
 import sys
 
 d = json.load(open(sys.argv[1]))
-b = {x["name"]: x for x in d["benchmarks"]}
+# With --benchmark_repetitions, the median of each benchmark; else its run.
+b = {}
+for x in d["benchmarks"]:
+    if x.get("aggregate_name") == "median":
+        b[x["run_name"]] = x
+    elif x.get("run_type", "iteration") == "iteration" and x.get("repetition_index", 0) == 0:
+        b.setdefault(x["name"], x)
 
 
 def get(name, key):
