@@ -450,89 +450,66 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         }
     for (int64_t c : evaluated) st.pointsEvaluated += c;
 
-    // ---- phase C: output numbering in face order ----
-    // Source of each output vertex: kind 0 key, 1 owner edge, 2 side edge, 3 interior.
-    struct Src {
-        int32_t kind, id, index;
-    };
-    std::vector<Src> srcs;
-    std::vector<int32_t> posIds;
-    // About as many vertices as the last run (a camera move changes few).
-    srcs.reserve(mesh_.P.size() + mesh_.P.size() / 8);
-    posIds.reserve(srcs.capacity());
+    // ---- phase C: output numbering in face order (serial, per face and corner) ----
+    // Each output vertex is created by the first face (in face order) that
+    // emits it: a corner key, an edge block (owner or seam side) or its own
+    // interior. This pass only decides who creates what at which index; the
+    // vertices themselves are written in parallel in phase D.
     TessMesh& out = mesh_;
     // Cleared, not replaced: a run after the first reuses the capacity
     // (no fresh pages to fault in for a camera move).
-    for (auto* v : {&out.faceTriStart, &out.faceVertStart}) v->clear();
     out.P.clear(); out.N.clear(); out.T.clear(); out.UV.clear(); out.face.clear(); out.param.clear();
     out.posId.clear(); out.offset.clear(); out.indices.clear();
-    out.numPositions = 0;
     out.faceTriStart.assign(nF + 1, 0);
     out.faceVertStart.assign(nF + 1, 0);
-    std::vector<int32_t> keyOut(I.keys.size(), -1), basePos(L.GetNumVertices(), -1);
+    std::vector<int32_t> keyOut(I.keys.size(), -1), keyPos(I.keys.size(), -1), keyMaker(I.keys.size(), -1);
+    std::vector<int32_t> basePos(L.GetNumVertices(), -1);
     std::vector<int32_t> ownerOut(I.nE, -1), sideOut(I.sides.size(), -1), edgePos(I.nE, -1);
-    std::vector<uint32_t> bmapStart(nF + 1, 0);
-    std::vector<int32_t> bmap;
-    std::vector<int32_t> interiorStart(nF, 0);
-    int32_t nextPos = 0;
+    std::vector<int32_t> ownerMaker(I.nE, -1), sideMaker(I.sides.size(), -1);
+    std::vector<int32_t> interiorStart(nF, 0), interiorPos(nF, 0);
+    int32_t nextPos = 0, nextVert = 0;
     for (int f = 0; f < nF; ++f) {
-        out.faceVertStart[f] = static_cast<uint32_t>(srcs.size());
-        bmapStart[f] = static_cast<uint32_t>(bmap.size());
+        out.faceVertStart[f] = static_cast<uint32_t>(nextVert);
         out.faceTriStart[f + 1] = out.faceTriStart[f];
         if (!sd.faceHasLimit(f) || dropped(f)) continue;
         const Impl::FaceCache& fc = I.faces[f];
         auto fe = L.GetFaceEdges(f);
         const int n = fe.size();
         const std::vector<int>& sig = newSig[f];
-        bmap.resize(bmap.size() + fc.nb, -1);
-        int32_t* bm = bmap.data() + bmapStart[f];
-        int b = 0;
         for (int i = 0; i < n; ++i) {
             int32_t k = I.faceKey[I.cornerOff[f] + i];
             if (keyOut[k] < 0) {
                 int32_t v = I.keys[k].baseVertex;
                 if (basePos[v] < 0) basePos[v] = nextPos++;
-                keyOut[k] = static_cast<int32_t>(srcs.size());
-                srcs.push_back({0, k, 0});
-                posIds.push_back(basePos[v]);
+                keyOut[k] = nextVert++;
+                keyPos[k] = basePos[v];
+                keyMaker[k] = f;
             }
-            bm[b] = keyOut[k];
-            b += sig[i];
         }
-        b = 0;
         for (int i = 0; i < n; ++i) {
             const int e = fe[i], r = sig[i];
-            if (r > 1) {
-                int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
-                int32_t& start = side >= 0 ? sideOut[side] : ownerOut[e];
-                if (start < 0) {
-                    if (edgePos[e] < 0) {
-                        edgePos[e] = nextPos;
-                        nextPos += r - 1;
-                    }
-                    start = static_cast<int32_t>(srcs.size());
-                    for (int kk = 1; kk < r; ++kk) {
-                        srcs.push_back({side >= 0 ? 2 : 1, side >= 0 ? side : e, kk - 1});
-                        posIds.push_back(edgePos[e] + kk - 1);
-                    }
-                }
-                const bool forward = L.GetFaceVertices(f)[i] == L.GetEdgeVertices(e)[0];
-                for (int j = 1; j < r; ++j) bm[b + j] = start + ((forward ? j : r - j) - 1);
+            if (r <= 1) continue;
+            int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+            int32_t& start = side >= 0 ? sideOut[side] : ownerOut[e];
+            if (start >= 0) continue;
+            if (edgePos[e] < 0) {
+                edgePos[e] = nextPos;
+                nextPos += r - 1;
             }
-            b += r;
+            start = nextVert;
+            nextVert += r - 1;
+            (side >= 0 ? sideMaker[side] : ownerMaker[e]) = f;
         }
-        interiorStart[f] = static_cast<int32_t>(srcs.size());
-        for (int c = 0; c < fc.ni; ++c) {
-            srcs.push_back({3, f, c});
-            posIds.push_back(nextPos++);
-        }
+        interiorStart[f] = nextVert;
+        interiorPos[f] = nextPos;
+        nextVert += fc.ni;
+        nextPos += fc.ni;
         out.faceTriStart[f + 1] = out.faceTriStart[f] + fc.nt;
     }
-    out.faceVertStart[nF] = static_cast<uint32_t>(srcs.size());
-    bmapStart[nF] = static_cast<uint32_t>(bmap.size());
+    out.faceVertStart[nF] = static_cast<uint32_t>(nextVert);
 
-    // ---- phase D: gather ----
-    const size_t nv = srcs.size();
+    // ---- phase D: each face writes the vertices it created and its triangles ----
+    const size_t nv = static_cast<size_t>(nextVert);
     out.P.resize(nv);
     out.N.resize(nv);
     out.T.resize(nv);
@@ -540,31 +517,50 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     out.face.resize(nv);
     out.param.resize(nv);
     out.offset.resize(nv);
-    out.posId = std::move(posIds);
+    out.posId.resize(nv);
     out.numPositions = nextPos;
     out.indices.resize(3 * static_cast<size_t>(out.faceTriStart[nF]));
+    auto put = [&out](int32_t i, const VertexData& d, int32_t pos) {
+        out.P[i] = d.P;
+        out.N[i] = d.N;
+        out.T[i] = d.T;
+        out.UV[i] = d.UV;
+        out.face[i] = d.face;
+        out.param[i] = d.param;
+        out.offset[i] = d.offset;
+        out.posId[i] = pos;
+    };
+    tbb::enumerable_thread_specific<std::vector<int32_t>> ringBuf;
     arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 4096), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t i = r.begin(); i != r.end(); ++i) {
-                const Src& s = srcs[i];
-                const VertexData& d = s.kind == 0   ? I.keyData[s.id]
-                                      : s.kind == 1 ? I.ownerPts[s.id][s.index]
-                                      : s.kind == 2 ? I.sidePts[s.id][s.index]
-                                                    : I.faces[s.id].interior[s.index];
-                out.P[i] = d.P;
-                out.N[i] = d.N;
-                out.T[i] = d.T;
-                out.UV[i] = d.UV;
-                out.face[i] = d.face;
-                out.param[i] = d.param;
-                out.offset[i] = d.offset;
-            }
-        });
-        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 16), [&](const tbb::blocked_range<int>& r) {
-            for (int f = r.begin(); f != r.end(); ++f) {
-                if (out.faceTriStart[f + 1] == out.faceTriStart[f]) continue;
+        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 8), [&](const tbb::blocked_range<int>& range) {
+            std::vector<int32_t>& bm = ringBuf.local();
+            for (int f = range.begin(); f != range.end(); ++f) {
+                if (!sd.faceHasLimit(f) || dropped(f)) continue;
                 const Impl::FaceCache& fc = I.faces[f];
-                const int32_t* bm = bmap.data() + bmapStart[f];
+                auto fe = L.GetFaceEdges(f);
+                auto fv = L.GetFaceVertices(f);
+                const int n = fe.size();
+                const std::vector<int>& sig = newSig[f];
+                bm.assign(fc.nb, -1);
+                int b = 0;
+                for (int i = 0; i < n; ++i) {
+                    int32_t k = I.faceKey[I.cornerOff[f] + i];
+                    if (keyMaker[k] == f) put(keyOut[k], I.keyData[k], keyPos[k]);
+                    bm[b] = keyOut[k];
+                    const int e = fe[i], r = sig[i];
+                    if (r > 1) {
+                        int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+                        const int32_t start = side >= 0 ? sideOut[side] : ownerOut[e];
+                        if ((side >= 0 ? sideMaker[side] : ownerMaker[e]) == f) {
+                            const std::vector<VertexData>& pts = side >= 0 ? I.sidePts[side] : I.ownerPts[e];
+                            for (int kk = 1; kk < r; ++kk) put(start + kk - 1, pts[kk - 1], edgePos[e] + kk - 1);
+                        }
+                        const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
+                        for (int j = 1; j < r; ++j) bm[b + j] = start + ((forward ? j : r - j) - 1);
+                    }
+                    b += r;
+                }
+                for (int c = 0; c < fc.ni; ++c) put(interiorStart[f] + c, fc.interior[c], interiorPos[f] + c);
                 uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
                 for (int k = 0; k < 3 * fc.nt; ++k) {
                     int c = fc.facets[k];
