@@ -30,8 +30,9 @@ glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const gl
     double w = 1.0;
     bool ok = std::abs(det) > 1e-12 * scaleJ * scaleJ && scaleJ > 0;
     if (ok) {
-        T = (dSdu * stDv.y - dSdv * stDu.y) / det;
-        B = (-dSdu * stDv.x + dSdv * stDu.x) / det;
+        const double invDet = 1.0 / det;  // one division, not six (the batch kernel does the same)
+        T = (dSdu * stDv.y - dSdv * stDu.y) * invDet;
+        B = (-dSdu * stDv.x + dSdv * stDu.x) * invDet;
         glm::dvec3 Tp = T - N * glm::dot(N, T);
         const double lp = glm::length(Tp);
         if (lp <= 1e-12 * glm::length(T) || !std::isfinite(lp)) ok = false;
@@ -48,7 +49,7 @@ glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const gl
     // The common case without the fallback's cross product and square root.
     const double l = glm::length(T);
     if (l > 0 && std::isfinite(l)) {
-        glm::dvec3 r = T / l;
+        glm::dvec3 r = T * (1.0 / l);
         if (std::isfinite(r.x + r.y + r.z)) return {r, w};
     }
     // Last resort: any unit vector perpendicular to N.
@@ -83,8 +84,9 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
             if (len > 0 && std::isfinite(len)) {
                 glm::dvec3 Nu = glm::cross(s.Duu, s.Dv) + glm::cross(s.Du, s.Duv);
                 glm::dvec3 Nv = glm::cross(s.Duv, s.Dv) + glm::cross(s.Du, s.Dvv);
-                nu = (Nu - n * glm::dot(n, Nu)) / len;
-                nv = (Nv - n * glm::dot(n, Nv)) / len;
+                const double invLen = 1.0 / len;
+                nu = (Nu - n * glm::dot(n, Nu)) * invLen;
+                nv = (Nv - n * glm::dot(n, Nv)) * invLen;
             }
             dSdu = s.Du + disp.scale * hu * n + off * nu;
             dSdv = s.Dv + disp.scale * hv * n + off * nv;
@@ -102,7 +104,7 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
     double ln = glm::length(Ns);
     // Degenerate displaced frame: keep the limit normal (which has its own
     // fallback), so the result is always a unit vector.
-    out.N = (ln > 1e-12 * sc * sc && std::isfinite(ln)) ? Ns / ln : n;
+    out.N = (ln > 1e-12 * sc * sc && std::isfinite(ln)) ? Ns * (1.0 / ln) : n;
     out.T = tangentFrame(dSdu, dSdv, s.uvDu, s.uvDv, out.N);
     if (derivs) {
         derivs->dSdu = dSdu;
@@ -154,7 +156,8 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
         bad = unless(bad, finite(len));
         bad = unless(bad, len > 1e-12 * scale1 * scale1);
         bad = unless(bad, len > 0);
-        const V3 nrm = Nr / len;
+        const double invLen = 1.0 / len;
+        const V3 nrm = Nr * invLen;
         V3 dSdu = Du, dSdv = Dv, Pd = P;
         double off = 0;
         if (ACTIVE) {
@@ -165,8 +168,8 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
             const V3 Duu = load(s.Duu, k), Duv = load(s.Duv, k), Dvv = load(s.Dvv, k);
             const V3 Nu = cross(Duu, Dv) + cross(Du, Duv);
             const V3 Nv = cross(Duv, Dv) + cross(Du, Dvv);
-            const V3 nu = (Nu - nrm * dot(nrm, Nu)) / len;
-            const V3 nv = (Nv - nrm * dot(nrm, Nv)) / len;
+            const V3 nu = (Nu - nrm * dot(nrm, Nu)) * invLen;
+            const V3 nv = (Nv - nrm * dot(nrm, Nv)) * invLen;
             dSdu = Du + scale * hu * nrm + off * nu;
             dSdv = Dv + scale * hv * nrm + off * nv;
         }
@@ -176,14 +179,15 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
         double useNs = 1;
         useNs = only(useNs, ln > 1e-12 * sc * sc);
         useNs = only(useNs, finite(ln));
-        const V3 N = select(useNs != 0, Ns / ln, nrm);
+        const V3 N = select(useNs != 0, Ns * (1.0 / ln), nrm);
         // tangentFrame(), without its last resort.
         const double ax = s.uvDu[0][k], ay = s.uvDu[1][k], bx = s.uvDv[0][k], by = s.uvDv[1][k];
         const double det = ax * by - bx * ay;
         const double scaleJ = maxOf(maxOf(maxOf(std::abs(ax), std::abs(ay)), std::abs(bx)), std::abs(by));
         bad = unless(bad, finite(scaleJ));
-        const V3 T0 = (dSdu * by - dSdv * ay) / det;
-        const V3 B0 = (-dSdu * bx + dSdv * ax) / det;
+        const double invDet = 1.0 / det;
+        const V3 T0 = (dSdu * by - dSdv * ay) * invDet;
+        const V3 B0 = (-dSdu * bx + dSdv * ax) * invDet;
         const V3 Tp = T0 - N * dot(N, T0);
         const double lp = length(Tp);
         double ok = 1;
@@ -197,7 +201,7 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
         bad = ok != 0 ? bad : unless(bad, length(Tf) > 1e-300);
         const V3 T = select(ok != 0, Tp, Tf);
         const double l = length(T);
-        const V3 r = T / l;
+        const V3 r = T * (1.0 / l);
         bad = unless(bad, l > 0);
         bad = unless(bad, finite(l));
         bad = unless(bad, finite(r.x + r.y + r.z));
@@ -267,7 +271,7 @@ glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, cons
     double len = glm::length(N);
     glm::dvec3 n;
     if (std::isfinite(len) && len > 1e-12 * sc * sc && len > 0) {
-        n = N / len;  // the same value limitNormal() returns in this case
+        n = N * (1.0 / len);  // the same value limitNormal() returns in this case
     } else {
         ev.evaluate(u, v, s, true);  // degenerate: the fallback needs second derivatives
         n = limitNormal(s, ev.parameterization(), u, v);

@@ -785,7 +785,7 @@ glm::dvec3 limitNormal(const LimitSample& s, const Bfr::Parameterization& param,
     // only first derivatives (evalSurfacePosition) decide the same way.
     double scale1 = std::max(glm::length(s.Du), glm::length(s.Dv));
     double len = glm::length(N);
-    if (std::isfinite(len) && len > 1e-12 * scale1 * scale1 && len > 0) return N / len;
+    if (std::isfinite(len) && len > 1e-12 * scale1 * scale1 && len > 0) return N * (1.0 / len);
     double scale = std::max({scale1, glm::length(s.Duu), glm::length(s.Duv), glm::length(s.Dvv)});
     // Taylor expansion of N(u + t dx, v + t dy) toward the interior:
     // N = Du x Dv + t (A x Dv + Du x B) + t^2 (A x B), A = Duu dx + Duv dy,
