@@ -473,16 +473,23 @@ template <int DIM>
 SUBDISP_ALWAYS_INLINE void bsplineRows(const double* cp, double v, double rows[3][4][DIM]) {
     double bv[4], dv[4], ddv[4];
     bsplineBasis(v, bv, dv, ddv);
-    for (int j = 0; j < 4; ++j)
-        for (int c = 0; c < DIM; ++c) rows[0][j][c] = rows[1][j][c] = rows[2][j][c] = 0.0;
+    // Flat over (j, c), so the 4*DIM independent sums vectorise; each sum
+    // still runs over i in order.
+    constexpr int N = 4 * DIM;
+    double r0[N], r1[N], r2[N];
+    for (int jc = 0; jc < N; ++jc) r0[jc] = r1[jc] = r2[jc] = 0.0;
     for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
-            for (int c = 0; c < DIM; ++c) {
-                double p = cp[(4 * i + j) * DIM + c];
-                rows[0][j][c] += bv[i] * p;
-                rows[1][j][c] += dv[i] * p;
-                rows[2][j][c] += ddv[i] * p;
-            }
+        for (int jc = 0; jc < N; ++jc) {
+            const double p = cp[N * i + jc];
+            r0[jc] += bv[i] * p;
+            r1[jc] += dv[i] * p;
+            r2[jc] += ddv[i] * p;
+        }
+    for (int jc = 0; jc < N; ++jc) {
+        rows[0][jc / DIM][jc % DIM] = r0[jc];
+        rows[1][jc / DIM][jc % DIM] = r1[jc];
+        rows[2][jc / DIM][jc % DIM] = r2[jc];
+    }
 }
 
 // The u-pass, from those rows.
