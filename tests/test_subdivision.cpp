@@ -201,3 +201,49 @@ TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
         EXPECT_LE(worstUV, 1e-3) << c.path;
     }
 }
+
+// subdisp's own patch kernels (bicubic B-spline, bilinear, affine UV grid)
+// against Bfr's general evaluation of the same faces: every derivative, on
+// a grid of points, to 1e-11 of the patch size. Each kernel must be used.
+TEST(Subdivision, FastKernelsAgreeWithBfr) {
+    int used[4][2] = {};  // [kind][0 = positions, 1 = UVs]
+    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj",
+                             "/opensubdiv/catmark_fvar_bound1.obj", "/opensubdiv/catmark_cube.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        auto base = test::makeSubdivision(m);
+        ASSERT_TRUE(base);
+        for (int level : {1, 2}) {
+            auto fast = Subdivision::refined(*base, level);
+            auto slow = Subdivision::refined(*base, level);
+            ASSERT_TRUE(fast.ok() && slow.ok());
+            slow.value()->setFastEvaluation(false);
+            FaceEvaluator a(*fast.value()), b(*slow.value());
+            for (int f = 0; f < fast.value()->numFaces(); ++f) {
+                if (!a.bind(f) || !b.bind(f)) continue;
+                ASSERT_EQ(b.positionKernel(), 0);
+                used[a.positionKernel()][0]++;
+                used[a.uvKernel()][1]++;
+                glm::dvec3 lo, hi;
+                a.controlBounds(lo, hi);
+                const double size = std::max(1e-300, glm::length(hi - lo));
+                for (double u = 0; u <= 1.0; u += 0.125)
+                    for (double v = 0; v <= 1.0; v += 0.125) {
+                        if (a.parameterization().GetType() != Bfr::Parameterization::QUAD && u + v > 1) continue;
+                        LimitSample x, y;
+                        a.evaluate(u, v, x, true);
+                        b.evaluate(u, v, y, true);
+                        const glm::dvec3 dp[] = {x.P - y.P, x.Du - y.Du, x.Dv - y.Dv, x.Duu - y.Duu, x.Duv - y.Duv, x.Dvv - y.Dvv};
+                        for (const glm::dvec3& d : dp) ASSERT_LT(glm::length(d), 1e-11 * 64 * size) << path << " face " << f;
+                        const glm::dvec2 dt[] = {x.uv - y.uv, x.uvDu - y.uvDu, x.uvDv - y.uvDv};
+                        for (const glm::dvec2& d : dt) ASSERT_LT(glm::length(d), 1e-11) << path << " face " << f << " UV";
+                    }
+            }
+        }
+    }
+    EXPECT_GT(used[1][0], 1000);  // B-spline positions
+    EXPECT_GT(used[1][1], 100);   // B-spline UVs
+    EXPECT_GT(used[3][1], 100);   // affine UV grids
+    EXPECT_GT(used[0][0], 10);    // Bfr's general path (extraordinary faces)
+    std::printf("kernels: positions bspline %d bfr %d; UVs bspline %d bilinear %d affine %d bfr %d\n", used[1][0],
+                used[0][0], used[1][1], used[2][1], used[3][1], used[0][1]);
+}

@@ -568,6 +568,18 @@ SUBDISP_BATCH_KERNEL void uvColumns(const double rows[3][4][2], const double* __
 }
 SUBDISP_BATCH_KERNEL void positionRows(const double* cp, double v, double rows[3][4][3]) { bsplineRows<3>(cp, v, rows); }
 SUBDISP_BATCH_KERNEL void uvRows(const double* cp, double v, double rows[3][4][2]) { bsplineRows<2>(cp, v, rows); }
+// evalAffine<2> per point.
+SUBDISP_BATCH_KERNEL void uvAffine(const double* cp, const double* __restrict u, const double* __restrict v, int n,
+                                   LimitBatch& __restrict o) {
+    for (int c = 0; c < 2; ++c) {
+        const double a = cp[10 + c], bu = cp[12 + c] - a, bv = cp[18 + c] - a;
+        for (int k = 0; k < n; ++k) {
+            o.uv[c][k] = a + u[k] * bu + v[k] * bv;
+            o.uvDu[c][k] = bu;
+            o.uvDv[c][k] = bv;
+        }
+    }
+}
 // evalBilinear<2> per point.
 SUBDISP_BATCH_KERNEL void uvBilinear(const double* cp, const double* __restrict u, const double* __restrict v, int n,
                                      LimitBatch& __restrict o) {
@@ -602,6 +614,30 @@ inline void evalBilinear(const double* cp, double u, double v, double* P, double
     }
 }
 
+// A regular patch whose 16 points are an affine grid (UVs laid out as a
+// regular grid, the common case) is the affine function through points 5,
+// 6 and 9 (the face's corners (0,0), (1,0), (0,1)): cubic B-splines
+// reproduce linear functions, so uv = p5 + u (p6 - p5) + v (p9 - p5).
+template <int DIM>
+inline void evalAffine(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
+    for (int c = 0; c < DIM; ++c) {
+        const double a = cp[5 * DIM + c], bu = cp[6 * DIM + c] - a, bv = cp[9 * DIM + c] - a;
+        P[c] = a + u * bu + v * bv;
+        Du[c] = bu;
+        Dv[c] = bv;
+    }
+}
+template <int DIM>
+bool affineGrid(const std::vector<double>& cp, double tol) {
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            for (int c = 0; c < DIM; ++c) {
+                const double a = cp[5 * DIM + c], bu = cp[6 * DIM + c] - a, bv = cp[9 * DIM + c] - a;
+                if (std::abs(cp[(4 * i + j) * DIM + c] - (a + (j - 1) * bu + (i - 1) * bv)) > tol) return false;
+            }
+    return true;
+}
+
 // Picks a fast path for a surface when it reproduces Bfr at test points
 // (positions and all derivatives to 1e-12 of the patch size); else 0.
 template <int DIM>
@@ -614,6 +650,7 @@ int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) 
     double scale = 0;
     for (double x : patch) scale = std::max(scale, std::abs(x));
     const double tol = 1e-12 * std::max(scale, 1e-300) + 1e-300;
+    if (DIM == 2 && kind == 1 && affineGrid<DIM>(patch, tol)) kind = 3;  // UVs only
     static const double kTests[2][2] = {{0.2, 0.7}, {0.9, 0.05}};
     for (const double* uv : kTests) {
         double P[DIM], Du[DIM], Dv[DIM], Duu[DIM], Duv[DIM], Dvv[DIM];
@@ -621,6 +658,9 @@ int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) 
         if (kind == 1) {
             s.Evaluate(uv, patch.data(), DIM, P, Du, Dv, Duu, Duv, Dvv);
             evalBSpline<DIM>(patch.data(), uv[0], uv[1], q, qu, qv, quu, quv, qvv);
+        } else if (kind == 3) {
+            s.Evaluate(uv, patch.data(), DIM, P, Du, Dv, Duu, Duv, Dvv);
+            evalAffine<DIM>(patch.data(), uv[0], uv[1], q, qu, qv);
         } else {
             s.Evaluate(uv, patch.data(), DIM, P, Du, Dv);
             evalBilinear<DIM>(patch.data(), uv[0], uv[1], q, qu, qv);
@@ -629,7 +669,7 @@ int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) 
             // Derivatives scale with the patch size too (unit parameter domain).
             if (std::abs(P[c] - q[c]) > tol || std::abs(Du[c] - qu[c]) > 8 * tol || std::abs(Dv[c] - qv[c]) > 8 * tol)
                 return 0;
-            if (kind == 1 && (std::abs(Duu[c] - quu[c]) > 64 * tol || std::abs(Duv[c] - quv[c]) > 64 * tol ||
+            if (kind != 2 && (std::abs(Duu[c] - quu[c]) > 64 * tol || std::abs(Duv[c] - quv[c]) > 64 * tol ||
                               std::abs(Dvv[c] - qvv[c]) > 64 * tol))
                 return 0;
         }
@@ -685,6 +725,8 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
         bsplineColumns<2>(rowT_, u, &s.uv.x, &s.uvDu.x, &s.uvDv.x, nullptr, nullptr, nullptr);
     } else if (uvKind_ == 2) {
         evalBilinear<2>(uvPatch_.data(), u, v, &s.uv.x, &s.uvDu.x, &s.uvDv.x);
+    } else if (uvKind_ == 3) {
+        evalAffine<2>(uvPatch_.data(), u, v, &s.uv.x, &s.uvDu.x, &s.uvDv.x);
     } else if (haveUV_) {
         uv_.Evaluate(uv, uvPatch_.data(), 2, &s.uv.x, &s.uvDu.x, &s.uvDv.x);
     } else {
@@ -729,6 +771,8 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
+    } else if (uvKind_ == 3) {
+        uvAffine(uvPatch_.data(), u, v, n, o);
     } else {
         for (int k = 0; k < n; ++k) {
             double t[2] = {0, 0}, tu[2] = {0, 0}, tv[2] = {0, 0};
@@ -764,6 +808,9 @@ void FaceEvaluator::evaluatePositionUV(double u, double v, glm::dvec3& P, glm::d
     } else if (uvKind_ == 2) {
         glm::dvec2 du, dv;
         evalBilinear<2>(uvPatch_.data(), u, v, &uv.x, &du.x, &dv.x);
+    } else if (uvKind_ == 3) {
+        glm::dvec2 du, dv;
+        evalAffine<2>(uvPatch_.data(), u, v, &uv.x, &du.x, &dv.x);
     } else if (haveUV_) {
         uv_.Evaluate(c, uvPatch_.data(), 2, &uv.x);
     } else {

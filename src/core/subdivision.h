@@ -161,6 +161,9 @@ public:
     // (regular faces) / bilinear (linear UVs) code instead of Bfr's general
     // path. Chosen in bind() only after the two agree at test points.
     bool fastPositions() const { return fastPos_; }
+    // The paths chosen for positions and UVs (see posKind_ below), for tests.
+    int positionKernel() const { return posKind_; }
+    int uvKernel() const { return uvKind_; }
 
 private:
     const Subdivision* sd_;
@@ -169,7 +172,8 @@ private:
     std::vector<double> posPatch_, uvPatch_;
     bool haveUV_ = false;
     // Fast paths: 0 = Bfr, 1 = bicubic B-spline on 16 points (Far's
-    // row-major order, face corners at points 5, 6, 10, 9), 2 = bilinear on 4.
+    // row-major order, face corners at points 5, 6, 10, 9), 2 = bilinear on 4,
+    // 3 = a B-spline patch whose points form an affine grid (UVs only): affine.
     int posKind_ = 0, uvKind_ = 0;
     bool fastPos_ = false;
     // Row cache of the B-spline kernels: the four v-curves (value, d/dv,
