@@ -520,15 +520,25 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     out.posId.resize(nv);
     out.numPositions = nextPos;
     out.indices.resize(3 * static_cast<size_t>(out.faceTriStart[nF]));
-    auto put = [&out](int32_t i, const VertexData& d, int32_t pos) {
-        out.P[i] = d.P;
-        out.N[i] = d.N;
-        out.T[i] = d.T;
-        out.UV[i] = d.UV;
-        out.face[i] = d.face;
-        out.param[i] = d.param;
-        out.offset[i] = d.offset;
-        out.posId[i] = pos;
+    // The streams' pointers held in locals: through out.X[i] every store
+    // could move the other vectors' data pointers, so each would be reloaded.
+    glm::dvec3* const oP = out.P.data();
+    glm::vec3* const oN = out.N.data();
+    glm::vec4* const oT = out.T.data();
+    glm::vec2* const oUV = out.UV.data();
+    int32_t* const oFace = out.face.data();
+    glm::vec2* const oParam = out.param.data();
+    float* const oOffset = out.offset.data();
+    int32_t* const oPos = out.posId.data();
+    auto put = [=](int32_t i, const VertexData& d, int32_t pos) {
+        oP[i] = d.P;
+        oN[i] = d.N;
+        oT[i] = d.T;
+        oUV[i] = d.UV;
+        oFace[i] = d.face;
+        oParam[i] = d.param;
+        oOffset[i] = d.offset;
+        oPos[i] = pos;
     };
     tbb::enumerable_thread_specific<std::vector<int32_t>> ringBuf;
     arena.execute([&] {
