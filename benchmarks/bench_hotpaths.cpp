@@ -88,40 +88,37 @@ void BfrEvaluateNaive(benchmark::State& state) {
 }
 BENCHMARK(BfrEvaluateNaive)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void TessellateDisplace(benchmark::State& state) {
+// A fresh tessellate() per iteration; items are output vertices.
+void tessellateLoop(benchmark::State& state, const Subdivision& sd, const TessOptions& to) {
     Fixture& fx = fixture();
-    TessOptions to;
-    to.threads = static_cast<int>(state.range(0));
     size_t nv = 0;
     for (auto _ : state) {
-        TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, fx.ps.displacement(), to);
+        TessMesh m = tessellate(sd, fx.adaptive.rates, fx.ps.displacement(), to);
         nv = m.numVertices();
         benchmark::DoNotOptimize(m.P.data());
     }
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+}
+
+void TessellateDisplace(benchmark::State& state) {
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    tessellateLoop(state, *fixture().sd, to);
 }
 BENCHMARK(TessellateDisplace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Before/after the batch path: one evalSurface call per point.
 void TessellateDisplacePerPoint(benchmark::State& state) {
-    Fixture& fx = fixture();
     TessOptions to;
     to.threads = static_cast<int>(state.range(0));
     to.batch = false;
-    size_t nv = 0;
-    for (auto _ : state) {
-        TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, fx.ps.displacement(), to);
-        nv = m.numVertices();
-        benchmark::DoNotOptimize(m.P.data());
-    }
-    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
-    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+    tessellateLoop(state, *fixture().sd, to);
 }
 BENCHMARK(TessellateDisplacePerPoint)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Before/after the regular-patch kernels: the same tessellation with every
-// point through Bfr's general evaluation.
+// Before/after the regular-patch kernels: the per-point tessellation with
+// every point through Bfr's general evaluation.
 void TessellateDisplaceBfrOnly(benchmark::State& state) {
     Fixture& fx = fixture();
     static std::unique_ptr<Subdivision> slow = [&] {
@@ -131,14 +128,8 @@ void TessellateDisplaceBfrOnly(benchmark::State& state) {
     }();
     TessOptions to;
     to.threads = static_cast<int>(state.range(0));
-    size_t nv = 0;
-    for (auto _ : state) {
-        TessMesh m = tessellate(*slow, fx.adaptive.rates, fx.ps.displacement(), to);
-        nv = m.numVertices();
-        benchmark::DoNotOptimize(m.P.data());
-    }
-    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
-    state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+    to.batch = false;  // per point, as TessellateDisplacePerPoint: only the kernels differ
+    tessellateLoop(state, *slow, to);
 }
 BENCHMARK(TessellateDisplaceBfrOnly)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 

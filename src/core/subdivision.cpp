@@ -736,17 +736,23 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
 
 void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, LimitBatch& o) const {
     assert(n <= LimitBatch::kMax);
-    if (posKind_ == 1) {
+    // Runs [i, j) of equal v: one v-pass each (none when the row cache has it).
+    auto forRuns = [&](auto&& run) {
         for (int i = 0; i < n;) {
             int j = i + 1;
             while (j < n && v[j] == v[i]) ++j;
+            run(i, j);
+            i = j;
+        }
+    };
+    if (posKind_ == 1) {
+        forRuns([&](int i, int j) {
             if (v[i] != rowV_) {
                 positionRows(posPatch_.data(), v[i], rowP_);
                 rowV_ = v[i];
             }
             positionColumns(rowP_, u, i, j, o);
-            i = j;
-        }
+        });
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -759,16 +765,13 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     }
     if (uvKind_ == 1) {
-        for (int i = 0; i < n;) {
-            int j = i + 1;
-            while (j < n && v[j] == v[i]) ++j;
+        forRuns([&](int i, int j) {
             if (v[i] != rowUV_) {
                 uvRows(uvPatch_.data(), v[i], rowT_);
                 rowUV_ = v[i];
             }
             uvColumns(rowT_, u, i, j, o);
-            i = j;
-        }
+        });
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {
