@@ -492,6 +492,26 @@ SUBDISP_ALWAYS_INLINE void bsplineRows(const double* cp, double v, double rows[3
     }
 }
 
+// The u-pass of one point, component c: value, d/du, d/dv and (SECOND)
+// d2/du2, d2/dudv, d2/dv2 from the rows and the u basis. The scalar and the
+// batch kernels both use it, so they round alike.
+template <int DIM, bool SECOND>
+SUBDISP_ALWAYS_INLINE void uPass(const double rows[3][4][DIM], const double bu[4], const double du[4],
+                                 const double ddu[4], int c, double s[6]) {
+    double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
+    for (int j = 0; j < 4; ++j) {
+        p += bu[j] * rows[0][j][c];
+        pu += du[j] * rows[0][j][c];
+        pv += bu[j] * rows[1][j][c];
+        if (SECOND) {
+            puu += ddu[j] * rows[0][j][c];
+            puv += du[j] * rows[1][j][c];
+            pvv += bu[j] * rows[2][j][c];
+        }
+    }
+    s[0] = p, s[1] = pu, s[2] = pv, s[3] = puu, s[4] = puv, s[5] = pvv;
+}
+
 // The u-pass, from those rows.
 template <int DIM>
 inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, double* Du, double* Dv, double* Duu,
@@ -499,28 +519,21 @@ inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, do
     double bu[4], du[4], ddu[4];
     bsplineBasis(u, bu, du, ddu);
     for (int c = 0; c < DIM; ++c) {
-        double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
-        for (int j = 0; j < 4; ++j) {
-            p += bu[j] * rows[0][j][c];
-            pu += du[j] * rows[0][j][c];
-            pv += bu[j] * rows[1][j][c];
-            puu += ddu[j] * rows[0][j][c];
-            puv += du[j] * rows[1][j][c];
-            pvv += bu[j] * rows[2][j][c];
-        }
-        P[c] = p;
-        Du[c] = pu;
-        Dv[c] = pv;
+        double q[6];
+        uPass<DIM, true>(rows, bu, du, ddu, c, q);
+        P[c] = q[0];
+        Du[c] = q[1];
+        Dv[c] = q[2];
         if (Duu) {
-            Duu[c] = puu;
-            Duv[c] = puv;
-            Dvv[c] = pvv;
+            Duu[c] = q[3];
+            Duv[c] = q[4];
+            Dvv[c] = q[5];
         }
     }
 }
 
-// bsplineColumns for the points [i0, i1) of one row, the same arithmetic in
-// the same order, written so that the loop over points vectorises.
+// bsplineColumns for the points [i0, i1) of one row, written so that the
+// loop over points vectorises.
 template <int DIM, bool SECOND>
 SUBDISP_ALWAYS_INLINE void bsplineColumnsBatch(const double rowsIn[3][4][DIM], const double* __restrict u, int i0, int i1,
                                 double (*__restrict P)[LimitBatch::kMax], double (*__restrict Du)[LimitBatch::kMax],
@@ -534,24 +547,15 @@ SUBDISP_ALWAYS_INLINE void bsplineColumnsBatch(const double rowsIn[3][4][DIM], c
         double bu[4], du[4], ddu[4];
         bsplineBasis(u[k], bu, du, ddu);
         for (int c = 0; c < DIM; ++c) {
-            double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
-            for (int j = 0; j < 4; ++j) {
-                p += bu[j] * rows[0][j][c];
-                pu += du[j] * rows[0][j][c];
-                pv += bu[j] * rows[1][j][c];
-                if (SECOND) {
-                    puu += ddu[j] * rows[0][j][c];
-                    puv += du[j] * rows[1][j][c];
-                    pvv += bu[j] * rows[2][j][c];
-                }
-            }
-            P[c][k] = p;
-            Du[c][k] = pu;
-            Dv[c][k] = pv;
+            double q[6];
+            uPass<DIM, SECOND>(rows, bu, du, ddu, c, q);
+            P[c][k] = q[0];
+            Du[c][k] = q[1];
+            Dv[c][k] = q[2];
             if (SECOND) {
-                Duu[c][k] = puu;
-                Duv[c][k] = puv;
-                Dvv[c][k] = pvv;
+                Duu[c][k] = q[3];
+                Duv[c][k] = q[4];
+                Dvv[c][k] = q[5];
             }
         }
     }
@@ -736,23 +740,22 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
 
 void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, LimitBatch& o) const {
     assert(n <= LimitBatch::kMax);
-    // Runs [i, j) of equal v: one v-pass each (none when the row cache has it).
-    auto forRuns = [&](auto&& run) {
+    // The B-spline kernels over runs [i, j) of equal v: one v-pass per run
+    // (none when the row cache holds it), then the u-pass over the run.
+    auto bspline = [&](const double* patch, double& rowKey, auto& rows, auto rowsFn, auto columnsFn) {
         for (int i = 0; i < n;) {
             int j = i + 1;
             while (j < n && v[j] == v[i]) ++j;
-            run(i, j);
+            if (v[i] != rowKey) {
+                rowsFn(patch, v[i], rows);
+                rowKey = v[i];
+            }
+            columnsFn(rows, u, i, j, o);
             i = j;
         }
     };
     if (posKind_ == 1) {
-        forRuns([&](int i, int j) {
-            if (v[i] != rowV_) {
-                positionRows(posPatch_.data(), v[i], rowP_);
-                rowV_ = v[i];
-            }
-            positionColumns(rowP_, u, i, j, o);
-        });
+        bspline(posPatch_.data(), rowV_, rowP_, positionRows, positionColumns);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -765,13 +768,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     }
     if (uvKind_ == 1) {
-        forRuns([&](int i, int j) {
-            if (v[i] != rowUV_) {
-                uvRows(uvPatch_.data(), v[i], rowT_);
-                rowUV_ = v[i];
-            }
-            uvColumns(rowT_, u, i, j, o);
-        });
+        bspline(uvPatch_.data(), rowUV_, rowT_, uvRows, uvColumns);
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {
