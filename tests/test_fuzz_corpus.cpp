@@ -75,3 +75,23 @@ TEST(FuzzRegressions, SharpnessBeyondFloatIsInfinitelySharp) {
     ASSERT_FALSE(st.ok());
     EXPECT_NE(st.error().message.find("crease sharpness is negative or not finite"), std::string::npos);
 }
+
+// Found by fuzz_obj: a tag's string count far beyond its arguments
+// (1/0/02540378443837) made the parser append empty strings until malloc
+// failed (out of memory after ~13 s under ASan). Now one error line.
+TEST(FuzzRegressions, TagCountsBeyondTheArgumentsAreOneError) {
+    auto r = readMesh(kFuzzDir + "/regressions/obj/tag_string_count_huge.obj");
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("tag_string_count_huge.obj:8: tag 'interpolateboundary' has fewer arguments than its counts say"),
+              std::string::npos)
+        << r.error().message;
+    EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
+    // The same for integers and numbers.
+    for (const char* text : {"v 0 0 0\nt corner 3/1/0 0 1\n", "v 0 0 0\nt corner 1/2/0 0 1\n"}) {
+        auto p = parseObj(text, "short.obj", {});
+        ASSERT_FALSE(p.ok());
+        EXPECT_NE(p.error().message.find("short.obj:2: tag 'corner' has fewer arguments than its counts say"),
+                  std::string::npos)
+            << p.error().message;
+    }
+}

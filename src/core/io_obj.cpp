@@ -258,17 +258,24 @@ private:
         for (long long k = 0; k < ni; ++k) {
             std::string_view t = c.token();
             long long v;
+            if (t.empty()) return fail(lineNo, "tag " + quoted(name) + " has fewer arguments than its counts say");
             if (!parseInt(t, v)) return fail(lineNo, "tag " + quoted(name) + ": unparsable integer " + quoted(t));
             ints.push_back(v);
         }
         for (long long k = 0; k < nf; ++k) {
             std::string_view t = c.token();
             double v;
+            if (t.empty()) return fail(lineNo, "tag " + quoted(name) + " has fewer arguments than its counts say");
             if (!parseDouble(t, v)) return fail(lineNo, "tag " + quoted(name) + ": unparsable number " + quoted(t));
             if (!std::isfinite(v)) return fail(lineNo, "tag " + quoted(name) + ": value is not finite");
             floats.push_back(v);
         }
-        for (long long k = 0; k < ns; ++k) strings.push_back(c.token());
+        for (long long k = 0; k < ns; ++k) {
+            // An empty token is the end of the line: the counts promised more.
+            std::string_view t = c.token();
+            if (t.empty()) return fail(lineNo, "tag " + quoted(name) + " has fewer arguments than its counts say");
+            strings.push_back(t);
+        }
         if (!c.atEnd()) return fail(lineNo, "tag " + quoted(name) + " has more arguments than its counts say");
 
         ControlMesh& m = out_.mesh;

@@ -137,6 +137,11 @@ struct LimitBatch {
 class FaceEvaluator {
 public:
     explicit FaceEvaluator(const Subdivision& sd) : sd_(&sd) {}
+    // Not copyable: copies are never needed, and copying a bound one (its
+    // Bfr::Surface members, OpenSubdiv 3.5.0) ended in a double free when
+    // tried.
+    FaceEvaluator(const FaceEvaluator&) = delete;
+    FaceEvaluator& operator=(const FaceEvaluator&) = delete;
     // False when the face has no limit surface (hole, or boundary face with
     // boundary interpolation "none").
     bool bind(int face);
