@@ -135,37 +135,60 @@ SUBDISP_ALWAYS_INLINE void crWeights(double t, double w[4], double d[4]) {
 }
 }  // namespace
 
-HeightSample HeightMap::catmullRom(double s, double t) const {
-    const Level& L = levels_[0];
-    double x = s * L.w - 0.5, y = t * L.h - 0.5;
-    double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
-    double fx = x - std::floor(x), fy = y - std::floor(y);
-    int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-    if (wrap_ == Wrap::Repeat) {  // as in bilinear(): one period over, same texels
-        x0 = wrapIndex(x0, L.w);
-        y0 = wrapIndex(y0, L.h);
-    }
+namespace {
+// The cell of catmullRom() along one axis: the texel index below the
+// sample (as a double, clamped so that its int conversion stays in range)
+// and the fraction past it.
+SUBDISP_ALWAYS_INLINE void crCell(double s, int n, double& cell, double& frac) {
+    const double x = s * n - 0.5;
+    cell = std::clamp(std::floor(x), -1e9, 1e9);
+    frac = x - std::floor(x);
+}
+// The filter: h and its gradient in texels from the 4x4 texels texel(i, j).
+template <class Texel>
+SUBDISP_ALWAYS_INLINE void crFilter(double fx, double fy, Texel&& texel, double& h, double& gx, double& gy) {
     double wx[4], dx[4], wy[4], dy[4];
     crWeights(fx, wx, dx);
     crWeights(fy, wy, dy);
-    int xs[4], ys[4];
-    if (x0 >= 1 && x0 + 2 < L.w && y0 >= 1 && y0 + 2 < L.h) {  // inside: no wrapping (no divisions)
-        for (int i = 0; i < 4; ++i) { xs[i] = x0 - 1 + i; ys[i] = y0 - 1 + i; }
-    } else {
-        for (int i = 0; i < 4; ++i) { xs[i] = wrapIndex(x0 - 1 + i, L.w); ys[i] = wrapIndex(y0 - 1 + i, L.h); }
-    }
-    double h = 0, gx = 0, gy = 0;
+    h = 0, gx = 0, gy = 0;
     for (int j = 0; j < 4; ++j) {
-        const float* row = L.v.data() + static_cast<size_t>(ys[j]) * L.w;
         double r = 0, rd = 0;
         for (int i = 0; i < 4; ++i) {
-            r += wx[i] * row[xs[i]];
-            rd += dx[i] * row[xs[i]];
+            r += wx[i] * texel(i, j);
+            rd += dx[i] * texel(i, j);
         }
         h += wy[j] * r;
         gx += wy[j] * rd;
         gy += dy[j] * r;
     }
+}
+}  // namespace
+
+void HeightMap::catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const {
+    const Level& L = levels_[0];
+    int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
+    if (wrap_ == Wrap::Repeat) {  // as in bilinear(): one period over, same texels (no division where in range)
+        if (x0 < 0 || x0 >= L.w) x0 = wrapIndex(x0, L.w);
+        if (y0 < 0 || y0 >= L.h) y0 = wrapIndex(y0, L.h);
+    }
+    if (x0 >= 1 && x0 + 2 < L.w && y0 >= 1 && y0 + 2 < L.h) {  // inside: no wrapping (no divisions)
+        for (int i = 0; i < 4; ++i) { xs[i] = x0 - 1 + i; ys[i] = y0 - 1 + i; }
+    } else {
+        for (int i = 0; i < 4; ++i) { xs[i] = wrapIndex(x0 - 1 + i, L.w); ys[i] = wrapIndex(y0 - 1 + i, L.h); }
+    }
+}
+
+HeightSample HeightMap::catmullRom(double s, double t) const {
+    const Level& L = levels_[0];
+    double cx, cy, fx, fy;
+    crCell(s, L.w, cx, fx);
+    crCell(t, L.h, cy, fy);
+    int xs[4], ys[4];
+    catmullRomTexels(cx, cy, xs, ys);
+    const float* rows[4];
+    for (int j = 0; j < 4; ++j) rows[j] = L.v.data() + static_cast<size_t>(ys[j]) * L.w;
+    double h, gx, gy;
+    crFilter(fx, fy, [&](int i, int j) { return rows[j][xs[i]]; }, h, gx, gy);
     HeightSample out;
     out.h = h;
     out.dhds = gx * L.w;
@@ -174,41 +197,26 @@ HeightSample HeightMap::catmullRom(double s, double t) const {
 }
 
 namespace {
-// The arithmetic of catmullRom() on fetched 4x4 texel blocks, per point.
+// crFilter per point, on fetched 4x4 texel blocks.
 SUBDISP_BATCH_KERNEL void catmullRomFilter(const double* __restrict fxs, const double* __restrict fys,
                                            const float (*__restrict tex)[HeightMap::kBatch], int n, double w, double hh,
                                            double* __restrict h, double* __restrict dhds, double* __restrict dhdt) {
     for (int k = 0; k < n; ++k) {
-        double wx[4], dx[4], wy[4], dy[4];
-        crWeights(fxs[k], wx, dx);
-        crWeights(fys[k], wy, dy);
-        double hv = 0, gx = 0, gy = 0;
-        for (int j = 0; j < 4; ++j) {
-            double r = 0, rd = 0;
-            for (int i = 0; i < 4; ++i) {
-                r += wx[i] * tex[4 * j + i][k];
-                rd += dx[i] * tex[4 * j + i][k];
-            }
-            hv += wy[j] * r;
-            gx += wy[j] * rd;
-            gy += dy[j] * r;
-        }
+        double hv, gx, gy;
+        crFilter(fxs[k], fys[k], [&](int i, int j) { return tex[4 * j + i][k]; }, hv, gx, gy);
         h[k] = hv;
         dhds[k] = gx * w;
         dhdt[k] = gy * hh;
     }
 }
-// The cell and fractions of catmullRom() per point (floor() is an
-// instruction in the AVX2 copy, a library call in the baseline one).
+// crCell per point (floor() is an instruction in the AVX2 copy, a library
+// call in the baseline one).
 SUBDISP_BATCH_KERNEL void catmullRomCells(const double* __restrict s, const double* __restrict t, int n, int w, int h,
                                           double* __restrict fxs, double* __restrict fys, double* __restrict cx,
                                           double* __restrict cy) {
     for (int k = 0; k < n; ++k) {
-        const double x = s[k] * w - 0.5, y = t[k] * h - 0.5;
-        cx[k] = std::clamp(std::floor(x), -1e9, 1e9);
-        cy[k] = std::clamp(std::floor(y), -1e9, 1e9);
-        fxs[k] = x - std::floor(x);
-        fys[k] = y - std::floor(y);
+        crCell(s[k], w, cx[k], fxs[k]);
+        crCell(t[k], h, cy[k], fys[k]);
     }
 }
 }  // namespace
@@ -224,23 +232,14 @@ void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double*
         }
         return;
     }
-    // catmullRom(), split in two passes.
+    // catmullRom() in three passes: cells, texel fetch, filter.
     const Level& L = levels_[0];
     double fxs[kBatch], fys[kBatch], cx[kBatch], cy[kBatch];
     float tex[16][kBatch];
     catmullRomCells(s, t, n, L.w, L.h, fxs, fys, cx, cy);
     for (int k = 0; k < n; ++k) {
-        int x0 = static_cast<int>(cx[k]), y0 = static_cast<int>(cy[k]);
-        if (wrap_ == Wrap::Repeat) {  // wrapIndex without its division where it is the identity
-            if (x0 < 0 || x0 >= L.w) x0 = wrapIndex(x0, L.w);
-            if (y0 < 0 || y0 >= L.h) y0 = wrapIndex(y0, L.h);
-        }
         int xs[4], ys[4];
-        if (x0 >= 1 && x0 + 2 < L.w && y0 >= 1 && y0 + 2 < L.h) {
-            for (int i = 0; i < 4; ++i) { xs[i] = x0 - 1 + i; ys[i] = y0 - 1 + i; }
-        } else {
-            for (int i = 0; i < 4; ++i) { xs[i] = wrapIndex(x0 - 1 + i, L.w); ys[i] = wrapIndex(y0 - 1 + i, L.h); }
-        }
+        catmullRomTexels(cx[k], cy[k], xs, ys);
         for (int j = 0; j < 4; ++j) {
             const float* row = L.v.data() + static_cast<size_t>(ys[j]) * L.w;
             for (int i = 0; i < 4; ++i) tex[4 * j + i][k] = row[xs[i]];

@@ -85,6 +85,8 @@ private:
     double bilinear(const Level& L, double s, double t) const;
 
     HeightSample catmullRom(double s, double t) const;
+    // The 4x4 texel indices around cell (cx, cy), wrapped or clamped.
+    void catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const;
 
     std::vector<Level> levels_;
     Wrap wrap_ = Wrap::Repeat;
