@@ -561,55 +561,8 @@ SUBDISP_ALWAYS_INLINE void bsplineColumnsBatch(const double rowsIn[3][4][DIM], c
     }
 }
 
-// The batch kernels, compiled for SSE2 and AVX2 (simd_dispatch.h).
-SUBDISP_BATCH_KERNEL void positionColumns(const double rows[3][4][3], const double* __restrict u, int i0, int i1,
-                                          LimitBatch& __restrict o) {
-    bsplineColumnsBatch<3, true>(rows, u, i0, i1, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
-}
-SUBDISP_BATCH_KERNEL void uvColumns(const double rows[3][4][2], const double* __restrict u, int i0, int i1,
-                                    LimitBatch& __restrict o) {
-    bsplineColumnsBatch<2, false>(rows, u, i0, i1, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
-}
-SUBDISP_BATCH_KERNEL void positionRows(const double* cp, double v, double rows[3][4][3]) { bsplineRows<3>(cp, v, rows); }
-SUBDISP_BATCH_KERNEL void uvRows(const double* cp, double v, double rows[3][4][2]) { bsplineRows<2>(cp, v, rows); }
-// evalAffine<2> per point.
-SUBDISP_BATCH_KERNEL void uvAffine(const double* cp, const double* __restrict u, const double* __restrict v, int n,
-                                   LimitBatch& __restrict o) {
-    for (int c = 0; c < 2; ++c) {
-        const double a = cp[10 + c], bu = cp[12 + c] - a, bv = cp[18 + c] - a;
-        for (int k = 0; k < n; ++k) {
-            o.uv[c][k] = a + u[k] * bu + v[k] * bv;
-            o.uvDu[c][k] = bu;
-            o.uvDv[c][k] = bv;
-        }
-    }
-}
-// evalBilinear<2> per point.
-SUBDISP_BATCH_KERNEL void uvBilinear(const double* cp, const double* __restrict u, const double* __restrict v, int n,
-                                     LimitBatch& __restrict o) {
-    for (int c = 0; c < 2; ++c) {
-        const double p0 = cp[c], p1 = cp[2 + c], p2 = cp[4 + c], p3 = cp[6 + c];
-        for (int k = 0; k < n; ++k) {
-            const double a = u[k], b = v[k];
-            o.uv[c][k] = (1 - a) * (1 - b) * p0 + a * (1 - b) * p1 + a * b * p2 + (1 - a) * b * p3;
-            o.uvDu[c][k] = (1 - b) * (p1 - p0) + b * (p2 - p3);
-            o.uvDv[c][k] = (1 - a) * (p3 - p0) + a * (p2 - p1);
-        }
-    }
-}
-
-// Tensor-product evaluation of a bicubic B-spline patch of DIM-vectors:
-// rows in v first (4 curves and their v-derivatives), then across u.
 template <int DIM>
-inline void evalBSpline(const double* cp, double u, double v, double* P, double* Du, double* Dv, double* Duu,
-                        double* Duv, double* Dvv) {
-    double rows[3][4][DIM];
-    bsplineRows<DIM>(cp, v, rows);
-    bsplineColumns<DIM>(rows, u, P, Du, Dv, Duu, Duv, Dvv);
-}
-
-template <int DIM>
-inline void evalBilinear(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
+SUBDISP_ALWAYS_INLINE void evalBilinear(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
     for (int c = 0; c < DIM; ++c) {
         double p0 = cp[c], p1 = cp[DIM + c], p2 = cp[2 * DIM + c], p3 = cp[3 * DIM + c];
         P[c] = (1 - u) * (1 - v) * p0 + u * (1 - v) * p1 + u * v * p2 + (1 - u) * v * p3;
@@ -623,7 +576,7 @@ inline void evalBilinear(const double* cp, double u, double v, double* P, double
 // 6 and 9 (the face's corners (0,0), (1,0), (0,1)): cubic B-splines
 // reproduce linear functions, so uv = p5 + u (p6 - p5) + v (p9 - p5).
 template <int DIM>
-inline void evalAffine(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
+SUBDISP_ALWAYS_INLINE void evalAffine(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
     for (int c = 0; c < DIM; ++c) {
         const double a = cp[5 * DIM + c], bu = cp[6 * DIM + c] - a, bv = cp[9 * DIM + c] - a;
         P[c] = a + u * bu + v * bv;
@@ -631,14 +584,62 @@ inline void evalAffine(const double* cp, double u, double v, double* P, double* 
         Dv[c] = bv;
     }
 }
+
+// The batch kernels, compiled for SSE2 and AVX2 (simd_dispatch.h).
+SUBDISP_BATCH_KERNEL void positionColumns(const double rows[3][4][3], const double* __restrict u, int i0, int i1,
+                                          LimitBatch& __restrict o) {
+    bsplineColumnsBatch<3, true>(rows, u, i0, i1, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
+}
+SUBDISP_BATCH_KERNEL void uvColumns(const double rows[3][4][2], const double* __restrict u, int i0, int i1,
+                                    LimitBatch& __restrict o) {
+    bsplineColumnsBatch<2, false>(rows, u, i0, i1, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
+}
+SUBDISP_BATCH_KERNEL void positionRows(const double* cp, double v, double rows[3][4][3]) { bsplineRows<3>(cp, v, rows); }
+SUBDISP_BATCH_KERNEL void uvRows(const double* cp, double v, double rows[3][4][2]) { bsplineRows<2>(cp, v, rows); }
+// evalAffine<2> and evalBilinear<2> per point.
+template <class Eval>
+SUBDISP_ALWAYS_INLINE void uvPerPoint(Eval&& eval, const double* __restrict u, const double* __restrict v, int n,
+                                      LimitBatch& __restrict o) {
+    for (int k = 0; k < n; ++k) {
+        double P[2], Du[2], Dv[2];
+        eval(u[k], v[k], P, Du, Dv);
+        for (int c = 0; c < 2; ++c) {
+            o.uv[c][k] = P[c];
+            o.uvDu[c][k] = Du[c];
+            o.uvDv[c][k] = Dv[c];
+        }
+    }
+}
+SUBDISP_BATCH_KERNEL void uvAffine(const double* cp, const double* __restrict u, const double* __restrict v, int n,
+                                   LimitBatch& __restrict o) {
+    uvPerPoint([cp](double a, double b, double* P, double* Du, double* Dv) { evalAffine<2>(cp, a, b, P, Du, Dv); }, u, v,
+               n, o);
+}
+SUBDISP_BATCH_KERNEL void uvBilinear(const double* cp, const double* __restrict u, const double* __restrict v, int n,
+                                     LimitBatch& __restrict o) {
+    uvPerPoint([cp](double a, double b, double* P, double* Du, double* Dv) { evalBilinear<2>(cp, a, b, P, Du, Dv); }, u,
+               v, n, o);
+}
+
+// Tensor-product evaluation of a bicubic B-spline patch of DIM-vectors:
+// rows in v first (4 curves and their v-derivatives), then across u.
+template <int DIM>
+inline void evalBSpline(const double* cp, double u, double v, double* P, double* Du, double* Dv, double* Duu,
+                        double* Duv, double* Dvv) {
+    double rows[3][4][DIM];
+    bsplineRows<DIM>(cp, v, rows);
+    bsplineColumns<DIM>(rows, u, P, Du, Dv, Duu, Duv, Dvv);
+}
+
+
 template <int DIM>
 bool affineGrid(const std::vector<double>& cp, double tol) {
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
-            for (int c = 0; c < DIM; ++c) {
-                const double a = cp[5 * DIM + c], bu = cp[6 * DIM + c] - a, bv = cp[9 * DIM + c] - a;
+    for (int c = 0; c < DIM; ++c) {
+        const double a = cp[5 * DIM + c], bu = cp[6 * DIM + c] - a, bv = cp[9 * DIM + c] - a;
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j)
                 if (std::abs(cp[(4 * i + j) * DIM + c] - (a + (j - 1) * bu + (i - 1) * bv)) > tol) return false;
-            }
+    }
     return true;
 }
 
