@@ -137,9 +137,8 @@ inline double maxOf(double a, double b) { return a < b ? b : a; }  // std::max
 inline double unless(double flag, bool c) { return c ? flag : 1.0; }
 inline double only(double flag, bool c) { return c ? flag : 0.0; }
 
-
 // The common case of evalSurface for points [0, n) of a batch, branch-free
-// (bitwise & and | on the conditions, selects) so that the loop vectorises;
+// (conditions as 0/1 doubles, selects) so that the loop vectorises;
 // slow[k] = 1 where a fallback is needed.
 template <bool ACTIVE>
 SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, const double* __restrict h,

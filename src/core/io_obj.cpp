@@ -252,28 +252,29 @@ private:
                 !parseInt(counts.substr(b + 1), ns) || ni < 0 || nf < 0 || ns < 0)
                 return fail(lineNo, "tag " + quoted(name) + " needs argument counts like 2/1/0, got " + quoted(counts));
         }
+        // An empty token is the end of the line: the counts promised more.
+        auto tooFew = [&] { return fail(lineNo, "tag " + quoted(name) + " has fewer arguments than its counts say"); };
         std::vector<long long> ints;
         std::vector<double> floats;
         std::vector<std::string_view> strings;
         for (long long k = 0; k < ni; ++k) {
             std::string_view t = c.token();
             long long v;
-            if (t.empty()) return fail(lineNo, "tag " + quoted(name) + " has fewer arguments than its counts say");
+            if (t.empty()) return tooFew();
             if (!parseInt(t, v)) return fail(lineNo, "tag " + quoted(name) + ": unparsable integer " + quoted(t));
             ints.push_back(v);
         }
         for (long long k = 0; k < nf; ++k) {
             std::string_view t = c.token();
             double v;
-            if (t.empty()) return fail(lineNo, "tag " + quoted(name) + " has fewer arguments than its counts say");
+            if (t.empty()) return tooFew();
             if (!parseDouble(t, v)) return fail(lineNo, "tag " + quoted(name) + ": unparsable number " + quoted(t));
             if (!std::isfinite(v)) return fail(lineNo, "tag " + quoted(name) + ": value is not finite");
             floats.push_back(v);
         }
         for (long long k = 0; k < ns; ++k) {
-            // An empty token is the end of the line: the counts promised more.
             std::string_view t = c.token();
-            if (t.empty()) return fail(lineNo, "tag " + quoted(name) + " has fewer arguments than its counts say");
+            if (t.empty()) return tooFew();
             strings.push_back(t);
         }
         if (!c.atEnd()) return fail(lineNo, "tag " + quoted(name) + " has more arguments than its counts say");

@@ -3,9 +3,10 @@
 // SUBDISP_BATCH_KERNEL before a function definition makes GCC compile it
 // twice, for the x86-64 baseline (SSE2) and for x86-64-v3 (AVX2), and pick
 // one at load time by the CPU (an ifunc). Helpers marked
-// SUBDISP_ALWAYS_INLINE are compiled into each. The hot files are built with -ffp-contract=off, so the AVX2 copy
-// makes no fused multiply-adds: both copies give bit-identical results
-// (tests compare the batch paths with the scalar code exactly).
+// SUBDISP_ALWAYS_INLINE are compiled into each. The hot files are built
+// with -ffp-contract=off, so the AVX2 copy makes no fused multiply-adds:
+// both copies give bit-identical results (tests compare the batch paths
+// with the scalar code exactly).
 // Elsewhere (clang, other architectures) it is a plain function.
 #pragma once
 

@@ -162,9 +162,9 @@ public:
     // false without UVs.
     bool uvBounds(glm::dvec2& lo, glm::dvec2& hi) const;
     bool isRegular() const { return pos_.IsRegular(); }
-    // Whether the bound face is evaluated by subdisp's own bicubic B-spline
-    // (regular faces) / bilinear (linear UVs) code instead of Bfr's general
-    // path. Chosen in bind() only after the two agree at test points.
+    // Whether the bound face's positions are evaluated by subdisp's own
+    // bicubic B-spline code (regular faces) instead of Bfr's general path.
+    // Chosen in bind() only after the two agree at test points.
     bool fastPositions() const { return fastPos_; }
     // The paths chosen for positions and UVs (see posKind_ below), for tests.
     int positionKernel() const { return posKind_; }

@@ -59,8 +59,8 @@ struct VertexData {
 // rarely share v. For an interior that is a grid of (ru-1) x (rv-1) points
 // at (i/ru, j/rv), order[] receives them row by row (constant v, u
 // increasing), so that the B-spline kernels compute each row's v-pass once.
-// False (order untouched) when the points are not such a grid.
-bool rowOrder(const double* coords, int n, std::vector<int>& order, std::vector<int>& slot) {
+// False when the points are not such a grid (order[] is then meaningless).
+bool rowOrder(const double* coords, int n, std::vector<int>& order) {
     if (n < 2) return false;
     double umin = 2, vmin = 2;
     for (int c = 0; c < n; ++c) {
@@ -70,15 +70,14 @@ bool rowOrder(const double* coords, int n, std::vector<int>& order, std::vector<
     if (!(umin > 0 && vmin > 0)) return false;
     const long ru = std::lround(1.0 / umin), rv = std::lround(1.0 / vmin);
     if (ru < 2 || rv < 2 || (ru - 1) * (rv - 1) != n) return false;
-    slot.assign(n, -1);
+    order.assign(n, -1);
     for (int c = 0; c < n; ++c) {
         const long i = std::lround(coords[2 * c] * ru), j = std::lround(coords[2 * c + 1] * rv);
         if (i < 1 || i >= ru || j < 1 || j >= rv) return false;
-        int& sl = slot[(j - 1) * (ru - 1) + (i - 1)];
-        if (sl >= 0) return false;
-        sl = c;
+        int& slot = order[(j - 1) * (ru - 1) + (i - 1)];
+        if (slot >= 0) return false;
+        slot = c;
     }
-    order.swap(slot);
     return true;
 }
 
@@ -220,17 +219,9 @@ struct Tessellator::Impl {
                 v[k] = coords[2 * (i0 + k) + 1];
             }
             evalSurfaceBatch(ev, u, v, n, disp, b);
-            for (int k = 0; k < n; ++k) {
-                VertexData& o = dst(i0 + k);
-                o.P = glm::dvec3(b.P[0][k], b.P[1][k], b.P[2][k]);
-                o.N = glm::vec3(static_cast<float>(b.N[0][k]), static_cast<float>(b.N[1][k]), static_cast<float>(b.N[2][k]));
-                o.T = glm::vec4(static_cast<float>(b.T[0][k]), static_cast<float>(b.T[1][k]), static_cast<float>(b.T[2][k]),
-                                static_cast<float>(b.T[3][k]));
-                o.UV = glm::vec2(static_cast<float>(b.uv[0][k]), static_cast<float>(b.uv[1][k]));
-                o.face = f;
-                o.param = glm::vec2(static_cast<float>(u[k]), static_cast<float>(v[k]));
-                o.offset = static_cast<float>(b.offset[k]);
-            }
+            for (int k = 0; k < n; ++k)
+                store(dst(i0 + k), f, u[k], v[k], {b.P[0][k], b.P[1][k], b.P[2][k]}, {b.N[0][k], b.N[1][k], b.N[2][k]},
+                      {b.T[0][k], b.T[1][k], b.T[2][k], b.T[3][k]}, {b.uv[0][k], b.uv[1][k]}, b.offset[k]);
         }
     }
 
@@ -238,13 +229,19 @@ struct Tessellator::Impl {
                           VertexData& out) {
         SurfacePoint sp;
         evalSurface(ev, u, v, disp, sp, true);
-        out.P = sp.P;
-        out.N = glm::vec3(sp.N);
-        out.T = glm::vec4(sp.T);
-        out.UV = glm::vec2(sp.uv);
+        store(out, f, u, v, sp.P, sp.N, sp.T, sp.uv, sp.offset);
+    }
+
+    // A surface point as the output keeps it (attributes in float).
+    static void store(VertexData& out, int f, double u, double v, const glm::dvec3& P, const glm::dvec3& N,
+                      const glm::dvec4& T, const glm::dvec2& uv, double offset) {
+        out.P = P;
+        out.N = glm::vec3(N);
+        out.T = glm::vec4(T);
+        out.UV = glm::vec2(uv);
         out.face = f;
         out.param = glm::vec2(static_cast<float>(u), static_cast<float>(v));
-        out.offset = static_cast<float>(sp.offset);
+        out.offset = static_cast<float>(offset);
     }
 };
 
@@ -303,7 +300,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     tbb::task_arena arena(threads);
     tbb::enumerable_thread_specific<std::vector<double>> coordBuf;
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
-    tbb::enumerable_thread_specific<std::vector<int>> orderBuf, scratchInts;
+    tbb::enumerable_thread_specific<std::vector<int>> orderBuf;
     tbb::enumerable_thread_specific<std::vector<double>> sortedBuf;
 
     // Boundary coordinates of face f at its current rates (ring order).
@@ -357,7 +354,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             fc.interior.resize(fc.ni);
             std::vector<int>& order = orderBuf.local();
             std::vector<double>& sorted = sortedBuf.local();
-            if (opts.batch && ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order, scratchInts.local())) {
+            if (opts.batch && ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order)) {
                 sorted.resize(2 * static_cast<size_t>(fc.ni));
                 for (int c = 0; c < fc.ni; ++c) {
                     sorted[2 * c] = coords[2 * (nb + order[c])];
