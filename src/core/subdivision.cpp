@@ -700,7 +700,6 @@ bool FaceEvaluator::bind(int face) {
     rowV_ = rowUV_ = -1.0;
     posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_) : 0;
     uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_) : 0;
-    fastPos_ = posKind_ != 0;
     return true;
 }
 

@@ -165,7 +165,7 @@ public:
     // Whether the bound face's positions are evaluated by subdisp's own
     // bicubic B-spline code (regular faces) instead of Bfr's general path.
     // Chosen in bind() only after the two agree at test points.
-    bool fastPositions() const { return fastPos_; }
+    bool fastPositions() const { return posKind_ == 1; }
     // The paths chosen for positions and UVs (see posKind_ below), for tests.
     int positionKernel() const { return posKind_; }
     int uvKernel() const { return uvKind_; }
@@ -180,7 +180,6 @@ private:
     // row-major order, face corners at points 5, 6, 10, 9), 2 = bilinear on 4,
     // 3 = a B-spline patch whose points form an affine grid (UVs only): affine.
     int posKind_ = 0, uvKind_ = 0;
-    bool fastPos_ = false;
     // Row cache of the B-spline kernels: the four v-curves (value, d/dv,
     // d2/dv2) of the last v evaluated, so points of equal v pay the v-pass
     // once. Bfr lists a face's interior points ring by ring (few neighbours
