@@ -58,6 +58,18 @@ TEST(FuzzRegressions, SceneNumberOverflowIsOneError) {
         << r.error().message;
 }
 
+// Found by fuzz_scene: an unknown key holding a newline ("r\n") was quoted
+// verbatim, so the error was two lines. makeError() now escapes control
+// characters in every message.
+TEST(FuzzRegressions, ControlCharactersInAQuotedKeyAreEscaped) {
+    auto r = loadScene(kFuzzDir + "/regressions/scene/unknown_key_with_newline.json");
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("unknown_key_with_newline.json: unknown key 'r\\n\\x01x'"), std::string::npos)
+        << r.error().message;
+    EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
+    EXPECT_EQ(makeError("a\tb.obj", 3, "x\x7f").message, "a\\tb.obj:3: x\\x7f");
+}
+
 // Found while fuzzing fuzz_obj: a sharpness beyond float's range (1e300) was
 // converted to float (undefined; inf in practice) and then rejected with the
 // wrong message "crease references a vertex out of range". Sharpness >= 10

@@ -15,11 +15,30 @@ struct Error {
     std::string message;
 };
 
-// Builds "file:line: what" (or "file: what" when line <= 0).
+// The message with its control characters written as escapes (\n, \t,
+// \xNN), so that a name quoted from the input -- a JSON key or a path holding
+// a newline -- cannot break the one-line contract.
+inline std::string escapeControls(const std::string& s) {
+    std::string out;
+    out.reserve(s.size());
+    for (unsigned char c : s) {
+        if (c >= 0x20 && c != 0x7f) { out += static_cast<char>(c); continue; }
+        static const char* hex = "0123456789abcdef";
+        switch (c) {
+            case '\n': out += "\\n"; break;
+            case '\r': out += "\\r"; break;
+            case '\t': out += "\\t"; break;
+            default: out += "\\x"; out += hex[c >> 4]; out += hex[c & 15];
+        }
+    }
+    return out;
+}
+
+// Builds "file:line: what" (or "file: what" when line <= 0), one line.
 inline Error makeError(const std::string& file, int line, const std::string& what) {
-    if (line > 0) return Error{file + ":" + std::to_string(line) + ": " + what};
-    if (!file.empty()) return Error{file + ": " + what};
-    return Error{what};
+    if (line > 0) return Error{escapeControls(file + ":" + std::to_string(line) + ": " + what)};
+    if (!file.empty()) return Error{escapeControls(file + ": " + what)};
+    return Error{escapeControls(what)};
 }
 inline Error makeError(const std::string& file, const std::string& what) {
     return makeError(file, 0, what);
