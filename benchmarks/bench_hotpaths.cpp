@@ -8,6 +8,8 @@
 //                          without subdisp's patch kernels)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   RegularKernelRows    - the bicubic kernels with and without row-cache hits
+//   BindFaces            - binding every face (Bfr surfaces, patch points,
+//                          the kernels' check against Bfr)
 //   RateSelection        - the adaptive rule's initial estimate (no loop)
 //   AdaptiveRule         - the whole rule (estimate + verify loops)
 //   MeasureError         - the independent error measurement
@@ -196,6 +198,33 @@ void RegularKernelRows(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(faces.size()) * n * n);
 }
 BENCHMARK(RegularKernelRows)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Binding every face of the fixture (Bfr surfaces, patch points, the fast
+// kernels' check against Bfr): /0 one evaluator rebound face after face,
+// /1 a fresh evaluator per face, as a fresh Tessellator holds them. Items
+// are faces.
+void BindFaces(benchmark::State& state) {
+    Fixture& fx = fixture();
+    const bool fresh = state.range(0) != 0;
+    const int nF = fx.sd->numFaces();
+    FaceEvaluator shared(*fx.sd);
+    int fast = 0;
+    for (auto _ : state) {
+        fast = 0;
+        if (fresh) {
+            std::vector<std::unique_ptr<FaceEvaluator>> evs(nF);
+            for (int f = 0; f < nF; ++f) {
+                evs[f] = std::make_unique<FaceEvaluator>(*fx.sd);
+                fast += evs[f]->bind(f) && evs[f]->fastPositions();
+            }
+        } else {
+            for (int f = 0; f < nF; ++f) fast += shared.bind(f) && shared.fastPositions();
+        }
+    }
+    state.counters["fast_faces"] = fast;
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nF));
+}
+BENCHMARK(BindFaces)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void RateSelection(benchmark::State& state) {
     Fixture& fx = fixture();

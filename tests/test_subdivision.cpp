@@ -207,6 +207,7 @@ TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
 // a grid of points, to 1e-11 of the patch size. Each kernel must be used.
 TEST(Subdivision, FastKernelsAgreeWithBfr) {
     int used[4][2] = {};  // [kind][0 = positions, 1 = UVs]
+    int rejected = 0;     // regular patches the bind-time check sent to Bfr
     for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj",
                              "/opensubdiv/catmark_fvar_bound1.obj", "/opensubdiv/catmark_cube.obj"}) {
         ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
@@ -223,6 +224,7 @@ TEST(Subdivision, FastKernelsAgreeWithBfr) {
                 ASSERT_EQ(b.positionKernel(), 0);
                 used[a.positionKernel()][0]++;
                 used[a.uvKernel()][1]++;
+                rejected += a.isRegular() && a.positionKernel() == 0;
                 glm::dvec3 lo, hi;
                 a.controlBounds(lo, hi);
                 const double size = std::max(1e-300, glm::length(hi - lo));
@@ -244,6 +246,10 @@ TEST(Subdivision, FastKernelsAgreeWithBfr) {
     EXPECT_GT(used[1][1], 100);   // B-spline UVs
     EXPECT_GT(used[3][1], 100);   // affine UV grids
     EXPECT_GT(used[0][0], 10);    // Bfr's general path (extraordinary faces)
+    // The check in bind() is not vacuous: regular patches at a boundary (Bfr
+    // folds the missing rows into its basis; the 16 points are not the plain
+    // bicubic) fail it and stay on Bfr, and the grids above agree.
+    EXPECT_GT(rejected, 50);
     std::printf("kernels: positions bspline %d bfr %d; UVs bspline %d bilinear %d affine %d bfr %d\n", used[1][0],
                 used[0][0], used[1][1], used[2][1], used[3][1], used[0][1]);
 }

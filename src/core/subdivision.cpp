@@ -643,8 +643,16 @@ bool affineGrid(const std::vector<double>& cp, double tol) {
     return true;
 }
 
-// Picks a fast path for a surface when it reproduces Bfr at test points
-// (positions and all derivatives to 1e-12 of the patch size); else 0.
+// Picks a fast path for a surface when it reproduces Bfr at a test point
+// (position and first derivatives to 1e-12 of the patch size); else 0.
+// What the check catches is a patch whose points are not the plain bicubic
+// (Bfr folds phantom points of a boundary into its basis instead): the
+// difference is then a non-zero polynomial, so agreement in 3 x 3 values at
+// one generic point does not happen by chance. One point with first
+// derivatives costs a quarter of the two points with second derivatives this
+// used to check (1.8 -> 0.4 ms for the default scene's 2,048 faces), and
+// tests compare every kernel with Bfr on whole grids
+// (Subdivision.FastKernelsAgreeWithBfr).
 template <int DIM>
 int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) {
     if (s.GetParameterization().GetType() != Bfr::Parameterization::QUAD) return 0;
@@ -656,29 +664,15 @@ int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) 
     for (double x : patch) scale = std::max(scale, std::abs(x));
     const double tol = 1e-12 * std::max(scale, 1e-300) + 1e-300;
     if (DIM == 2 && kind == 1 && affineGrid<DIM>(patch, tol)) kind = 3;  // UVs only
-    static const double kTests[2][2] = {{0.2, 0.7}, {0.9, 0.05}};
-    for (const double* uv : kTests) {
-        double P[DIM], Du[DIM], Dv[DIM], Duu[DIM], Duv[DIM], Dvv[DIM];
-        double q[DIM], qu[DIM], qv[DIM], quu[DIM] = {}, quv[DIM] = {}, qvv[DIM] = {};
-        if (kind == 1) {
-            s.Evaluate(uv, patch.data(), DIM, P, Du, Dv, Duu, Duv, Dvv);
-            evalBSpline<DIM>(patch.data(), uv[0], uv[1], q, qu, qv, quu, quv, qvv);
-        } else if (kind == 3) {
-            s.Evaluate(uv, patch.data(), DIM, P, Du, Dv, Duu, Duv, Dvv);
-            evalAffine<DIM>(patch.data(), uv[0], uv[1], q, qu, qv);
-        } else {
-            s.Evaluate(uv, patch.data(), DIM, P, Du, Dv);
-            evalBilinear<DIM>(patch.data(), uv[0], uv[1], q, qu, qv);
-        }
-        for (int c = 0; c < DIM; ++c) {
-            // Derivatives scale with the patch size too (unit parameter domain).
-            if (std::abs(P[c] - q[c]) > tol || std::abs(Du[c] - qu[c]) > 8 * tol || std::abs(Dv[c] - qv[c]) > 8 * tol)
-                return 0;
-            if (kind != 2 && (std::abs(Duu[c] - quu[c]) > 64 * tol || std::abs(Duv[c] - quv[c]) > 64 * tol ||
-                              std::abs(Dvv[c] - qvv[c]) > 64 * tol))
-                return 0;
-        }
-    }
+    static const double kTest[2] = {0.2, 0.7};
+    double P[DIM], Du[DIM], Dv[DIM], q[DIM], qu[DIM], qv[DIM];
+    s.Evaluate(kTest, patch.data(), DIM, P, Du, Dv);
+    if (kind == 1) evalBSpline<DIM>(patch.data(), kTest[0], kTest[1], q, qu, qv, nullptr, nullptr, nullptr);
+    else if (kind == 3) evalAffine<DIM>(patch.data(), kTest[0], kTest[1], q, qu, qv);
+    else evalBilinear<DIM>(patch.data(), kTest[0], kTest[1], q, qu, qv);
+    for (int c = 0; c < DIM; ++c)  // derivatives scale with the patch size too (unit parameter domain)
+        if (std::abs(P[c] - q[c]) > tol || std::abs(Du[c] - qu[c]) > 8 * tol || std::abs(Dv[c] - qv[c]) > 8 * tol)
+            return 0;
     return kind;
 }
 
