@@ -208,20 +208,25 @@ void BindFaces(benchmark::State& state) {
     const bool fresh = state.range(0) != 0;
     const int nF = fx.sd->numFaces();
     FaceEvaluator shared(*fx.sd);
-    int fast = 0;
+    int fast = 0, uvBfr = 0;
     for (auto _ : state) {
-        fast = 0;
+        fast = uvBfr = 0;
         if (fresh) {
             std::vector<std::unique_ptr<FaceEvaluator>> evs(nF);
             for (int f = 0; f < nF; ++f) {
                 evs[f] = std::make_unique<FaceEvaluator>(*fx.sd);
                 fast += evs[f]->bind(f) && evs[f]->fastPositions();
+                uvBfr += evs[f]->uvKernel() == 0;
             }
         } else {
-            for (int f = 0; f < nF; ++f) fast += shared.bind(f) && shared.fastPositions();
+            for (int f = 0; f < nF; ++f) {
+                fast += shared.bind(f) && shared.fastPositions();
+                uvBfr += shared.uvKernel() == 0;
+            }
         }
     }
-    state.counters["fast_faces"] = fast;
+    state.counters["fast_faces"] = fast;     // positions by the B-spline kernel
+    state.counters["uv_bfr_faces"] = uvBfr;  // UVs through Bfr's general path
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nF));
 }
 BENCHMARK(BindFaces)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

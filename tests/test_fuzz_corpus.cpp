@@ -5,6 +5,7 @@
 // get their specific outcome checked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -106,4 +107,42 @@ TEST(FuzzRegressions, TagCountsBeyondTheArgumentsAreOneError) {
                   std::string::npos)
             << p.error().message;
     }
+}
+
+// Found by fuzz_obj: one `vt` value used at every corner of two quads around
+// a valence-2 vertex made OpenSubdiv 3.5.0's Bfr read outside the UV array
+// (SEGV in Surface::GatherControlPoints). A value shared between vertices is
+// now split into one per vertex (splitSharedUVs) before Far sees it. (The
+// fuzzer's own input, shared_uv_valence2_segv.obj, has NUL bytes readMesh
+// refuses; FuzzCorpus.Obj replays it through parseObj.)
+TEST(FuzzRegressions, AUVValueSharedBetweenVerticesIsSplit) {
+    for (const char* name : {"shared_uv_valence2_minimal.obj"}) {
+        auto r = readMesh(kFuzzDir + "/regressions/obj/" + name);
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        auto sd = Subdivision::create(r->mesh);
+        ASSERT_TRUE(sd.ok()) << sd.error().message;
+        const ControlMesh& m = sd.value()->mesh();
+        // One value per vertex, and every corner still sees the file's UV.
+        std::vector<int32_t> owner(m.uvs.size(), -1);
+        for (size_t c = 0; c < m.faceUVs.size(); ++c) {
+            int32_t& o = owner[m.faceUVs[c]];
+            if (o < 0) o = m.faceVerts[c];
+            EXPECT_EQ(o, m.faceVerts[c]) << name << " corner " << c;
+            EXPECT_EQ(m.uvs[m.faceUVs[c]], r->mesh.uvs[r->mesh.faceUVs[c]]);
+        }
+        std::vector<int32_t> used(m.faceVerts.begin(), m.faceVerts.end());
+        std::sort(used.begin(), used.end());
+        EXPECT_EQ(m.uvs.size(), static_cast<size_t>(std::unique(used.begin(), used.end()) - used.begin()))
+            << name;  // one value for each vertex a face uses
+        TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), 3), Displacement{});
+        EXPECT_GT(tm.numTriangles(), 0u);
+        EXPECT_TRUE(allFinite(tm)) << name;
+    }
+    // The common case is left alone: a value per vertex already.
+    auto q0 = readMesh(std::string(SUBDISP_MODELS) + "/opensubdiv/catmark_fvar_bound1.obj");
+    ASSERT_TRUE(q0.ok());
+    ControlMesh q = q0->mesh;
+    const auto uvs = q.uvs;
+    EXPECT_EQ(splitSharedUVs(q), 0);
+    EXPECT_EQ(q.uvs, uvs);
 }

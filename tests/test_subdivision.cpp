@@ -207,7 +207,7 @@ TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
 // a grid of points, to 1e-11 of the patch size. Each kernel must be used.
 TEST(Subdivision, FastKernelsAgreeWithBfr) {
     int used[4][2] = {};  // [kind][0 = positions, 1 = UVs]
-    int rejected = 0;     // regular patches the bind-time check sent to Bfr
+    int fitted = 0;       // regular patches whose B-spline points were fitted from Bfr
     for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj",
                              "/opensubdiv/catmark_fvar_bound1.obj", "/opensubdiv/catmark_cube.obj"}) {
         ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
@@ -224,7 +224,23 @@ TEST(Subdivision, FastKernelsAgreeWithBfr) {
                 ASSERT_EQ(b.positionKernel(), 0);
                 used[a.positionKernel()][0]++;
                 used[a.uvKernel()][1]++;
-                rejected += a.isRegular() && a.positionKernel() == 0;
+                fitted += a.positionsFitted() + a.uvsFitted();
+                if (a.isRegular()) {
+                    EXPECT_EQ(a.positionKernel(), 1) << path << " face " << f;
+                }
+                if (a.positionsFitted()) {  // the fitted points' bounds hold the surface
+                    glm::dvec3 lo, hi;
+                    a.controlBounds(lo, hi);
+                    for (double u : {0.0, 0.3, 1.0})
+                        for (double v : {0.0, 0.6, 1.0}) {
+                            LimitSample x;
+                            a.evaluate(u, v, x, false);
+                            for (int c = 0; c < 3; ++c) {
+                                EXPECT_GE(x.P[c], lo[c] - 1e-12);
+                                EXPECT_LE(x.P[c], hi[c] + 1e-12);
+                            }
+                        }
+                }
                 glm::dvec3 lo, hi;
                 a.controlBounds(lo, hi);
                 const double size = std::max(1e-300, glm::length(hi - lo));
@@ -246,10 +262,11 @@ TEST(Subdivision, FastKernelsAgreeWithBfr) {
     EXPECT_GT(used[1][1], 100);   // B-spline UVs
     EXPECT_GT(used[3][1], 100);   // affine UV grids
     EXPECT_GT(used[0][0], 10);    // Bfr's general path (extraordinary faces)
-    // The check in bind() is not vacuous: regular patches at a boundary (Bfr
-    // folds the missing rows into its basis; the 16 points are not the plain
-    // bicubic) fail it and stay on Bfr, and the grids above agree.
-    EXPECT_GT(rejected, 50);
+    // Regular patches at a boundary (Bfr folds the missing rows into its
+    // basis, so its 16 points are not the plain bicubic) fail the check in
+    // bind() on Bfr's points and get fitted ones, which agree on the grids
+    // above.
+    EXPECT_GT(fitted, 50);
     std::printf("kernels: positions bspline %d bfr %d; UVs bspline %d bilinear %d affine %d bfr %d\n", used[1][0],
                 used[0][0], used[1][1], used[2][1], used[3][1], used[0][1]);
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
@@ -15,6 +16,24 @@
 #include <OpenMesh/Core/IO/reader/PLYReader.hh>
 
 namespace subdisp {
+
+int splitSharedUVs(ControlMesh& m) {
+    if (!m.hasUVs()) return 0;
+    std::vector<int32_t> owner(m.uvs.size(), -1);
+    std::unordered_map<uint64_t, int32_t> extra;  // (vertex, value) -> new value
+    const size_t before = m.uvs.size();
+    for (size_t c = 0; c < m.faceUVs.size(); ++c) {
+        const int32_t v = m.faceVerts[c], t = m.faceUVs[c];
+        if (t < 0 || static_cast<size_t>(t) >= before) continue;  // validate() reports it
+        if (owner[t] < 0) owner[t] = v;
+        if (owner[t] == v) continue;
+        const uint64_t key = (static_cast<uint64_t>(static_cast<uint32_t>(v)) << 32) | static_cast<uint32_t>(t);
+        auto [it, added] = extra.try_emplace(key, static_cast<int32_t>(m.uvs.size()));
+        if (added) m.uvs.push_back(m.uvs[t]);
+        m.faceUVs[c] = it->second;
+    }
+    return static_cast<int>(m.uvs.size() - before);
+}
 
 Status validate(const ControlMesh& m) {
     const std::string& file = m.sourcePath;

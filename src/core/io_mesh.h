@@ -46,4 +46,14 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
 // tags referencing existing vertices/faces. Called by every reader.
 Status validate(const ControlMesh& mesh);
 
+// Gives every UV value one vertex: a `vt` index used at two different
+// vertices (exporters share equal UVs that way) becomes one value per vertex,
+// the extra ones appended to `uvs` with the same coordinates. Far treats a
+// face-varying value as belonging to one vertex; a shared one gives it a
+// face-varying topology it cannot refine (OpenSubdiv 3.5.0's Bfr read outside
+// the UV array on two quads around a valence-2 vertex). Returns the number of
+// values added; the UVs each corner sees are unchanged. Subdivision::create()
+// applies it.
+int splitSharedUVs(ControlMesh& mesh);
+
 }  // namespace subdisp

@@ -3,6 +3,7 @@
 #include "core/simd_dispatch.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <mutex>
@@ -160,11 +161,13 @@ std::vector<int> bfrUnsafeFaces(const Far::TopologyLevel& L) {
     return out;
 }
 
-Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& mesh, std::vector<std::string>* warnings) {
+Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& input, std::vector<std::string>* warnings) {
+    std::unique_ptr<Subdivision> sd(new Subdivision());
+    sd->mesh_ = input;
+    splitSharedUVs(sd->mesh_);
+    const ControlMesh& mesh = sd->mesh_;
     auto refiner = createRefiner(mesh, warnings);
     if (!refiner) return refiner.error();
-    std::unique_ptr<Subdivision> sd(new Subdivision());
-    sd->mesh_ = mesh;
     sd->refiner_ = std::move(refiner.value());
     Bfr::SurfaceFactory::Options fo;
     fo.SetDefaultFVarID(0);
@@ -643,18 +646,97 @@ bool affineGrid(const std::vector<double>& cp, double tol) {
     return true;
 }
 
-// Picks a fast path for a surface when it reproduces Bfr at a test point
-// (position and first derivatives to 1e-12 of the patch size); else 0.
-// What the check catches is a patch whose points are not the plain bicubic
-// (Bfr folds phantom points of a boundary into its basis instead): the
-// difference is then a non-zero polynomial, so agreement in 3 x 3 values at
-// one generic point does not happen by chance. One point with first
-// derivatives costs a quarter of the two points with second derivatives this
-// used to check (1.8 -> 0.4 ms for the default scene's 2,048 faces), and
-// tests compare every kernel with Bfr on whole grids
-// (Subdivision.FastKernelsAgreeWithBfr).
+// Whether the fast kernel `kind` on the points `fast` reproduces Bfr on its
+// own patch points at a test point (position and first derivatives to
+// `tol`, derivatives scaled as the unit parameter domain makes them). What
+// this catches is a kernel that is not the surface Bfr evaluates: the
+// difference is then a non-zero polynomial, and agreement in DIM x 3 values
+// at one generic point does not happen by chance (tests compare every kernel
+// with Bfr on whole grids: Subdivision.FastKernelsAgreeWithBfr).
 template <int DIM>
-int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) {
+bool agreesWithBfr(const Bfr::Surface<double>& s, const std::vector<double>& patch, const double* fast, int kind,
+                   double tol) {
+    static const double kTest[2] = {0.2, 0.7};
+    double P[DIM], Du[DIM], Dv[DIM], q[DIM], qu[DIM], qv[DIM];
+    s.Evaluate(kTest, patch.data(), DIM, P, Du, Dv);
+    if (kind == 1) evalBSpline<DIM>(fast, kTest[0], kTest[1], q, qu, qv, nullptr, nullptr, nullptr);
+    else if (kind == 3) evalAffine<DIM>(fast, kTest[0], kTest[1], q, qu, qv);
+    else evalBilinear<DIM>(fast, kTest[0], kTest[1], q, qu, qv);
+    for (int c = 0; c < DIM; ++c)
+        if (std::abs(P[c] - q[c]) > tol || std::abs(Du[c] - qu[c]) > 8 * tol || std::abs(Dv[c] - qv[c]) > 8 * tol)
+            return false;
+    return true;
+}
+
+// The inverse of M[i][k] = B_k(i/3), the cubic B-spline basis at the four
+// sample parameters 0, 1/3, 2/3, 1 (Gauss-Jordan with partial pivoting, once).
+const std::array<std::array<double, 4>, 4>& bsplineSampleInverse() {
+    static const std::array<std::array<double, 4>, 4> inv = [] {
+        double a[4][8];
+        for (int i = 0; i < 4; ++i) {
+            double b[4], d[4], dd[4];
+            bsplineBasis(i / 3.0, b, d, dd);
+            for (int k = 0; k < 4; ++k) a[i][k] = b[k], a[i][4 + k] = i == k;
+        }
+        for (int c = 0; c < 4; ++c) {
+            int p = c;
+            for (int r = c + 1; r < 4; ++r)
+                if (std::abs(a[r][c]) > std::abs(a[p][c])) p = r;
+            for (int k = 0; k < 8; ++k) std::swap(a[c][k], a[p][k]);
+            const double piv = a[c][c];
+            for (int k = 0; k < 8; ++k) a[c][k] /= piv;
+            for (int r = 0; r < 4; ++r)
+                if (r != c) {
+                    const double f = a[r][c];
+                    for (int k = 0; k < 8; ++k) a[r][k] -= f * a[c][k];
+                }
+        }
+        std::array<std::array<double, 4>, 4> out{};
+        for (int i = 0; i < 4; ++i)
+            for (int k = 0; k < 4; ++k) out[i][k] = a[i][4 + k];
+        return out;
+    }();
+    return inv;
+}
+
+// The 16 plain B-spline points q (Far's row-major order: row = v index) of a
+// regular Bfr surface whose own patch points are not the plain bicubic: a
+// regular patch at a boundary or an infinitely sharp crease, where Bfr folds
+// the missing (phantom) points into its basis. The surface is still one
+// bicubic polynomial over the face, so its values S at the 4 x 4 samples
+// (i/3, j/3) determine it: S = M Q M^T, Q = M^-1 S M^-T.
+template <int DIM>
+void fitBSpline(const Bfr::Surface<double>& s, const std::vector<double>& patch, double* q) {
+    const auto& inv = bsplineSampleInverse();
+    double S[4][4][DIM];  // [v sample][u sample]
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const double uv[2] = {i / 3.0, j / 3.0};
+            s.Evaluate(uv, patch.data(), DIM, S[j][i]);
+        }
+    double T[4][4][DIM] = {};  // M^-1 S (over the v samples)
+    for (int r = 0; r < 4; ++r)
+        for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i)
+                for (int c = 0; c < DIM; ++c) T[r][i][c] += inv[r][j] * S[j][i][c];
+    for (int r = 0; r < 4; ++r)
+        for (int k = 0; k < 4; ++k)
+            for (int c = 0; c < DIM; ++c) {
+                double x = 0;
+                for (int i = 0; i < 4; ++i) x += T[r][i][c] * inv[k][i];
+                q[(4 * r + k) * DIM + c] = x;
+            }
+}
+
+// Picks a fast path for a surface (0 = Bfr's general path; kinds as
+// FaceEvaluator::posKind_), checked against Bfr by agreesWithBfr. A regular
+// patch whose points fail the check (boundary, sharp crease) gets its plain
+// B-spline points fitted from Bfr (fitBSpline), which then replace `patch`
+// (`fitted` set) when they pass it. The B-spline's convex-hull property keeps
+// the bounds of the new points valid for the surface.
+template <int DIM>
+int chooseKind(const Bfr::Surface<double>& s, std::vector<double>& patch, bool& fitted) {
+    fitted = false;
     if (s.GetParameterization().GetType() != Bfr::Parameterization::QUAD) return 0;
     int kind = 0;
     if (s.IsRegular() && s.GetNumPatchPoints() == 16) kind = 1;
@@ -663,16 +745,16 @@ int chooseKind(const Bfr::Surface<double>& s, const std::vector<double>& patch) 
     double scale = 0;
     for (double x : patch) scale = std::max(scale, std::abs(x));
     const double tol = 1e-12 * std::max(scale, 1e-300) + 1e-300;
-    if (DIM == 2 && kind == 1 && affineGrid<DIM>(patch, tol)) kind = 3;  // UVs only
-    static const double kTest[2] = {0.2, 0.7};
-    double P[DIM], Du[DIM], Dv[DIM], q[DIM], qu[DIM], qv[DIM];
-    s.Evaluate(kTest, patch.data(), DIM, P, Du, Dv);
-    if (kind == 1) evalBSpline<DIM>(patch.data(), kTest[0], kTest[1], q, qu, qv, nullptr, nullptr, nullptr);
-    else if (kind == 3) evalAffine<DIM>(patch.data(), kTest[0], kTest[1], q, qu, qv);
-    else evalBilinear<DIM>(patch.data(), kTest[0], kTest[1], q, qu, qv);
-    for (int c = 0; c < DIM; ++c)  // derivatives scale with the patch size too (unit parameter domain)
-        if (std::abs(P[c] - q[c]) > tol || std::abs(Du[c] - qu[c]) > 8 * tol || std::abs(Dv[c] - qv[c]) > 8 * tol)
-            return 0;
+    if (kind == 2) return agreesWithBfr<DIM>(s, patch, patch.data(), 2, tol) ? 2 : 0;
+    if (!agreesWithBfr<DIM>(s, patch, patch.data(), 1, tol)) {
+        double q[16 * DIM];
+        fitBSpline<DIM>(s, patch, q);
+        if (!agreesWithBfr<DIM>(s, patch, q, 1, tol)) return 0;
+        std::copy(q, q + 16 * DIM, patch.begin());
+        fitted = true;
+    }
+    // UVs only: an affine grid of points is the affine function.
+    if (DIM == 2 && affineGrid<DIM>(patch, tol) && agreesWithBfr<DIM>(s, patch, patch.data(), 3, tol)) kind = 3;
     return kind;
 }
 
@@ -692,8 +774,9 @@ bool FaceEvaluator::bind(int face) {
         uv_.PreparePatchPoints(sd_->uvValues(), 2, uvPatch_.data(), 2);
     }
     rowV_ = rowUV_ = -1.0;
-    posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_) : 0;
-    uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_) : 0;
+    posFitted_ = uvFitted_ = false;
+    posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_, posFitted_) : 0;
+    uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_, uvFitted_) : 0;
     return true;
 }
 
@@ -813,7 +896,14 @@ void FaceEvaluator::evaluatePositionUV(double u, double v, glm::dvec3& P, glm::d
 }
 
 void FaceEvaluator::controlBounds(glm::dvec3& lo, glm::dvec3& hi) const {
-    pos_.BoundControlPoints(posPatch_.data(), 3, &lo.x, &hi.x);
+    if (!posFitted_) return pos_.BoundControlPoints(posPatch_.data(), 3, &lo.x, &hi.x);
+    // Fitted points: all 16 bound the surface (B-spline convex hull).
+    lo = glm::dvec3(1e300);
+    hi = glm::dvec3(-1e300);
+    for (size_t i = 0; i + 2 < posPatch_.size(); i += 3) {
+        lo = glm::min(lo, glm::dvec3(posPatch_[i], posPatch_[i + 1], posPatch_[i + 2]));
+        hi = glm::max(hi, glm::dvec3(posPatch_[i], posPatch_[i + 1], posPatch_[i + 2]));
+    }
 }
 
 bool FaceEvaluator::uvBounds(glm::dvec2& lo, glm::dvec2& hi) const {

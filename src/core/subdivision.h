@@ -169,6 +169,10 @@ public:
     // The paths chosen for positions and UVs (see posKind_ below), for tests.
     int positionKernel() const { return posKind_; }
     int uvKernel() const { return uvKind_; }
+    // Whether the kernel's points were fitted from Bfr's surface (a regular
+    // patch at a boundary or sharp crease; see chooseKind), for tests.
+    bool positionsFitted() const { return posFitted_; }
+    bool uvsFitted() const { return uvFitted_; }
 
 private:
     const Subdivision* sd_;
@@ -180,6 +184,7 @@ private:
     // row-major order, face corners at points 5, 6, 10, 9), 2 = bilinear on 4,
     // 3 = a B-spline patch whose points form an affine grid (UVs only): affine.
     int posKind_ = 0, uvKind_ = 0;
+    bool posFitted_ = false, uvFitted_ = false;
     // Row cache of the B-spline kernels: the four v-curves (value, d/dv,
     // d2/dv2) of the last v evaluated, so points of equal v pay the v-pass
     // once. Bfr lists a face's interior points ring by ring (few neighbours
