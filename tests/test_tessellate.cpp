@@ -178,6 +178,37 @@ TEST(Tessellate, HolesAndDroppedFacesEmitNothing) {
     EXPECT_EQ(d.numTriangles(), tm.numTriangles() - 32);
 }
 
+// Rates that grow at every run move every cached block to the end of the
+// pool; the pool is compacted (bounded by a small multiple of what the run
+// needs) and the output stays the bits of a fresh tessellation.
+TEST(Tessellator, GrowingRatesCompactTheCacheAndMatchFresh) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_torus.obj");
+    auto sd = test::makeSubdivision(m);
+    Tessellator inc(*sd, Displacement{});
+    size_t peak = 0;
+    for (int rate = 2; rate <= 14; ++rate) {
+        TessRates r = uniformRates(*sd, rate);
+        const TessMesh& a = inc.run(r);
+        TessMesh b = tessellate(*sd, r, Displacement{});
+        ASSERT_EQ(a.numVertices(), b.numVertices()) << "rate " << rate;
+        EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0]))) << "rate " << rate;
+        EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0]))) << "rate " << rate;
+        EXPECT_EQ(a.indices, b.indices) << "rate " << rate;
+        // Without compaction the pool would hold the sum of every rate's
+        // blocks so far (about rate/3 times what this run needs).
+        EXPECT_LE(inc.cachedPoints(), 3 * a.numVertices() + 4096) << "rate " << rate;
+        EXPECT_GE(inc.cachedPoints(), a.numVertices() / 2) << "rate " << rate;
+        peak = std::max(peak, inc.cachedPoints());
+    }
+    // Back to a low rate: the blocks keep their capacity, nothing is lost.
+    TessRates low = uniformRates(*sd, 3);
+    const TessMesh& a = inc.run(low);
+    TessMesh b = tessellate(*sd, low, Displacement{});
+    ASSERT_EQ(a.numVertices(), b.numVertices());
+    EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0])));
+    EXPECT_LE(inc.cachedPoints(), peak);
+}
+
 // The incremental Tessellator reuses what did not change and gives the same
 // bits as a fresh tessellation, for any sequence of rate changes.
 TEST(Tessellator, IncrementalRunsMatchFreshTessellations) {

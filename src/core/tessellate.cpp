@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
+#include <memory>
+#include <type_traits>
 
 #include <opensubdiv/bfr/tessellation.h>
 #include <tbb/blocked_range.h>
@@ -53,6 +56,73 @@ struct VertexData {
     glm::vec2 param;
     float offset;
     int32_t face;
+};
+
+// An allocator that default-initialises: a pool grown by resize() is not
+// zeroed first (every slot is written before it is read).
+template <class T>
+struct NoInitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = NoInitAllocator<U>;
+    };
+    NoInitAllocator() = default;
+    template <class U>
+    NoInitAllocator(const NoInitAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+};
+
+// Blocks of one array: the cached points (or facets) of every face and edge
+// in one allocation instead of one vector each, so that a run allocates
+// almost nothing and a Tessellator frees a handful of arrays. A block that
+// must grow moves to the end; compact() drops abandoned space when it is
+// more than half of the pool. Blocks are placed serially (place(), then
+// commit()); the parallel phases only read and write inside them.
+template <class T>
+struct Pool {
+    struct Block {
+        uint32_t off = 0, cap = 0;
+    };
+    std::vector<T, NoInitAllocator<T>> data;
+    size_t used = 0;
+
+    T* at(const Block& b) { return data.data() + b.off; }
+    const T* at(const Block& b) const { return data.data() + b.off; }
+    // Makes b hold n items; its content is kept when it already could.
+    void place(Block& b, size_t n) {
+        if (n <= b.cap) return;
+        b.off = static_cast<uint32_t>(used);
+        b.cap = static_cast<uint32_t>(n);
+        used += n;
+    }
+    void commit() {
+        if (data.size() < used) data.resize(used);
+    }
+    // Before any place() of a run: repacks the blocks (every block of the
+    // pool, in the vectors given) when abandoned space is more than half.
+    void compact(std::initializer_list<std::vector<Block>*> lists) {
+        size_t live = 0;
+        for (const std::vector<Block>* v : lists)
+            for (const Block& b : *v) live += b.cap;
+        if (used <= 2 * live + 4096) return;
+        std::vector<T, NoInitAllocator<T>> fresh(live);
+        size_t off = 0;
+        for (std::vector<Block>* v : lists)
+            for (Block& b : *v) {
+                std::copy(data.begin() + b.off, data.begin() + b.off + b.cap, fresh.begin() + off);
+                b.off = static_cast<uint32_t>(off);
+                off += b.cap;
+            }
+        data.swap(fresh);
+        used = live;
+    }
 };
 
 // Bfr lists a quad's interior points ring by ring, so consecutive points
@@ -115,17 +185,26 @@ struct Tessellator::Impl {
     std::vector<int32_t> faceEdgeSide;  // per face edge (cornerOff layout): -1 = owner's block
     std::vector<Side> sides;
     std::vector<int32_t> ownerRate, sideRate;  // rate the block holds (0 = none)
-    std::vector<std::vector<VertexData>> ownerPts, sidePts;
+    // Points of the owner / side edge blocks and of the face interiors, and
+    // the faces' facets (pools: one allocation each).
+    Pool<VertexData> points;
+    Pool<int> facetPool;
+    using VBlock = Pool<VertexData>::Block;
+    std::vector<VBlock> ownerPts, sidePts, interiorPts;
+    std::vector<Pool<int>::Block> facetBlocks;
+
+    // A face's rates in Bfr's layout (faceRates) live at sigOff(f), at most
+    // n + 2 of them for an n-sided face.
+    std::vector<int> cachedSig;   // the rates the face's interior was evaluated at
+    std::vector<uint8_t> sigLen;  // per face, 0 = none
+    size_t sigOff(int f) const { return cornerOff[f] + 2 * static_cast<size_t>(f); }
 
     struct FaceCache {
-        std::vector<int> sig;
         int nb = 0, ni = 0, nt = 0;
-        std::vector<VertexData> interior;
-        std::vector<int> facets;
         bool valid = false;
     };
     std::vector<FaceCache> faces;
-    std::vector<std::unique_ptr<FaceEvaluator>> evals;
+    std::deque<FaceEvaluator> evals;  // one per face, bound on first use
     std::vector<uint8_t> evalBound;
 
     Impl(const Subdivision& s, const Displacement& d) : sd(s), disp(d) { buildTopology(); }
@@ -188,16 +267,19 @@ struct Tessellator::Impl {
         ownerPts.assign(nE, {});
         sideRate.assign(sides.size(), 0);
         sidePts.assign(sides.size(), {});
+        interiorPts.assign(nF, {});
+        facetBlocks.assign(nF, {});
+        cachedSig.assign(cornerOff[nF] + 2 * static_cast<size_t>(nF), 0);
+        sigLen.assign(nF, 0);
         faces.assign(nF, {});
-        evals.resize(nF);
+        for (int f = 0; f < nF; ++f) evals.emplace_back(sd);
         evalBound.assign(nF, 0);
     }
 
     // The bound evaluator of face f (Bfr surfaces and patch points kept).
     FaceEvaluator* evaluator(int f) {
-        if (!evals[f]) evals[f] = std::make_unique<FaceEvaluator>(sd);
-        if (!evalBound[f]) evalBound[f] = evals[f]->bind(f) ? 1 : 2;
-        return evalBound[f] == 1 ? evals[f].get() : nullptr;
+        if (!evalBound[f]) evalBound[f] = evals[f].bind(f) ? 1 : 2;
+        return evalBound[f] == 1 ? &evals[f] : nullptr;
     }
 
     // evalPoint for coords[2i], coords[2i+1], i < count, into dst(i): the
@@ -248,6 +330,8 @@ struct Tessellator::Impl {
 Tessellator::Tessellator(const Subdivision& sd, const Displacement& disp) : impl_(std::make_unique<Impl>(sd, disp)) {}
 Tessellator::~Tessellator() = default;
 
+size_t Tessellator::cachedPoints() const { return impl_->points.data.size(); }
+
 void Tessellator::clearCache() {
     Impl& I = *impl_;
     std::fill(I.keyValid.begin(), I.keyValid.end(), 0);
@@ -270,19 +354,20 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     auto dropped = [&](int f) { return !rates.drop.empty() && rates.drop[f]; };
 
     // ---- which faces have work: interior (rates changed), owned corners, owned edges ----
-    std::vector<uint8_t> work(nF, 0), sideWork(nF, 0);
-    std::vector<std::vector<int>> newSig(nF);
+    std::vector<uint8_t> work(nF, 0), sideWork(nF, 0), interiorWork(nF, 0);
+    std::vector<int> newSig(I.cachedSig.size());  // layout of Impl::sigOff
+    std::vector<uint8_t> newLen(nF, 0);
     for (int f = 0; f < nF; ++f) {
         if (!sd.faceHasLimit(f)) { ++st.facesWithoutLimit; continue; }
         if (dropped(f)) ++st.facesDropped;
         else ++st.facesTessellated;
         auto fe = L.GetFaceEdges(f);
         const int n = fe.size();
-        std::vector<int>& sig = newSig[f];
-        sig.resize(n + 2);
-        sig.resize(faceRates(sd, rates, f, sig.data()));
-        Impl::FaceCache& fc = I.faces[f];
-        if (!dropped(f) && (!fc.valid || fc.sig != sig)) work[f] = 1;
+        int* sig = newSig.data() + I.sigOff(f);
+        newLen[f] = static_cast<uint8_t>(faceRates(sd, rates, f, sig));
+        const int* old = I.cachedSig.data() + I.sigOff(f);
+        const bool same = I.faces[f].valid && I.sigLen[f] == newLen[f] && std::equal(sig, sig + newLen[f], old);
+        if (!dropped(f) && !same) work[f] = interiorWork[f] = 1;
         for (int i = 0; i < n; ++i) {
             int32_t k = I.faceKey[I.cornerOff[f] + i];
             if (!I.keyValid[k] && I.keys[k].face == f) {
@@ -296,6 +381,28 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         }
     }
 
+    // ---- the blocks this run writes, placed before the parallel phases ----
+    I.points.compact({&I.ownerPts, &I.sidePts, &I.interiorPts});
+    I.facetPool.compact({&I.facetBlocks});
+    for (int f = 0; f < nF; ++f) {
+        if (!work[f] && !sideWork[f]) continue;
+        auto fe = L.GetFaceEdges(f);
+        for (int i = 0; i < fe.size(); ++i) {
+            const int e = fe[i], r = std::max(1, rates.edge[e]);
+            if (work[f] && I.edgeOwner[e] == f && I.ownerRate[e] != r) I.points.place(I.ownerPts[e], r - 1);
+            const int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+            if (sideWork[f] && side >= 0 && I.sideRate[side] != r) I.points.place(I.sidePts[side], r - 1);
+        }
+        if (interiorWork[f]) {
+            Bfr::Tessellation tess(sd.factory().GetFaceParameterization(f), newLen[f], newSig.data() + I.sigOff(f),
+                                   topts);
+            I.points.place(I.interiorPts[f], tess.GetNumCoords() - tess.GetNumBoundaryCoords());
+            I.facetPool.place(I.facetBlocks[f], 3 * static_cast<size_t>(tess.GetNumFacets()));
+        }
+    }
+    I.points.commit();
+    I.facetPool.commit();
+
     int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
     tbb::enumerable_thread_specific<std::vector<double>> coordBuf;
@@ -305,8 +412,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
 
     // Boundary coordinates of face f at its current rates (ring order).
     auto boundaryRing = [&](int f, const FaceEvaluator& ev, std::vector<double>& coords, int& nb) {
-        const std::vector<int>& sig = newSig[f];
-        Bfr::Tessellation tess(ev.parameterization(), static_cast<int>(sig.size()), sig.data(), topts);
+        Bfr::Tessellation tess(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts);
         nb = tess.GetNumBoundaryCoords();
         coords.resize(2 * static_cast<size_t>(tess.GetNumCoords()));
         tess.GetCoords(coords.data());
@@ -321,8 +427,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         auto fe = L.GetFaceEdges(f);
         auto fv = L.GetFaceVertices(f);
         const int n = fe.size();
-        const std::vector<int>& sig = newSig[f];
-        Bfr::Tessellation tess(ev->parameterization(), static_cast<int>(sig.size()), sig.data(), topts);
+        const int* sig = newSig.data() + I.sigOff(f);
+        Bfr::Tessellation tess(ev->parameterization(), newLen[f], sig, topts);
         const int nb = tess.GetNumBoundaryCoords(), nc = tess.GetNumCoords();
         coords.resize(2 * static_cast<size_t>(nc));
         tess.GetCoords(coords.data());
@@ -335,8 +441,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             }
             const int e = fe[i], r = sig[i];
             if (I.edgeOwner[e] == f && I.ownerRate[e] != r) {
-                auto& pts = I.ownerPts[e];
-                pts.resize(std::max(0, r - 1));
+                VertexData* pts = I.points.at(I.ownerPts[e]);
                 const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
                 Impl::evalPoints(*ev, f, coords.data() + 2 * (b + 1), r - 1, I.disp, opts.batch, [&](int j) -> VertexData& {
                     return pts[forward ? j : r - 2 - j];  // point j + 1 of the ring side, kk - 1 of the edge
@@ -346,12 +451,13 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             b += r;
         }
         Impl::FaceCache& fc = I.faces[f];
-        if (!dropped(f) && (!fc.valid || fc.sig != sig)) {
-            fc.sig = sig;
+        if (interiorWork[f]) {
+            std::copy(sig, sig + newLen[f], I.cachedSig.data() + I.sigOff(f));
+            I.sigLen[f] = newLen[f];
             fc.nb = nb;
             fc.ni = nc - nb;
             fc.nt = tess.GetNumFacets();
-            fc.interior.resize(fc.ni);
+            VertexData* interior = I.points.at(I.interiorPts[f]);
             std::vector<int>& order = orderBuf.local();
             std::vector<double>& sorted = sortedBuf.local();
             if (opts.batch && ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order)) {
@@ -361,14 +467,13 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                     sorted[2 * c + 1] = coords[2 * (nb + order[c]) + 1];
                 }
                 Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp, true,
-                                 [&](int c) -> VertexData& { return fc.interior[order[c]]; });
+                                 [&](int c) -> VertexData& { return interior[order[c]]; });
             } else {
                 Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp, opts.batch,
-                                 [&](int c) -> VertexData& { return fc.interior[c]; });
+                                 [&](int c) -> VertexData& { return interior[c]; });
             }
             count += fc.ni;
-            fc.facets.resize(3 * static_cast<size_t>(fc.nt));
-            tess.GetFacets(fc.facets.data());
+            tess.GetFacets(I.facetPool.at(I.facetBlocks[f]));
             fc.valid = true;
         }
     };
@@ -383,7 +488,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         auto fe = L.GetFaceEdges(f);
         auto fv = L.GetFaceVertices(f);
         const int n = fe.size();
-        const std::vector<int>& sig = newSig[f];
+        const int* sig = newSig.data() + I.sigOff(f);
         int b = 0;
         for (int i = 0; i < n; ++i) {
             int32_t k = I.faceKey[I.cornerOff[f] + i];
@@ -397,15 +502,15 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             const int e = fe[i], r = sig[i];
             int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
             if (side >= 0 && I.sideRate[side] != r) {
-                auto& pts = I.sidePts[side];
-                pts.resize(std::max(0, r - 1));
+                VertexData* pts = I.points.at(I.sidePts[side]);
+                const VertexData* owner = I.points.at(I.ownerPts[e]);
                 const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
                 for (int j = 1; j < r; ++j) {
                     int c = b + j, kk = forward ? j : r - j;
                     VertexData& d = pts[kk - 1];
                     Impl::evalPoint(*ev, f, coords[2 * c], coords[2 * c + 1], I.disp, d);
-                    d.P = I.ownerPts[e][kk - 1].P;
-                    d.offset = I.ownerPts[e][kk - 1].offset;
+                    d.P = owner[kk - 1].P;
+                    d.offset = owner[kk - 1].offset;
                 }
                 count += r - 1;
             }
@@ -472,7 +577,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         const Impl::FaceCache& fc = I.faces[f];
         auto fe = L.GetFaceEdges(f);
         const int n = fe.size();
-        const std::vector<int>& sig = newSig[f];
+        const int* sig = newSig.data() + I.sigOff(f);
         for (int i = 0; i < n; ++i) {
             int32_t k = I.faceKey[I.cornerOff[f] + i];
             if (keyOut[k] < 0) {
@@ -547,7 +652,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 auto fe = L.GetFaceEdges(f);
                 auto fv = L.GetFaceVertices(f);
                 const int n = fe.size();
-                const std::vector<int>& sig = newSig[f];
+                const int* sig = newSig.data() + I.sigOff(f);
                 bm.assign(fc.nb, -1);
                 int b = 0;
                 for (int i = 0; i < n; ++i) {
@@ -559,7 +664,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                         int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
                         const int32_t start = side >= 0 ? sideOut[side] : ownerOut[e];
                         if ((side >= 0 ? sideMaker[side] : ownerMaker[e]) == f) {
-                            const std::vector<VertexData>& pts = side >= 0 ? I.sidePts[side] : I.ownerPts[e];
+                            const VertexData* pts = I.points.at(side >= 0 ? I.sidePts[side] : I.ownerPts[e]);
                             for (int kk = 1; kk < r; ++kk) put(start + kk - 1, pts[kk - 1], edgePos[e] + kk - 1);
                         }
                         const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
@@ -567,10 +672,12 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                     }
                     b += r;
                 }
-                for (int c = 0; c < fc.ni; ++c) put(interiorStart[f] + c, fc.interior[c], interiorPos[f] + c);
+                const VertexData* interior = I.points.at(I.interiorPts[f]);
+                for (int c = 0; c < fc.ni; ++c) put(interiorStart[f] + c, interior[c], interiorPos[f] + c);
+                const int* facets = I.facetPool.at(I.facetBlocks[f]);
                 uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
                 for (int k = 0; k < 3 * fc.nt; ++k) {
-                    int c = fc.facets[k];
+                    int c = facets[k];
                     dst[k] = static_cast<uint32_t>(c < fc.nb ? bm[c] : interiorStart[f] + (c - fc.nb));
                 }
             }
