@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
@@ -218,7 +219,10 @@ struct Tessellator::Impl {
         for (int f = 0; f < nF; ++f) cornerOff[f + 1] = cornerOff[f] + L.GetFaceVertices(f).size();
         faceKey.assign(cornerOff[nF], -1);
         faceEdgeSide.assign(cornerOff[nF], -1);
-        std::vector<std::vector<std::pair<int32_t, int32_t>>> keysOfVertex(L.GetNumVertices());
+        // The keys of each base vertex as a list threaded through the keys
+        // (first key of the vertex, next key of the same vertex): no
+        // allocation per vertex.
+        std::vector<int32_t> firstKey(L.GetNumVertices(), -1), nextKey, keyUV;
         edgeOwner.assign(nE, -1);
         edgeOwnerLocal.assign(nE, -1);
         std::vector<int32_t> ownerUV0(nE, -1), ownerUV1(nE, -1);
@@ -230,14 +234,18 @@ struct Tessellator::Impl {
             OpenSubdiv::Far::ConstIndexArray fuv;
             if (hasUV) fuv = L.GetFaceFVarValues(f, 0);
             for (int i = 0; i < n; ++i) {
-                int32_t v = fv[i], uvKey = hasUV ? fuv[i] : -1, found = -1;
-                for (auto& [k, id] : keysOfVertex[v])
-                    if (k == uvKey) found = id;
+                int32_t v = fv[i], uvKey = hasUV ? fuv[i] : -1, found = -1, tail = -1;
+                for (int32_t k = firstKey[v]; k >= 0; k = nextKey[k]) {
+                    if (keyUV[k] == uvKey) found = k;
+                    tail = k;
+                }
                 if (found < 0) {
                     found = static_cast<int32_t>(keys.size());
-                    int32_t primary = keysOfVertex[v].empty() ? found : keysOfVertex[v].front().second;
+                    const int32_t primary = firstKey[v] >= 0 ? firstKey[v] : found;
                     keys.push_back({f, i, primary, v});
-                    keysOfVertex[v].push_back({uvKey, found});
+                    keyUV.push_back(uvKey);
+                    nextKey.push_back(-1);
+                    (tail >= 0 ? nextKey[tail] : firstKey[v]) = found;
                 }
                 faceKey[cornerOff[f] + i] = found;
             }
@@ -612,16 +620,16 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
 
     // ---- phase D: each face writes the vertices it created and its triangles ----
     const size_t nv = static_cast<size_t>(nextVert);
-    out.P.resize(nv);
-    out.N.resize(nv);
-    out.T.resize(nv);
-    out.UV.resize(nv);
-    out.face.resize(nv);
-    out.param.resize(nv);
-    out.offset.resize(nv);
-    out.posId.resize(nv);
+    // The streams are zeroed by resize() (std::vector value-initialises), a
+    // serial pass over 104 bytes per vertex: the nine run side by side.
+    const size_t ni3 = 3 * static_cast<size_t>(out.faceTriStart[nF]);
+    arena.execute([&] {
+        tbb::parallel_invoke([&] { out.P.resize(nv); }, [&] { out.N.resize(nv); }, [&] { out.T.resize(nv); },
+                             [&] { out.UV.resize(nv); }, [&] { out.face.resize(nv); }, [&] { out.param.resize(nv); },
+                             [&] { out.offset.resize(nv); }, [&] { out.posId.resize(nv); },
+                             [&] { out.indices.resize(ni3); });
+    });
     out.numPositions = nextPos;
-    out.indices.resize(3 * static_cast<size_t>(out.faceTriStart[nF]));
     // The streams' pointers held in locals: through out.X[i] every store
     // could move the other vectors' data pointers, so each would be reloaded.
     glm::dvec3* const oP = out.P.data();
