@@ -84,7 +84,7 @@ struct NoInitAllocator : std::allocator<T> {
 // in one allocation instead of one vector each, so that a run allocates
 // almost nothing and a Tessellator frees a handful of arrays. A block that
 // must grow moves to the end; compact() drops abandoned space when it is
-// more than half of the pool. Blocks are placed serially (place(), then
+// more than a third of the pool. Blocks are placed serially (place(), then
 // commit()); the parallel phases only read and write inside them.
 template <class T>
 struct Pool {
@@ -104,15 +104,18 @@ struct Pool {
         used += n;
     }
     void commit() {
-        if (data.size() < used) data.resize(used);
+        if (data.size() >= used) return;
+        data.reserve(used);  // exactly: resize alone would double the capacity
+        data.resize(used);
     }
     // Before any place() of a run: repacks the blocks (every block of the
-    // pool, in the vectors given) when abandoned space is more than half.
+    // pool, in the vectors given) when abandoned space is more than a third
+    // of the pool.
     void compact(std::initializer_list<std::vector<Block>*> lists) {
         size_t live = 0;
         for (const std::vector<Block>* v : lists)
             for (const Block& b : *v) live += b.cap;
-        if (used <= 2 * live + 4096) return;
+        if (2 * used <= 3 * live + 8192) return;
         std::vector<T, NoInitAllocator<T>> fresh(live);
         size_t off = 0;
         for (std::vector<Block>* v : lists)

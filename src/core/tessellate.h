@@ -100,7 +100,7 @@ public:
     // Points evaluated by the last run() (the rest came from the cache).
     int64_t lastEvaluated() const { return lastEvaluated_; }
     // Points the cache's pool holds (live blocks and space abandoned by
-    // blocks that grew, which a run compacts once it is more than half).
+    // blocks that grew, which a run compacts once it is more than a third).
     size_t cachedPoints() const;
     void clearCache();
 
