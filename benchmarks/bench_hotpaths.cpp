@@ -5,7 +5,8 @@
 //                          baseline the issue names
 //   TessellateDisplace   - tessellate + displace + normals + tangents
 //                          (PerPoint: without the batch path; BfrOnly:
-//                          without subdisp's patch kernels)
+//                          without subdisp's patch kernels; NoFit: boundary
+//                          patches on Bfr, as before they were fitted)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   RegularKernelRows    - the bicubic kernels with and without row-cache hits
 //   BindFaces            - binding every face (Bfr surfaces, patch points,
@@ -134,6 +135,21 @@ void TessellateDisplaceBfrOnly(benchmark::State& state) {
     tessellateLoop(state, *slow, to);
 }
 BENCHMARK(TessellateDisplaceBfrOnly)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Before/after fitting plain B-spline points to the regular patches Bfr
+// evaluates with a boundary basis (the default scene's UV seams: 188 faces).
+void TessellateDisplaceNoFit(benchmark::State& state) {
+    Fixture& fx = fixture();
+    static std::unique_ptr<Subdivision> noFit = [&] {
+        auto s = Subdivision::refined(*fx.ps.subdivision, fx.sd->patchLevel());
+        s.value()->setFitRegularPatches(false);
+        return std::move(s.value());
+    }();
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    tessellateLoop(state, *noFit, to);
+}
+BENCHMARK(TessellateDisplaceNoFit)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A small orbit step (1 degree about the target): the incremental
 // Tessellator re-evaluates only faces whose rates changed; compare with a

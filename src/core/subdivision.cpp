@@ -735,7 +735,7 @@ void fitBSpline(const Bfr::Surface<double>& s, const std::vector<double>& patch,
 // (`fitted` set) when they pass it. The B-spline's convex-hull property keeps
 // the bounds of the new points valid for the surface.
 template <int DIM>
-int chooseKind(const Bfr::Surface<double>& s, std::vector<double>& patch, bool& fitted) {
+int chooseKind(const Bfr::Surface<double>& s, std::vector<double>& patch, bool fit, bool& fitted) {
     fitted = false;
     if (s.GetParameterization().GetType() != Bfr::Parameterization::QUAD) return 0;
     int kind = 0;
@@ -747,6 +747,7 @@ int chooseKind(const Bfr::Surface<double>& s, std::vector<double>& patch, bool& 
     const double tol = 1e-12 * std::max(scale, 1e-300) + 1e-300;
     if (kind == 2) return agreesWithBfr<DIM>(s, patch, patch.data(), 2, tol) ? 2 : 0;
     if (!agreesWithBfr<DIM>(s, patch, patch.data(), 1, tol)) {
+        if (!fit) return 0;
         double q[16 * DIM];
         fitBSpline<DIM>(s, patch, q);
         if (!agreesWithBfr<DIM>(s, patch, q, 1, tol)) return 0;
@@ -775,8 +776,9 @@ bool FaceEvaluator::bind(int face) {
     }
     rowV_ = rowUV_ = -1.0;
     posFitted_ = uvFitted_ = false;
-    posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_, posFitted_) : 0;
-    uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_, uvFitted_) : 0;
+    const bool fit = sd_->fitRegularPatches();
+    posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_, fit, posFitted_) : 0;
+    uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_, fit, uvFitted_) : 0;
     return true;
 }
 

@@ -79,6 +79,11 @@ public:
     // the "before" of the benchmarks.
     void setFastEvaluation(bool on) { fastEvaluation_ = on; }
     bool fastEvaluation() const { return fastEvaluation_; }
+    // Whether regular patches whose Bfr points are not the plain bicubic
+    // (boundaries, sharp creases) get fitted points and the fast kernels
+    // (default) or stay on Bfr's general path (the "before" of a benchmark).
+    void setFitRegularPatches(bool on) { fitRegular_ = on; }
+    bool fitRegularPatches() const { return fitRegular_; }
     int baseFaceOf(int f) const { return patchMap_.level ? patchMap_.baseFace[f] : f; }
     glm::dvec2 toBaseParam(int f, glm::dvec2 uv) const;
     int numBaseFaces() const { return patchMap_.level ? baseFaces_ : numFaces(); }
@@ -114,6 +119,7 @@ private:
     PatchMap patchMap_;
     int baseFaces_ = 0;
     bool fastEvaluation_ = true;
+    bool fitRegular_ = true;
 };
 
 // Everything one evaluation gives: position and derivatives, UV and its
