@@ -172,6 +172,10 @@ struct Tessellator::Impl {
     const Subdivision& sd;
     Displacement disp;
     int nF = 0, nE = 0;
+    // One-shot (tessellate()): face interiors are written straight into the
+    // output streams, not cached (and copied there later); the next run()
+    // re-evaluates them.
+    bool oneShot = false;
 
     struct Key {
         int32_t face, corner, primary, baseVertex;
@@ -318,11 +322,42 @@ struct Tessellator::Impl {
         }
     }
 
-    static void evalPoint(const FaceEvaluator& ev, int f, double u, double v, const Displacement& disp,
-                          VertexData& out) {
+    template <class Out>
+    static void evalPoint(const FaceEvaluator& ev, int f, double u, double v, const Displacement& disp, Out&& out) {
         SurfacePoint sp;
         evalSurface(ev, u, v, disp, sp, true);
         store(out, f, u, v, sp.P, sp.N, sp.T, sp.uv, sp.offset);
+    }
+
+    // The output streams, and one vertex of them with its position id: where
+    // a one-shot run stores face interiors (the conversions of the cached
+    // VertexData and phase D's copy, in one step: the same bits).
+    struct Streams {
+        glm::dvec3* P;
+        glm::vec3* N;
+        glm::vec4* T;
+        glm::vec2* UV;
+        int32_t* face;
+        glm::vec2* param;
+        float* offset;
+        int32_t* pos;
+    };
+    struct OutVertex {
+        const Streams* s;
+        int32_t idx, pos;
+    };
+    static void store(const OutVertex& o, int f, double u, double v, const glm::dvec3& P, const glm::dvec3& N,
+                      const glm::dvec4& T, const glm::dvec2& uv, double offset) {
+        VertexData d;
+        store(d, f, u, v, P, N, T, uv, offset);
+        o.s->P[o.idx] = d.P;
+        o.s->N[o.idx] = d.N;
+        o.s->T[o.idx] = d.T;
+        o.s->UV[o.idx] = d.UV;
+        o.s->face[o.idx] = d.face;
+        o.s->param[o.idx] = d.param;
+        o.s->offset[o.idx] = d.offset;
+        o.s->pos[o.idx] = o.pos;
     }
 
     // A surface point as the output keeps it (attributes in float).
@@ -395,6 +430,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     // ---- the blocks this run writes, placed before the parallel phases ----
     I.points.compact({&I.ownerPts, &I.sidePts, &I.interiorPts});
     I.facetPool.compact({&I.facetBlocks});
+    struct Counts {
+        int nb = 0, ni = 0, nt = 0;
+    };
+    std::vector<Counts> counts(nF);  // of the faces whose interior is (re)evaluated
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;
         auto fe = L.GetFaceEdges(f);
@@ -407,8 +446,12 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         if (interiorWork[f]) {
             Bfr::Tessellation tess(sd.factory().GetFaceParameterization(f), newLen[f], newSig.data() + I.sigOff(f),
                                    topts);
-            I.points.place(I.interiorPts[f], tess.GetNumCoords() - tess.GetNumBoundaryCoords());
-            I.facetPool.place(I.facetBlocks[f], 3 * static_cast<size_t>(tess.GetNumFacets()));
+            Counts& c = counts[f];
+            c.nb = tess.GetNumBoundaryCoords();
+            c.ni = tess.GetNumCoords() - c.nb;
+            c.nt = tess.GetNumFacets();
+            if (!I.oneShot) I.points.place(I.interiorPts[f], c.ni);
+            I.facetPool.place(I.facetBlocks[f], 3 * static_cast<size_t>(c.nt));
         }
     }
     I.points.commit();
@@ -428,6 +471,117 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         coords.resize(2 * static_cast<size_t>(tess.GetNumCoords()));
         tess.GetCoords(coords.data());
     };
+
+    // Every face with work is bound first (in parallel), so that the counts
+    // of the faces whose interior changes are known, as the numbering needs
+    // them, before anything is evaluated. (A face that fails to bind keeps
+    // its old counts, none for a fresh one, as it did before.)
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, nF, 4), [&](const tbb::blocked_range<int>& r) {
+            for (int f = r.begin(); f != r.end(); ++f)
+                if (work[f] || sideWork[f]) I.evaluator(f);
+        });
+    });
+    for (int f = 0; f < nF; ++f)
+        if (interiorWork[f] && I.evalBound[f] == 1) {
+            Impl::FaceCache& fc = I.faces[f];
+            fc.nb = counts[f].nb;
+            fc.ni = counts[f].ni;
+            fc.nt = counts[f].nt;
+        }
+
+    // ---- phase C: output numbering in face order (serial, per face and corner) ----
+    // Each output vertex is created by the first face (in face order) that
+    // emits it: a corner key, an edge block (owner or seam side) or its own
+    // interior. This pass only decides who creates what at which index (it
+    // needs only the faces' counts, set above); the vertices themselves are
+    // written in parallel: interiors of a one-shot run in phase A, the rest
+    // in phase D.
+    TessMesh& out = mesh_;
+    // Cleared, not replaced: a run after the first reuses the capacity
+    // (no fresh pages to fault in for a camera move).
+    out.P.clear(); out.N.clear(); out.T.clear(); out.UV.clear(); out.face.clear(); out.param.clear();
+    out.posId.clear(); out.offset.clear(); out.indices.clear();
+    out.faceTriStart.assign(nF + 1, 0);
+    out.faceVertStart.assign(nF + 1, 0);
+    std::vector<int32_t> keyOut(I.keys.size(), -1), keyPos(I.keys.size(), -1), keyMaker(I.keys.size(), -1);
+    std::vector<int32_t> basePos(L.GetNumVertices(), -1);
+    std::vector<int32_t> ownerOut(I.nE, -1), sideOut(I.sides.size(), -1), edgePos(I.nE, -1);
+    std::vector<int32_t> ownerMaker(I.nE, -1), sideMaker(I.sides.size(), -1);
+    std::vector<int32_t> interiorStart(nF, 0), interiorPos(nF, 0);
+    int32_t nextPos = 0, nextVert = 0;
+    for (int f = 0; f < nF; ++f) {
+        out.faceVertStart[f] = static_cast<uint32_t>(nextVert);
+        out.faceTriStart[f + 1] = out.faceTriStart[f];
+        if (!sd.faceHasLimit(f) || dropped(f)) continue;
+        const Impl::FaceCache& fc = I.faces[f];
+        auto fe = L.GetFaceEdges(f);
+        const int n = fe.size();
+        const int* sig = newSig.data() + I.sigOff(f);
+        for (int i = 0; i < n; ++i) {
+            int32_t k = I.faceKey[I.cornerOff[f] + i];
+            if (keyOut[k] < 0) {
+                int32_t v = I.keys[k].baseVertex;
+                if (basePos[v] < 0) basePos[v] = nextPos++;
+                keyOut[k] = nextVert++;
+                keyPos[k] = basePos[v];
+                keyMaker[k] = f;
+            }
+        }
+        for (int i = 0; i < n; ++i) {
+            const int e = fe[i], r = sig[i];
+            if (r <= 1) continue;
+            int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+            int32_t& start = side >= 0 ? sideOut[side] : ownerOut[e];
+            if (start >= 0) continue;
+            if (edgePos[e] < 0) {
+                edgePos[e] = nextPos;
+                nextPos += r - 1;
+            }
+            start = nextVert;
+            nextVert += r - 1;
+            (side >= 0 ? sideMaker[side] : ownerMaker[e]) = f;
+        }
+        interiorStart[f] = nextVert;
+        interiorPos[f] = nextPos;
+        nextVert += fc.ni;
+        nextPos += fc.ni;
+        out.faceTriStart[f + 1] = out.faceTriStart[f] + fc.nt;
+    }
+    out.faceVertStart[nF] = static_cast<uint32_t>(nextVert);
+
+    const size_t nv = static_cast<size_t>(nextVert);
+    // The streams are zeroed by resize() (std::vector value-initialises), a
+    // serial pass over 104 bytes per vertex: the nine run side by side.
+    const size_t ni3 = 3 * static_cast<size_t>(out.faceTriStart[nF]);
+    arena.execute([&] {
+        tbb::parallel_invoke([&] { out.P.resize(nv); }, [&] { out.N.resize(nv); }, [&] { out.T.resize(nv); },
+                             [&] { out.UV.resize(nv); }, [&] { out.face.resize(nv); }, [&] { out.param.resize(nv); },
+                             [&] { out.offset.resize(nv); }, [&] { out.posId.resize(nv); },
+                             [&] { out.indices.resize(ni3); });
+    });
+    out.numPositions = nextPos;
+    // The streams' pointers held in locals: through out.X[i] every store
+    // could move the other vectors' data pointers, so each would be reloaded.
+    glm::dvec3* const oP = out.P.data();
+    glm::vec3* const oN = out.N.data();
+    glm::vec4* const oT = out.T.data();
+    glm::vec2* const oUV = out.UV.data();
+    int32_t* const oFace = out.face.data();
+    glm::vec2* const oParam = out.param.data();
+    float* const oOffset = out.offset.data();
+    int32_t* const oPos = out.posId.data();
+    auto put = [=](int32_t i, const VertexData& d, int32_t pos) {
+        oP[i] = d.P;
+        oN[i] = d.N;
+        oT[i] = d.T;
+        oUV[i] = d.UV;
+        oFace[i] = d.face;
+        oParam[i] = d.param;
+        oOffset[i] = d.offset;
+        oPos[i] = pos;
+    };
+    const Impl::Streams streams{oP, oN, oT, oUV, oFace, oParam, oOffset, oPos};
 
     // ---- phase A: primary corners, owner edge blocks, interiors ----
     auto phaseA = [&](int f) {
@@ -465,10 +619,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         if (interiorWork[f]) {
             std::copy(sig, sig + newLen[f], I.cachedSig.data() + I.sigOff(f));
             I.sigLen[f] = newLen[f];
-            fc.nb = nb;
-            fc.ni = nc - nb;
-            fc.nt = tess.GetNumFacets();
-            VertexData* interior = I.points.at(I.interiorPts[f]);
+            assert(fc.nb == nb && fc.ni == nc - nb && fc.nt == tess.GetNumFacets());
+            VertexData* interior = I.oneShot ? nullptr : I.points.at(I.interiorPts[f]);
+            // Cached, or (one-shot) straight into the output.
+            auto intoOutput = [&](int c) { return Impl::OutVertex{&streams, interiorStart[f] + c, interiorPos[f] + c}; };
             std::vector<int>& order = orderBuf.local();
             std::vector<double>& sorted = sortedBuf.local();
             if (opts.batch && ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order)) {
@@ -477,11 +631,17 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                     sorted[2 * c] = coords[2 * (nb + order[c])];
                     sorted[2 * c + 1] = coords[2 * (nb + order[c]) + 1];
                 }
-                Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp, true,
-                                 [&](int c) -> VertexData& { return interior[order[c]]; });
+                if (I.oneShot)
+                    Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp, true, [&](int c) { return intoOutput(order[c]); });
+                else
+                    Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp, true,
+                                     [&](int c) -> VertexData& { return interior[order[c]]; });
             } else {
-                Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp, opts.batch,
-                                 [&](int c) -> VertexData& { return interior[c]; });
+                if (I.oneShot)
+                    Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp, opts.batch, intoOutput);
+                else
+                    Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp, opts.batch,
+                                     [&](int c) -> VertexData& { return interior[c]; });
             }
             count += fc.ni;
             tess.GetFacets(I.facetPool.at(I.facetBlocks[f]));
@@ -563,96 +723,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         }
     for (int64_t c : evaluated) st.pointsEvaluated += c;
 
-    // ---- phase C: output numbering in face order (serial, per face and corner) ----
-    // Each output vertex is created by the first face (in face order) that
-    // emits it: a corner key, an edge block (owner or seam side) or its own
-    // interior. This pass only decides who creates what at which index; the
-    // vertices themselves are written in parallel in phase D.
-    TessMesh& out = mesh_;
-    // Cleared, not replaced: a run after the first reuses the capacity
-    // (no fresh pages to fault in for a camera move).
-    out.P.clear(); out.N.clear(); out.T.clear(); out.UV.clear(); out.face.clear(); out.param.clear();
-    out.posId.clear(); out.offset.clear(); out.indices.clear();
-    out.faceTriStart.assign(nF + 1, 0);
-    out.faceVertStart.assign(nF + 1, 0);
-    std::vector<int32_t> keyOut(I.keys.size(), -1), keyPos(I.keys.size(), -1), keyMaker(I.keys.size(), -1);
-    std::vector<int32_t> basePos(L.GetNumVertices(), -1);
-    std::vector<int32_t> ownerOut(I.nE, -1), sideOut(I.sides.size(), -1), edgePos(I.nE, -1);
-    std::vector<int32_t> ownerMaker(I.nE, -1), sideMaker(I.sides.size(), -1);
-    std::vector<int32_t> interiorStart(nF, 0), interiorPos(nF, 0);
-    int32_t nextPos = 0, nextVert = 0;
-    for (int f = 0; f < nF; ++f) {
-        out.faceVertStart[f] = static_cast<uint32_t>(nextVert);
-        out.faceTriStart[f + 1] = out.faceTriStart[f];
-        if (!sd.faceHasLimit(f) || dropped(f)) continue;
-        const Impl::FaceCache& fc = I.faces[f];
-        auto fe = L.GetFaceEdges(f);
-        const int n = fe.size();
-        const int* sig = newSig.data() + I.sigOff(f);
-        for (int i = 0; i < n; ++i) {
-            int32_t k = I.faceKey[I.cornerOff[f] + i];
-            if (keyOut[k] < 0) {
-                int32_t v = I.keys[k].baseVertex;
-                if (basePos[v] < 0) basePos[v] = nextPos++;
-                keyOut[k] = nextVert++;
-                keyPos[k] = basePos[v];
-                keyMaker[k] = f;
-            }
-        }
-        for (int i = 0; i < n; ++i) {
-            const int e = fe[i], r = sig[i];
-            if (r <= 1) continue;
-            int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
-            int32_t& start = side >= 0 ? sideOut[side] : ownerOut[e];
-            if (start >= 0) continue;
-            if (edgePos[e] < 0) {
-                edgePos[e] = nextPos;
-                nextPos += r - 1;
-            }
-            start = nextVert;
-            nextVert += r - 1;
-            (side >= 0 ? sideMaker[side] : ownerMaker[e]) = f;
-        }
-        interiorStart[f] = nextVert;
-        interiorPos[f] = nextPos;
-        nextVert += fc.ni;
-        nextPos += fc.ni;
-        out.faceTriStart[f + 1] = out.faceTriStart[f] + fc.nt;
-    }
-    out.faceVertStart[nF] = static_cast<uint32_t>(nextVert);
-
-    // ---- phase D: each face writes the vertices it created and its triangles ----
-    const size_t nv = static_cast<size_t>(nextVert);
-    // The streams are zeroed by resize() (std::vector value-initialises), a
-    // serial pass over 104 bytes per vertex: the nine run side by side.
-    const size_t ni3 = 3 * static_cast<size_t>(out.faceTriStart[nF]);
-    arena.execute([&] {
-        tbb::parallel_invoke([&] { out.P.resize(nv); }, [&] { out.N.resize(nv); }, [&] { out.T.resize(nv); },
-                             [&] { out.UV.resize(nv); }, [&] { out.face.resize(nv); }, [&] { out.param.resize(nv); },
-                             [&] { out.offset.resize(nv); }, [&] { out.posId.resize(nv); },
-                             [&] { out.indices.resize(ni3); });
-    });
-    out.numPositions = nextPos;
-    // The streams' pointers held in locals: through out.X[i] every store
-    // could move the other vectors' data pointers, so each would be reloaded.
-    glm::dvec3* const oP = out.P.data();
-    glm::vec3* const oN = out.N.data();
-    glm::vec4* const oT = out.T.data();
-    glm::vec2* const oUV = out.UV.data();
-    int32_t* const oFace = out.face.data();
-    glm::vec2* const oParam = out.param.data();
-    float* const oOffset = out.offset.data();
-    int32_t* const oPos = out.posId.data();
-    auto put = [=](int32_t i, const VertexData& d, int32_t pos) {
-        oP[i] = d.P;
-        oN[i] = d.N;
-        oT[i] = d.T;
-        oUV[i] = d.UV;
-        oFace[i] = d.face;
-        oParam[i] = d.param;
-        oOffset[i] = d.offset;
-        oPos[i] = pos;
-    };
+    // ---- phase D: each face writes the vertices it created (but a one-shot
+    // run's interiors, written in phase A) and its triangles ----
     tbb::enumerable_thread_specific<std::vector<int32_t>> ringBuf;
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<int>(0, nF, 8), [&](const tbb::blocked_range<int>& range) {
@@ -683,8 +755,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                     }
                     b += r;
                 }
-                const VertexData* interior = I.points.at(I.interiorPts[f]);
-                for (int c = 0; c < fc.ni; ++c) put(interiorStart[f] + c, interior[c], interiorPos[f] + c);
+                if (!I.oneShot) {
+                    const VertexData* interior = I.points.at(I.interiorPts[f]);
+                    for (int c = 0; c < fc.ni; ++c) put(interiorStart[f] + c, interior[c], interiorPos[f] + c);
+                }
                 const int* facets = I.facetPool.at(I.facetBlocks[f]);
                 uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
                 for (int k = 0; k < 3 * fc.nt; ++k) {
@@ -694,6 +768,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             }
         });
     });
+    if (I.oneShot) {  // nothing of the interiors is cached: a later run evaluates them
+        for (Impl::FaceCache& fc : I.faces) fc.valid = false;
+        I.oneShot = false;
+    }
     lastEvaluated_ = st.pointsEvaluated;
     st.milliseconds = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (stats) *stats = st;
@@ -703,6 +781,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
 TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displacement& disp, const TessOptions& opts,
                     TessStats* stats) {
     Tessellator t(sd, disp);
+    t.impl_->oneShot = true;
     t.run(rates, opts, stats);
     return t.takeMesh();
 }

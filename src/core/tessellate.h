@@ -105,6 +105,8 @@ public:
     void clearCache();
 
 private:
+    friend TessMesh tessellate(const Subdivision&, const TessRates&, const Displacement&, const TessOptions&,
+                               TessStats*);
     struct Impl;
     std::unique_ptr<Impl> impl_;
     TessMesh mesh_;
