@@ -6,7 +6,8 @@
 //   TessellateDisplace   - tessellate + displace + normals + tangents
 //                          (PerPoint: without the batch path; BfrOnly:
 //                          without subdisp's patch kernels; NoFit: boundary
-//                          patches on Bfr, as before they were fitted)
+//                          patches on Bfr, as before they were fitted;
+//                          Cached: through Tessellator::run, which caches)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   RegularKernelRows    - the bicubic kernels with and without row-cache hits
 //   BindFaces            - binding every face (Bfr surfaces, patch points,
@@ -135,6 +136,23 @@ void TessellateDisplaceBfrOnly(benchmark::State& state) {
     tessellateLoop(state, *slow, to);
 }
 BENCHMARK(TessellateDisplaceBfrOnly)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Before/after the one-shot path of tessellate() (interiors straight into
+// the output): the same fresh tessellation through Tessellator::run, which
+// caches every point for later runs and copies it out.
+void TessellateDisplaceCached(benchmark::State& state) {
+    Fixture& fx = fixture();
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    size_t nv = 0;
+    for (auto _ : state) {
+        Tessellator t(*fx.sd, fx.ps.displacement());
+        nv = t.run(fx.adaptive.rates, to).numVertices();
+        benchmark::DoNotOptimize(t.mesh().P.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
+}
+BENCHMARK(TessellateDisplaceCached)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Before/after fitting plain B-spline points to the regular patches Bfr
 // evaluates with a boundary basis (the default scene's UV seams: 188 faces).
