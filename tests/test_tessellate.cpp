@@ -178,6 +178,40 @@ TEST(Tessellate, HolesAndDroppedFacesEmitNothing) {
     EXPECT_EQ(d.numTriangles(), tm.numTriangles() - 32);
 }
 
+// A face of many sides (more than a byte of rates): its rates, their count
+// and the cache keyed by them hold every side.
+TEST(Tessellator, AFaceOfThreeHundredSidesTessellatesWhole) {
+    ControlMesh m;
+    const int n = 300;
+    for (int i = 0; i < n; ++i) {
+        const double a = 2 * M_PI * i / n;
+        m.positions.push_back({std::cos(a), std::sin(a), 0.1 * std::sin(3 * a)});
+        m.faceVerts.push_back(i);
+    }
+    m.faceSizes.push_back(n);
+    auto sd = test::makeSubdivision(m);
+    ASSERT_TRUE(sd);
+    for (int rate : {1, 2, 3}) {
+        // Edge rates that differ along the rim: each side must get its own.
+        TessRates r = uniformRates(*sd, rate);
+        int64_t rim = 0;
+        for (int e = 0; e < sd->numEdges(); ++e) {
+            r.edge[e] = rate + e % 3;
+            rim += r.edge[e];
+        }
+        TessMesh a = tessellate(*sd, r, Displacement{});
+        EXPECT_TRUE(allFinite(a)) << "rate " << rate;
+        EXPECT_EQ(countBoundaryEdges(a), rim) << "rate " << rate;
+        Tessellator inc(*sd, Displacement{});
+        const TessMesh& b = inc.run(r);
+        ASSERT_EQ(a.numVertices(), b.numVertices()) << "rate " << rate;
+        EXPECT_EQ(a.indices, b.indices) << "rate " << rate;
+        TessStats again;
+        inc.run(r, {}, &again);
+        EXPECT_EQ(again.pointsEvaluated, 0) << "rate " << rate;
+    }
+}
+
 // Rates that grow at every run move every cached block to the end of the
 // pool; the pool is compacted (bounded by a small multiple of what the run
 // needs) and the output stays the bits of a fresh tessellation.

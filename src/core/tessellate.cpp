@@ -204,7 +204,7 @@ struct Tessellator::Impl {
     // A face's rates in Bfr's layout (faceRates) live at sigOff(f), at most
     // n + 2 of them for an n-sided face.
     std::vector<int> cachedSig;   // the rates the face's interior was evaluated at
-    std::vector<uint8_t> sigLen;  // per face, 0 = none
+    std::vector<int32_t> sigLen;  // per face, 0 = none
     size_t sigOff(int f) const { return cornerOff[f] + 2 * static_cast<size_t>(f); }
 
     struct FaceCache {
@@ -402,7 +402,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     // ---- which faces have work: interior (rates changed), owned corners, owned edges ----
     std::vector<uint8_t> work(nF, 0), sideWork(nF, 0), interiorWork(nF, 0);
     std::vector<int> newSig(I.cachedSig.size());  // layout of Impl::sigOff
-    std::vector<uint8_t> newLen(nF, 0);
+    std::vector<int32_t> newLen(nF, 0);
     for (int f = 0; f < nF; ++f) {
         if (!sd.faceHasLimit(f)) { ++st.facesWithoutLimit; continue; }
         if (dropped(f)) ++st.facesDropped;
@@ -410,7 +410,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         auto fe = L.GetFaceEdges(f);
         const int n = fe.size();
         int* sig = newSig.data() + I.sigOff(f);
-        newLen[f] = static_cast<uint8_t>(faceRates(sd, rates, f, sig));
+        newLen[f] = faceRates(sd, rates, f, sig);
         const int* old = I.cachedSig.data() + I.sigOff(f);
         const bool same = I.faces[f].valid && I.sigLen[f] == newLen[f] && std::equal(sig, sig + newLen[f], old);
         if (!dropped(f) && !same) work[f] = interiorWork[f] = 1;
