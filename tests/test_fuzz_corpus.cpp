@@ -146,3 +146,28 @@ TEST(FuzzRegressions, AUVValueSharedBetweenVerticesIsSplit) {
     EXPECT_EQ(splitSharedUVs(q), 0);
     EXPECT_EQ(q.uvs, uvs);
 }
+
+// Found by fuzz_obj: two faces sharing both edges at a corner inside a
+// non-manifold vertex (a valence-2 fan; the vertex as a whole has four
+// edges), with a boundary and creases on those edges, made OpenSubdiv
+// 3.5.0's Bfr crash (SEGV in Vtr::Level::findEdge under
+// IrregularPatchBuilder::Build) -- the valence-2 bug bfrUnsafeFaces()
+// already refuses, which now also looks for such fans. One error line.
+TEST(FuzzRegressions, AValence2FanInANonManifoldVertexIsRefused) {
+    auto r = readMesh(kFuzzDir + "/regressions/obj/val2_fan_nonmanifold_crease_minimal.obj");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    auto sd = Subdivision::create(r->mesh);
+    ASSERT_FALSE(sd.ok());
+    EXPECT_NE(sd.error().message.find("val2_fan_nonmanifold_crease_minimal.obj: faces 1, 2: a valence-2"),
+              std::string::npos)
+        << sd.error().message;
+    EXPECT_EQ(sd.error().message.find('\n'), std::string::npos);
+    // Without the creases Bfr evaluates it, and it is accepted.
+    ControlMesh m = r->mesh;
+    m.creases.clear();
+    auto ok = Subdivision::create(m);
+    ASSERT_TRUE(ok.ok()) << ok.error().message;
+    TessMesh tm = tessellate(*ok.value(), uniformRates(*ok.value(), 3), Displacement{});
+    EXPECT_TRUE(allFinite(tm));
+    EXPECT_GT(tm.numTriangles(), 0u);
+}

@@ -150,7 +150,18 @@ std::vector<int> bfrUnsafeFaces(const Far::TopologyLevel& L) {
         auto fv = L.GetFaceVertices(f);
         bool val2 = false, boundary = false, sharp = false;
         for (int v : fv) val2 |= !L.IsVertexBoundary(v) && L.GetVertexEdges(v).size() == 2;
-        for (int e : L.GetFaceEdges(f)) boundary |= L.IsEdgeBoundary(e);
+        // The same corner inside a non-manifold vertex (fuzz_obj): the face's
+        // two edges at a corner both border one other face, a valence-2 fan.
+        auto fe = L.GetFaceEdges(f);
+        const int n = fe.size();
+        for (int i = 0; i < n && !val2; ++i) {
+            const int a = fe[(i + n - 1) % n], b = fe[i];  // the edges at corner i
+            auto fa = L.GetEdgeFaces(a), fb = L.GetEdgeFaces(b);
+            if (fa.size() != 2 || fb.size() != 2 || L.IsEdgeNonManifold(a) || L.IsEdgeNonManifold(b)) continue;
+            const int ga = fa[0] == f ? fa[1] : fa[0], gb = fb[0] == f ? fb[1] : fb[0];
+            val2 = ga == gb && ga != f;
+        }
+        for (int e : fe) boundary |= L.IsEdgeBoundary(e);
         if (!val2 || !boundary) continue;
         for (int v : fv)
             for (int g : L.GetVertexFaces(v))
