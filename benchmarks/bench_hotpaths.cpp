@@ -121,15 +121,19 @@ void TessellateDisplacePerPoint(benchmark::State& state) {
 }
 BENCHMARK(TessellateDisplacePerPoint)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The fixture's patch-level subdivision refined again, with one of its
+// evaluation switches off: the "before" of a benchmark pair.
+std::unique_ptr<Subdivision> withSwitchOff(void (Subdivision::*set)(bool)) {
+    Fixture& fx = fixture();
+    auto s = Subdivision::refined(*fx.ps.subdivision, fx.sd->patchLevel());
+    (s.value().get()->*set)(false);
+    return std::move(s.value());
+}
+
 // Before/after the regular-patch kernels: the per-point tessellation with
 // every point through Bfr's general evaluation.
 void TessellateDisplaceBfrOnly(benchmark::State& state) {
-    Fixture& fx = fixture();
-    static std::unique_ptr<Subdivision> slow = [&] {
-        auto s = Subdivision::refined(*fx.ps.subdivision, fx.sd->patchLevel());
-        s.value()->setFastEvaluation(false);
-        return std::move(s.value());
-    }();
+    static std::unique_ptr<Subdivision> slow = withSwitchOff(&Subdivision::setFastEvaluation);
     TessOptions to;
     to.threads = static_cast<int>(state.range(0));
     to.batch = false;  // per point, as TessellateDisplacePerPoint: only the kernels differ
@@ -157,12 +161,7 @@ BENCHMARK(TessellateDisplaceCached)->Arg(1)->Unit(benchmark::kMillisecond)->UseR
 // Before/after fitting plain B-spline points to the regular patches Bfr
 // evaluates with a boundary basis (the default scene's UV seams: 188 faces).
 void TessellateDisplaceNoFit(benchmark::State& state) {
-    Fixture& fx = fixture();
-    static std::unique_ptr<Subdivision> noFit = [&] {
-        auto s = Subdivision::refined(*fx.ps.subdivision, fx.sd->patchLevel());
-        s.value()->setFitRegularPatches(false);
-        return std::move(s.value());
-    }();
+    static std::unique_ptr<Subdivision> noFit = withSwitchOff(&Subdivision::setFitRegularPatches);
     TessOptions to;
     to.threads = static_cast<int>(state.range(0));
     tessellateLoop(state, *noFit, to);
