@@ -12,6 +12,13 @@ set_target_properties(OpenSubdiv::osdCPU PROPERTIES
   IMPORTED_LOCATION "${OSD_CPU_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${OSD_INCLUDE_DIR}")
 find_library(OSD_GPU_LIBRARY NAMES osdGPU)
+if(OSD_GPU_LIBRARY)
+  # The GLSL patch shader sources of the hardware-tessellation backend.
+  add_library(OpenSubdiv::osdGPU UNKNOWN IMPORTED)
+  set_target_properties(OpenSubdiv::osdGPU PROPERTIES
+    IMPORTED_LOCATION "${OSD_GPU_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${OSD_INCLUDE_DIR}")
+endif()
 
 find_package(OpenMesh REQUIRED)          # OpenMeshCore target
 find_package(glm REQUIRED)
@@ -25,6 +32,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(embree 3 REQUIRED)
 
 if(SUBDISP_BUILD_RENDER)
+  if(NOT OSD_GPU_LIBRARY)
+    message(FATAL_ERROR "libosdGPU (Debian package libosd-dev) is needed by the renderer")
+  endif()
   pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
   pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
   find_package(glfw3 REQUIRED)

@@ -10,6 +10,7 @@ void deleteFramebuffer(GLuint n) { glDeleteFramebuffers(1, &n); }
 void deleteRenderbuffer(GLuint n) { glDeleteRenderbuffers(1, &n); }
 void deleteProgram(GLuint n) { glDeleteProgram(n); }
 void deleteShader(GLuint n) { glDeleteShader(n); }
+void deleteQuery(GLuint n) { glDeleteQueries(1, &n); }
 }  // namespace detail
 
 namespace {
@@ -83,6 +84,13 @@ Result<Framebuffer> createFramebuffer() {
     Framebuffer f(n);
     if (!n || !takeErrors().empty()) return Error{"cannot create a GL framebuffer"};
     return f;
+}
+
+Result<Query> createQuery(GLenum target) {
+    GLuint n = 0;
+    glCreateQueries(target, 1, &n);
+    if (!n) return Error{"cannot create a GL query"};
+    return Query(n);
 }
 
 Result<Renderbuffer> createRenderbuffer(GLenum format, int width, int height, int samples) {

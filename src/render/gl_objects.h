@@ -58,6 +58,7 @@ void deleteFramebuffer(GLuint n);
 void deleteRenderbuffer(GLuint n);
 void deleteProgram(GLuint n);
 void deleteShader(GLuint n);
+void deleteQuery(GLuint n);
 }  // namespace detail
 
 using Buffer = Handle<detail::deleteBuffer>;
@@ -67,6 +68,7 @@ using Framebuffer = Handle<detail::deleteFramebuffer>;
 using Renderbuffer = Handle<detail::deleteRenderbuffer>;
 using Program = Handle<detail::deleteProgram>;
 using Shader = Handle<detail::deleteShader>;
+using Query = Handle<detail::deleteQuery>;
 
 // An immutable-storage buffer holding `bytes` bytes copied from `data`
 // (data may be null: uninitialised storage). flags as glNamedBufferStorage.
@@ -76,6 +78,8 @@ Result<VertexArray> createVertexArray();
 // storage yet; the caller allocates it with glTextureStorage*.
 Result<Texture> createTexture(GLenum target);
 Result<Framebuffer> createFramebuffer();
+// A query object of `target` (GL_PRIMITIVES_GENERATED, GL_TIME_ELAPSED, ...).
+Result<Query> createQuery(GLenum target);
 // Storage of `samples` (0 = single-sampled) samples of `format`.
 Result<Renderbuffer> createRenderbuffer(GLenum format, int width, int height, int samples);
 

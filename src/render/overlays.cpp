@@ -84,9 +84,9 @@ Result<TriangleTint> TriangleTint::upload(std::span<const float> categories) {
 
 Result<OverlayRenderer> OverlayRenderer::create(const RendererOptions& opts) {
     OverlayRenderer r;
-    auto l = buildProgram(ProgramDesc{"lines.vert", "lines.frag", {}, opts.shaderDir});
+    auto l = buildProgram(ProgramDesc{"lines.vert", "lines.frag", {}, opts.shaderDir, "", ""});
     if (!l) return l.error();
-    auto t = buildProgram(ProgramDesc{"surface.vert", "tint.frag", {}, opts.shaderDir});
+    auto t = buildProgram(ProgramDesc{"surface.vert", "tint.frag", {}, opts.shaderDir, "", ""});
     if (!t) return t.error();
     r.lines_ = std::move(l.value());
     r.tint_ = std::move(t.value());

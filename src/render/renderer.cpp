@@ -107,14 +107,24 @@ struct Renderer::Impl {
     std::map<std::string, gl::Program> programs;
     gl::VertexArray emptyVao;
 
-    Result<GLuint> program(const std::string& vert, const std::string& frag, const ShaderDefines& defines) {
-        std::string key = vert + "|" + frag;
+    int64_t lastPrimitives = -1;
+
+    Result<GLuint> program(const std::string& vert, const std::string& frag, const ShaderDefines& defines,
+                           bool tessellated = false) {
+        std::string key = vert + "|" + frag + (tessellated ? "|tess" : "");
         for (const auto& [k, v] : defines) key += "|" + k + "=" + v;
         auto it = programs.find(key);
         if (it != programs.end()) return it->second.id();
-        auto p = buildProgram(ProgramDesc{vert, frag, defines, dir});
+        ProgramDesc desc{vert, frag, defines, dir, "", ""};
+        if (tessellated) {
+            desc.tessControl = "patch.tesc";
+            desc.tessEval = "patch.tese";
+        }
+        auto p = buildProgram(desc);
         if (!p) return p.error();
         GLuint id = p->id();
+        // OpenSubdiv declares its patch-parameter buffer without a binding.
+        if (tessellated) glProgramUniform1i(id, glGetUniformLocation(id, "OsdPatchParamBuffer"), 8);
         programs.emplace(key, std::move(p.value()));
         return id;
     }
@@ -154,14 +164,22 @@ Status Renderer::prepare(const DrawInputs& in, const RenderSettings& s) {
     if (auto p = impl_->program("background.vert", "background.frag", Impl::backgroundDefines(in)); !p)
         return p.error();
     if (auto p = impl_->program("surface.vert", "surface.frag", Impl::surfaceDefines(in, s)); !p) return p.error();
+    if (in.patches)
+        if (auto p = impl_->program("patch.vert", "surface.frag", Impl::surfaceDefines(in, s), true); !p)
+            return p.error();
     if (s.wireframe)
         if (auto p = impl_->program("surface.vert", "wireframe.frag", {}); !p) return p.error();
     return okStatus();
 }
 
 Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
-    if (s.mode == RenderMode::Parallax && in.mesh && !in.height)
+    if (s.mode == RenderMode::Parallax && (in.mesh || in.patches) && !in.height)
         return Error{"parallax mode needs a height map (none was given)"};
+    if (in.patches && s.mode == RenderMode::Displaced && !in.height)
+        return Error{"displacing GPU patches needs a height map (none was given)"};
+    if (in.patches && !(s.tessEdgePx > 0.0f))
+        return Error{"the tessellated edge length must be > 0 pixels"};
+    impl_->lastPrimitives = -1;
     if (Status st = prepare(in, s); !st) return st;
     gl::takeErrors();
     const Camera& cam = in.camera;
@@ -226,13 +244,34 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
     }
 
     // ---- surface ----
-    if (in.mesh && in.mesh->numTriangles() > 0) {
-        auto p = impl_->program("surface.vert", "surface.frag", Impl::surfaceDefines(in, s));
+    const bool patches = in.patches && in.patches->numPatches() > 0;
+    if (patches || (in.mesh && in.mesh->numTriangles() > 0)) {
+        auto p = patches ? impl_->program("patch.vert", "surface.frag", Impl::surfaceDefines(in, s), true)
+                         : impl_->program("surface.vert", "surface.frag", Impl::surfaceDefines(in, s));
         if (!p) return p.error();
         U u{p.value()};
-        glm::dvec3 origin = in.mesh->origin();
+        glm::dvec3 origin = patches ? in.patches->origin() : in.mesh->origin();
         glm::mat4 vpm = viewProjection(cam, origin);
         u.m4("u_viewProj", vpm);
+        if (patches) {
+            u.m4("u_modelView", glm::mat4(cam.view() * glm::translate(glm::dmat4(1.0), origin)));
+            u.m4("u_projection", glm::mat4(cam.projection()));
+            u.f("u_tessLevel", std::max(vp[3], 1) / (2.0 * s.tessEdgePx));
+            u.i("u_fvarType", in.patches->fvarPatchType());
+            u.i("u_fvarStride", in.patches->fvarStride());
+            const bool displace = s.mode == RenderMode::Displaced;
+            u.b("u_displace", displace);
+            u.f("u_cullMargin", displace ? std::max(std::abs(in.height->scale * (in.height->minValue - in.height->midlevel)),
+                                                    std::abs(in.height->scale * (in.height->maxValue - in.height->midlevel)))
+                                         : 0.0);
+            if (displace) {
+                const HeightTexture& h = *in.height;
+                u.f("u_heightScale", h.scale);
+                u.f("u_heightMid", h.midlevel);
+                u.v2("u_heightTexel", glm::dvec2(1.0 / h.width, 1.0 / h.height));
+                glBindTextureUnit(4, h.texture.id());
+            }
+        }
         u.v3("u_eye", cam.eye - origin);
         u.f("u_exposure", s.exposure);
         u.b("u_encodeSrgb", s.encodeSrgb && s.debug == DebugView::None);
@@ -304,10 +343,27 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
             glPolygonOffset(1.0f, 1.0f);
         }
         glUseProgram(u.p);
-        in.mesh->draw();
+        if (patches) {
+            gl::Query q;
+            if (s.countPrimitives) {
+                auto made = gl::createQuery(GL_PRIMITIVES_GENERATED);
+                if (!made) return made.error();
+                q = std::move(made.value());
+                glBeginQuery(GL_PRIMITIVES_GENERATED, q.id());
+            }
+            in.patches->draw();
+            if (s.countPrimitives) {
+                glEndQuery(GL_PRIMITIVES_GENERATED);
+                GLuint64 n = 0;
+                glGetQueryObjectui64v(q.id(), GL_QUERY_RESULT, &n);
+                impl_->lastPrimitives = static_cast<int64_t>(n);
+            }
+        } else {
+            in.mesh->draw();
+        }
         glDisable(GL_POLYGON_OFFSET_FILL);
 
-        if (s.wireframe) {
+        if (s.wireframe && !patches) {
             auto wp = impl_->program("surface.vert", "wireframe.frag", {});
             if (!wp) return wp.error();
             U w{wp.value()};
@@ -327,5 +383,7 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
     for (GLuint unit = 0; unit < 8; ++unit) glBindTextureUnit(unit, 0);
     return gl::checkErrors("drawing");
 }
+
+int64_t Renderer::lastPrimitives() const { return impl_->lastPrimitives; }
 
 }  // namespace subdisp

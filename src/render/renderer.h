@@ -41,6 +41,7 @@
 #include "core/scene.h"
 #include "render/gl_objects.h"
 #include "render/gpu_mesh.h"
+#include "render/gpu_patches.h"
 #include "render/textures.h"
 
 namespace subdisp {
@@ -92,12 +93,22 @@ struct RenderSettings {
     // Debug "rates": per-triangle values of the mesh (GpuMesh::
     // setTriangleValues) mapped from [rateMin, rateMax] onto a colour ramp.
     float rateMin = 0, rateMax = 1;
+    // Hardware-tessellation backend (DrawInputs::patches): the target length
+    // of a tessellated edge on screen, in pixels (OpenSubdiv's screen-space
+    // factors); and whether to count the triangles it generates
+    // (Renderer::lastPrimitives; a query that waits for the GPU).
+    float tessEdgePx = 4.0f;
+    bool countPrimitives = false;
     bool clear = true;                       // clear colour/depth first
     glm::ivec2 viewport{0, 0};               // 0 = leave the current viewport
 };
 
 struct DrawInputs {
     const GpuMesh* mesh = nullptr;             // null: background only
+    // Set: draw these patches with the tessellation stages instead of
+    // `mesh` (Displaced mode displaces them with `height`, which it then
+    // needs; the other modes shade the undisplaced limit surface).
+    const GpuPatches* patches = nullptr;
     const Material* material = nullptr;        // null: a grey default
     const Environment* environment = nullptr;  // null or type None: no reflection, no background
     const HeightTexture* height = nullptr;     // needed by Parallax mode
@@ -126,6 +137,9 @@ public:
     // Draws into the currently bound framebuffer. Fails on a shader that
     // does not compile, Parallax mode without a height texture, GL errors.
     Status draw(const DrawInputs& in, const RenderSettings& settings);
+    // Triangles the last draw() of patches generated, when it was asked to
+    // count them (RenderSettings::countPrimitives); else -1.
+    int64_t lastPrimitives() const;
 
 private:
     Renderer();

@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include <opensubdiv/osd/glslPatchShaderSource.h>
+
 namespace subdisp {
 
 namespace fs = std::filesystem;
@@ -25,6 +27,20 @@ std::string shaderDirectory() {
 }
 
 namespace {
+
+// `#include "osd:NAME"`: OpenSubdiv's GLSL patch code
+// (Osd::GLSLPatchShaderSource): common, patch_basis, and the B-spline
+// patch's vertex and tessellation-control stages.
+bool osdSource(const std::string& name, std::string& text) {
+    using Src = OpenSubdiv::Osd::GLSLPatchShaderSource;
+    using Desc = OpenSubdiv::Far::PatchDescriptor;
+    if (name == "osd:common") text = Src::GetCommonShaderSource();
+    else if (name == "osd:patch_basis") text = Src::GetPatchBasisShaderSource();
+    else if (name == "osd:bspline.vert") text = Src::GetVertexShaderSource(Desc::REGULAR);
+    else if (name == "osd:bspline.tesc") text = Src::GetTessControlShaderSource(Desc::REGULAR);
+    else return false;
+    return true;
+}
 
 struct Preprocessor {
     std::string root;
@@ -71,6 +87,10 @@ struct Preprocessor {
             err = makeError(path, "cannot read shader");
             return false;
         }
+        return emitText(path, text, defines);
+    }
+
+    bool emitText(const std::string& path, const std::string& text, const ShaderDefines* defines) {
         int index = static_cast<int>(out.files.size());
         out.files.push_back(path);
         included.insert(fs::weakly_canonical(path).string());
@@ -104,6 +124,23 @@ struct Preprocessor {
                 if (malformed) {
                     err = makeError(path, lineNo, "malformed #include (want #include \"file.glsl\")");
                     return false;
+                }
+                if (target.rfind("osd:", 0) == 0) {  // OpenSubdiv's GLSL, from the library
+                    std::string generated;
+                    if (!osdSource(target, generated)) {
+                        err = makeError(path, lineNo, "cannot include \"" + target + "\": no such OpenSubdiv source");
+                        return false;
+                    }
+                    if (!included.count(target)) {
+                        included.insert(target);
+                        int next = static_cast<int>(out.files.size());
+                        out.text += "#line 1 " + std::to_string(next) + "\n";
+                        if (!emitText(target, generated, nullptr)) return false;
+                        out.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(index) + "\n";
+                    } else {
+                        out.text += "\n";
+                    }
+                    continue;
                 }
                 fs::path local = fs::path(path).parent_path() / target;
                 fs::path found = fs::exists(local) ? local : fs::path(root) / target;
@@ -224,15 +261,27 @@ Result<gl::Program> buildProgram(const ProgramDesc& desc) {
     if (!v) return v.error();
     auto f = compile(GL_FRAGMENT_SHADER, fsrc.value());
     if (!f) return f.error();
+    std::vector<gl::Shader> tess;
+    for (auto [stage, file] : {std::pair{GL_TESS_CONTROL_SHADER, &desc.tessControl},
+                               std::pair{GL_TESS_EVALUATION_SHADER, &desc.tessEval}}) {
+        if (file->empty()) continue;
+        auto src = loadShaderSource(dir, *file, desc.defines);
+        if (!src) return src.error();
+        auto t = compile(stage, src.value());
+        if (!t) return t.error();
+        tess.push_back(std::move(t.value()));
+    }
     GLuint name = glCreateProgram();
     gl::Program prog(name);
     if (!name) return Error{"cannot create a GL program"};
     glAttachShader(name, v->id());
+    for (const gl::Shader& t : tess) glAttachShader(name, t.id());
     glAttachShader(name, f->id());
     glLinkProgram(name);
     GLint ok = GL_FALSE;
     glGetProgramiv(name, GL_LINK_STATUS, &ok);
     glDetachShader(name, v->id());
+    for (const gl::Shader& t : tess) glDetachShader(name, t.id());
     glDetachShader(name, f->id());
     if (!ok) {
         GLint len = 0;

@@ -6,6 +6,9 @@
 // * The main file's first directive must be `#version ...`. The defines
 //   follow it, one `#define NAME VALUE` each, then `#line` restores the
 //   file's own numbering.
+// * `#include "osd:NAME"` is replaced by OpenSubdiv's GLSL patch code of
+//   that name (common, patch_basis, bspline.vert, bspline.tesc), taken
+//   from Osd::GLSLPatchShaderSource at run time.
 // * `#include "name.glsl"` (a line of its own) is replaced by that file,
 //   looked up relative to the including file's folder and then the shader
 //   root. Each file is included at most once per shader (include guards are
@@ -47,6 +50,8 @@ struct ProgramDesc {
     std::string vertex, fragment;  // file names inside dir
     ShaderDefines defines;
     std::string dir;               // "" = shaderDirectory()
+    // Optional tessellation stages (both or neither).
+    std::string tessControl, tessEval;
 };
 
 // Compiles and links. Errors: "FILE: cannot read shader", "FILE:LINE: ...

@@ -48,6 +48,9 @@ struct SilhouetteArgs {
     std::vector<std::string> methods{"displaced", "pom", "steep", "offset", "normal"};
     std::optional<int> msaa;
     bool noExtraViews = false;
+    double gpuEdgePx = 2.0;
+    int gpuIsolation = 3;
+    std::optional<int> gpuLevel;
 };
 
 struct View {
@@ -60,6 +63,7 @@ struct Method {
     RenderMode mode;
     ParallaxKind parallax = ParallaxKind::Occlusion;
     bool displacedGeometry;
+    bool gpu = false;  // the hardware-tessellation backend (OpenSubdiv patches)
 };
 
 struct Rendered {
@@ -131,7 +135,9 @@ Runner addSilhouette(CLI::App& app) {
         "  displaced  the adaptive displaced tessellation at --tolerance, analytic normals\n"
         "  pom        parallax occlusion mapping on the undisplaced limit surface (same height map)\n"
         "  steep      steep parallax mapping;  offset: offset-limited parallax mapping\n"
-        "  normal     normal mapping only\n\n"
+        "  normal     normal mapping only\n"
+        "  gpu        (not by default) hardware tessellation: OpenSubdiv's GLSL B-spline patches with\n"
+        "             screen-space factors (--gpu-edge-px) displaced in the evaluation shader\n\n"
         "Metrics (per view and method, against the reference):\n"
         "  iou            |A and B| / |A or B| of the coverage masks (coverage >= 0.5)\n"
         "  sym_diff_px    pixels covered by exactly one of the two\n"
@@ -151,9 +157,20 @@ Runner addSilhouette(CLI::App& app) {
     app.add_option("--reference-factor", a->referenceFactor,
                    "Reference tolerance = tolerance / this factor (default 4)")
         ->check(CLI::Range(1.0, 64.0));
-    app.add_option("--methods", a->methods, "Methods to compare (displaced, pom, steep, offset, normal)")
+    app.add_option("--methods", a->methods, "Methods to compare (displaced, pom, steep, offset, normal, gpu)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"displaced", "pom", "steep", "offset", "normal"}));
+        ->check(CLI::IsMember({"displaced", "pom", "steep", "offset", "normal", "gpu"}));
+    app.add_option("--gpu-edge-px", a->gpuEdgePx, "gpu method: target tessellated edge length on screen, pixels")
+        ->check(CLI::Range(0.25, 256.0))
+        ->capture_default_str();
+    app.add_option("--gpu-isolation", a->gpuIsolation, "gpu method: adaptive isolation level of the patches")
+        ->check(CLI::Range(1, 10))
+        ->capture_default_str();
+    app.add_option("--gpu-level", a->gpuLevel,
+                   "gpu method: cage refinement levels before the patches are built (smaller patches, so the\n"
+                   "GPU's cap of gl_MaxTessGenLevel/2 segments per patch edge is not reached; default: the\n"
+                   "adaptive rule's patch level, at least 2048 patches)")
+        ->check(CLI::Range(0, 4));
     app.add_option("--msaa", a->msaa, "MSAA samples (default: the scene's, else 4)")->check(CLI::Range(1, 64));
     app.add_option("--out", a->out, "Output directory")->capture_default_str();
 
@@ -210,7 +227,19 @@ Runner addSilhouette(CLI::App& app) {
             if (m == "steep") methods.push_back({m, RenderMode::Parallax, ParallaxKind::Steep, false});
             if (m == "offset") methods.push_back({m, RenderMode::Parallax, ParallaxKind::Offset, false});
             if (m == "normal") methods.push_back({m, RenderMode::NormalMap, ParallaxKind::Occlusion, false});
+            if (m == "gpu") methods.push_back({m, RenderMode::Displaced, ParallaxKind::Occlusion, false, true});
         }
+        std::optional<GpuPatches> gpuPatches;
+        for (const Method& m : methods)
+            if (m.gpu && !gpuPatches) {
+                GpuPatchesOptions po;
+                po.isolation = a->gpuIsolation;
+                auto cage = ps.patches(a->gpuLevel ? *a->gpuLevel : autoPatchLevel(*ps.subdivision));
+                if (!cage) return fail(where + ": " + cage.error().message);
+                auto g = GpuPatches::create(*cage.value(), po);
+                if (!g) return fail(where + ": " + g.error().message);
+                gpuPatches = std::move(g.value());
+            }
         const int msaa = a->msaa ? *a->msaa : std::max(1, ps.scene.msaa);
         RenderSettings baseSettings;
         baseSettings.parallaxShadows = ps.scene.parallaxShadows;
@@ -218,11 +247,17 @@ Runner addSilhouette(CLI::App& app) {
         if (ps.scene.normalMap == "on") baseSettings.normalMap = true;
         if (ps.scene.normalMap == "off") baseSettings.normalMap = false;
 
-        auto draw = [&](const TessMesh& mesh, const Camera& cam, RenderSettings rs) -> Result<Rendered> {
-            auto gm = GpuMesh::upload(mesh);
+        auto draw = [&](const TessMesh& mesh, const Camera& cam, RenderSettings rs,
+                        const GpuPatches* patches = nullptr) -> Result<Rendered> {
+            auto gm = GpuMesh::upload(patches ? TessMesh{} : mesh);
             if (!gm) return gm.error();
             DrawInputs in;
             in.mesh = &gm.value();
+            in.patches = patches;
+            if (patches) {
+                rs.tessEdgePx = static_cast<float>(a->gpuEdgePx);
+                rs.countPrimitives = true;
+            }
             in.material = &assets->material;
             in.environment = &assets->environment;
             in.height = assets->height ? &*assets->height : nullptr;
@@ -239,8 +274,9 @@ Runner addSilhouette(CLI::App& app) {
             r.display = toDisplay(img->color, true, rs.exposure);
             r.mask = maskFromCoverage(img->coverage);
             r.drawMs = img->drawMs;
-            r.vertices = mesh.numVertices();
-            r.triangles = mesh.numTriangles();
+            r.vertices = patches ? 0 : mesh.numVertices();  // the GPU's vertices are not shared: not counted
+            r.triangles = patches ? static_cast<size_t>(std::max<int64_t>(0, renderer->lastPrimitives()))
+                                  : mesh.numTriangles();
             return r;
         };
 
@@ -303,9 +339,9 @@ Runner addSilhouette(CLI::App& app) {
                 s.mode = m.mode;
                 s.parallax = m.parallax;
                 const SceneTessellation& geo = m.displacedGeometry ? disp.value() : undisp.value();
-                auto img = draw(geo.result.mesh, view.camera, s);
+                auto img = draw(geo.result.mesh, view.camera, s, m.gpu ? &*gpuPatches : nullptr);
                 if (!img) return fail(img.error().message);
-                img->tessMs = m.displacedGeometry ? dispMs : baseMs;
+                img->tessMs = m.gpu ? 0.0 : m.displacedGeometry ? dispMs : baseMs;  // gpu: inside draw_ms
                 SilhouetteMetrics sm = compareSilhouettes(img->mask, refImg->mask, &img->display, &refImg->display);
                 json r = {{"method", m.name},
                           {"iou", sm.iou},

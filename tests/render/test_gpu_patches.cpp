@@ -1,0 +1,209 @@
+// The hardware-tessellation backend (render/gpu_patches.h) on llvmpipe:
+// OpenSubdiv's GLSL patches with screen-space factors, displaced in the
+// evaluation shader, against the CPU path's adaptive tessellation of the
+// same displaced surface, drawn by the same fragment shader.
+#include "render_test_support.h"
+
+#include <cmath>
+
+#include "core/pipeline.h"
+#include "core/scene.h"
+#include "core/silhouette.h"
+#include "render/offscreen.h"
+#include "render/render_target.h"
+
+namespace subdisp {
+namespace {
+
+using test::context;
+using test::renderer;
+
+// The default scene at 320 x 180, prepared once.
+struct Fixture {
+    PreparedScene ps;
+    SceneAssets assets;
+    Camera camera;
+    const Subdivision* cage = nullptr;  // the patch-level cage (2048 faces)
+};
+
+Fixture& fixture() {
+    static std::unique_ptr<Fixture> f;
+    if (!f) {
+        context();
+        auto scene = loadScene(SUBDISP_MODELS "/default_scene.json");
+        EXPECT_TRUE(scene.ok()) << scene.error().message;
+        scene->width = 320;
+        scene->height_px = 180;
+        auto ps = prepareScene(scene.value());
+        EXPECT_TRUE(ps.ok()) << ps.error().message;
+        auto assets = SceneAssets::load(ps.value());
+        EXPECT_TRUE(assets.ok()) << assets.error().message;
+        auto cam = sceneCamera(ps.value());
+        EXPECT_TRUE(cam.ok()) << cam.error().message;
+        f = std::make_unique<Fixture>(Fixture{std::move(ps.value()), std::move(assets.value()), cam.value()});
+        auto cage = f->ps.patches(autoPatchLevel(*f->ps.subdivision));
+        EXPECT_TRUE(cage.ok()) << cage.error().message;
+        f->cage = cage.value();
+    }
+    return *f;
+}
+
+struct Drawn {
+    Mask mask;
+    Image display;
+    int64_t primitives = -1;
+};
+
+Drawn draw(const GpuMesh* mesh, const GpuPatches* patches, RenderMode mode, const Camera& cam, float edgePx = 2.0f,
+           DebugView dbg = DebugView::None) {
+    Fixture& f = fixture();
+    DrawInputs in;
+    in.mesh = mesh;
+    in.patches = patches;
+    in.material = &f.assets.material;
+    in.height = f.assets.height ? &*f.assets.height : nullptr;
+    in.camera = cam;
+    in.lights = Lights::fromScene(f.ps.scene.light);
+    RenderSettings s;
+    s.mode = mode;
+    s.debug = dbg;
+    s.tessEdgePx = edgePx;
+    s.countPrimitives = patches != nullptr;
+    OffscreenOptions o;
+    o.width = cam.width;
+    o.height = cam.height;
+    o.samples = 1;
+    o.coverage = true;
+    auto r = renderOffscreen(renderer(), in, s, o);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    Drawn d;
+    if (!r.ok()) return d;
+    d.mask = maskFromCoverage(r->coverage);
+    d.display = toDisplay(r->color, true);
+    d.primitives = renderer().lastPrimitives();
+    return d;
+}
+
+GpuPatches makePatches(const Subdivision& sd) {
+    auto g = GpuPatches::create(sd);
+    EXPECT_TRUE(g.ok()) << g.error().message;
+    return g.ok() ? std::move(g.value()) : GpuPatches{};
+}
+
+TEST(GpuPatches, EveryFaceOfARegularCageIsOnePatchWithUVPatches) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();
+    GpuPatches g = makePatches(*f.cage);
+    // A torus cage is all regular quads: one B-spline patch per face, no
+    // isolation, and one 16-point UV patch per patch (smooth UVs).
+    EXPECT_EQ(g.numPatches(), f.cage->numFaces());
+    EXPECT_TRUE(g.hasUVs());
+    EXPECT_EQ(g.fvarStride(), 16);
+    EXPECT_EQ(g.numPoints(), f.cage->numVertices());
+}
+
+TEST(GpuPatches, DisplacedSilhouetteMatchesTheCpuPath) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();
+    GpuPatches g = makePatches(*f.cage);
+    LodOptions lo;
+    lo.tolerancePx = 0.5;
+    auto disp = tessellateScene(f.ps, f.camera, lo, true);
+    ASSERT_TRUE(disp.ok()) << disp.error().message;
+    auto base = tessellateScene(f.ps, f.camera, lo, false);
+    ASSERT_TRUE(base.ok()) << base.error().message;
+    auto dm = GpuMesh::upload(disp->result.mesh);
+    auto bm = GpuMesh::upload(base->result.mesh);
+    ASSERT_TRUE(dm.ok() && bm.ok());
+
+    Drawn cpuDisp = draw(&dm.value(), nullptr, RenderMode::Displaced, f.camera);
+    Drawn cpuBase = draw(&bm.value(), nullptr, RenderMode::Flat, f.camera);
+    Drawn gpuDisp = draw(nullptr, &g, RenderMode::Displaced, f.camera, 1.0f);
+    Drawn gpuBase = draw(nullptr, &g, RenderMode::Flat, f.camera, 1.0f);
+    ASSERT_GT(gpuDisp.primitives, 0);
+
+    // The undisplaced limit surfaces: the same outline to within edge pixels.
+    SilhouetteMetrics limit = compareSilhouettes(gpuBase.mask, cpuBase.mask);
+    EXPECT_GT(limit.iou, 0.995);
+    EXPECT_LE(limit.hausdorffMaxPx, 1.5);
+    // Displaced: the GPU's outline follows the CPU's displaced one far more
+    // closely than the undisplaced outline does (the rocks' bumps are there).
+    SilhouetteMetrics gpuVsCpu = compareSilhouettes(gpuDisp.mask, cpuDisp.mask);
+    SilhouetteMetrics baseVsCpu = compareSilhouettes(cpuBase.mask, cpuDisp.mask);
+    EXPECT_GT(gpuVsCpu.iou, 0.99);
+    EXPECT_LT(gpuVsCpu.symmetricDifference * 3, baseVsCpu.symmetricDifference)
+        << "gpu " << gpuVsCpu.symmetricDifference << " px vs undisplaced " << baseVsCpu.symmetricDifference << " px";
+    EXPECT_LE(gpuVsCpu.hausdorff95Px, 1.5);
+    // The same fragment shader on the same surface: the shading agrees too.
+    SilhouetteMetrics shade = compareSilhouettes(gpuDisp.mask, cpuDisp.mask, &gpuDisp.display, &cpuDisp.display);
+    EXPECT_GT(shade.psnrDb, 24.0);
+}
+
+TEST(GpuPatches, ScreenSpaceFactorsFollowTheEdgeLength) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();
+    GpuPatches g = makePatches(*f.cage);
+    const int64_t coarse = draw(nullptr, &g, RenderMode::Flat, f.camera, 2.0f).primitives;
+    const int64_t fine = draw(nullptr, &g, RenderMode::Flat, f.camera, 0.5f).primitives;
+    // Edges 4x shorter: about 16x the triangles (integer factors of at
+    // least 1 per edge make it less than 16x at the coarse end).
+    ASSERT_GT(coarse, 0);
+    EXPECT_GT(fine, 6 * coarse) << coarse << " -> " << fine;
+    EXPECT_LT(fine, 17 * coarse) << coarse << " -> " << fine;
+    // Factors are capped at gl_MaxTessGenLevel / 2 per patch edge: on the
+    // 32 big faces of the unrefined cage a tiny target gives every patch
+    // exactly that many segments squared.
+    GLint maxLevel = 0;
+    glGetIntegerv(GL_MAX_TESS_GEN_LEVEL, &maxLevel);
+    GpuPatches big = makePatches(*f.ps.subdivision);
+    const int64_t capped = draw(nullptr, &big, RenderMode::Flat, f.camera, 0.01f).primitives;
+    EXPECT_EQ(capped, static_cast<int64_t>(big.numPatches()) * 2 * (maxLevel / 2) * (maxLevel / 2));
+}
+
+TEST(GpuPatches, WhatIsOffScreenGeneratesNothing) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();
+    GpuPatches g = makePatches(*f.cage);
+    const int64_t seen = draw(nullptr, &g, RenderMode::Displaced, f.camera).primitives;
+    Camera away = f.camera;
+    away.target = away.eye + (away.eye - f.camera.target);  // looking straight away
+    const Drawn behind = draw(nullptr, &g, RenderMode::Displaced, away);
+    Camera half = f.camera;
+    glm::dvec3 right = glm::normalize(glm::cross(f.camera.target - f.camera.eye, f.camera.up));
+    half.target = f.camera.target + right * 2.0;  // about half of the torus left of the view
+    const Drawn part = draw(nullptr, &g, RenderMode::Displaced, half);
+    ASSERT_GT(seen, 0);
+    EXPECT_EQ(behind.primitives, 0);
+    EXPECT_EQ(behind.mask.count(), 0);
+    EXPECT_GT(part.primitives, 0);
+    EXPECT_LT(part.primitives, seen * 3 / 4) << part.primitives << " of " << seen;
+}
+
+TEST(GpuPatches, ErrorsAreMessagesNotCrashes) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();
+    GpuPatchesOptions bad;
+    bad.isolation = 0;
+    auto g = GpuPatches::create(*f.cage, bad);
+    ASSERT_FALSE(g.ok());
+    EXPECT_NE(g.error().message.find("isolation"), std::string::npos) << g.error().message;
+    GpuPatches ok = makePatches(*f.cage);
+    DrawInputs in;
+    in.patches = &ok;
+    in.camera = f.camera;
+    RenderSettings s;  // Displaced without a height map
+    OffscreenOptions o;
+    o.width = 32;
+    o.height = 18;
+    auto r = renderOffscreen(renderer(), in, s, o);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("height map"), std::string::npos) << r.error().message;
+    in.height = f.assets.height ? &*f.assets.height : nullptr;
+    s.tessEdgePx = 0.0f;
+    auto r2 = renderOffscreen(renderer(), in, s, o);
+    ASSERT_FALSE(r2.ok());
+    EXPECT_NE(r2.error().message.find("edge length"), std::string::npos) << r2.error().message;
+}
+
+}  // namespace
+}  // namespace subdisp
