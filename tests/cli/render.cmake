@@ -9,6 +9,9 @@ set(ROUT ${CMAKE_BINARY_DIR}/cli_out/render)
 add_test(NAME cli.render_help COMMAND ${EXPECT} 0 "--parallax-steps" -- ${SUBDISP_CLI} render --help)
 add_test(NAME cli.render_modes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_render.sh ${SUBDISP_CLI} ${SCENE} ${ROUT})
+add_test(NAME cli.silhouette_gpu
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_gpu.sh ${SUBDISP_CLI} ${SCENE}
+                 ${CMAKE_BINARY_DIR}/cli_out/silhouette_gpu)
 set_tests_properties(cli.render_modes PROPERTIES TIMEOUT 600)
 
 function(subdisp_render_error name regex)

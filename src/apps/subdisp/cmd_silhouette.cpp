@@ -366,13 +366,14 @@ Runner addSilhouette(CLI::App& app) {
             vrow["methods"] = mrows;
             rows.push_back(vrow);
 
-            // Side-by-side: reference | displaced | pom (or the first parallax) | heat map.
+            // Side-by-side: reference | displaced | pom (or the first parallax) | gpu (when asked) | heat map.
             std::string parallaxName = images.count("pom") ? "pom" : images.count("steep") ? "steep" : "offset";
             const int f = base->width > 800 ? 2 : 1;
             const int pw = base->width / f, ph = base->height / f;
             std::vector<const Image*> panels{&refImg->display};
             if (images.count("displaced")) panels.push_back(&images["displaced"].display);
             if (images.count(parallaxName)) panels.push_back(&images[parallaxName].display);
+            if (images.count("gpu")) panels.push_back(&images["gpu"].display);
             Image side;
             side.width = pw * static_cast<int>(panels.size() + 1);
             side.height = ph;
