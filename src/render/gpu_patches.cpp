@@ -198,6 +198,12 @@ Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOpt
     return g;
 }
 
+// Patches per draw call. llvmpipe (Mesa 22.3) mixes up the patches of one
+// draw when it generates many vertices (the default scene at 2 px edges,
+// 744k triangles in one call: whole blocks of patches got other patches'
+// points and UVs); a few hundred patches per call stay correct.
+constexpr int kPatchesPerDraw = 128;
+
 void GpuPatches::draw() const {
     if (numPatches_ == 0) return;
     glBindTextureUnit(8, patchParamTex_.id());
@@ -206,7 +212,8 @@ void GpuPatches::draw() const {
     glBindTextureUnit(11, fvarValueTex_.id());
     glBindVertexArray(vao_.id());
     glPatchParameteri(GL_PATCH_VERTICES, 16);
-    glDrawArrays(GL_PATCHES, 0, 16 * numPatches_);
+    for (int first = 0; first < numPatches_; first += kPatchesPerDraw)
+        glDrawArrays(GL_PATCHES, 16 * first, 16 * std::min(kPatchesPerDraw, numPatches_ - first));
     glBindVertexArray(0);
     for (GLuint u = 8; u < 12; ++u) glBindTextureUnit(u, 0);
 }

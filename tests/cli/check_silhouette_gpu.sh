@@ -4,7 +4,7 @@
 # outline must match the dense reference about as well as the CPU's
 # adaptive displacement does, and far better than the undisplaced base with
 # normal mapping; the report counts the triangles the GPU generated, and the
-# side-by-side picture gets a fifth panel for it.
+# side-by-side picture gets a fifth panel for it. Then `render --backend gpu`.
 set -eu
 bin=$1; scene=$2; out=$3
 rm -rf "$out"
@@ -27,3 +27,13 @@ assert (w, h) == (5 * 160, 90), (w, h)   # reference, displaced, pom, gpu, heat 
 print("silhouette gpu ok: iou", round(gpu["iou"], 5), "triangles", gpu["triangles"],
       "| cpu displaced", round(disp["iou"], 5), "| normal map", round(normal["iou"], 5))
 PY
+# subdisp render --backend gpu: the stdout line counts the GPU's triangles.
+line=$("$bin" render --scene "$scene" --size 96x54 --msaa 1 --backend gpu --out "$out/gpu.png")
+echo "$line"
+echo "$line" | grep -qE '^render displaced 96x54 msaa 1: [1-9][0-9]* triangles, .*\(gpu backend' \
+    || { echo "unexpected stdout: $line"; exit 1; }
+test -s "$out/gpu.png"
+if "$bin" render --scene "$scene" --size 96x54 --backend gpu --wireframe --out "$out/x.png" 2> "$out/err.txt"; then
+    echo "--backend gpu --wireframe should fail"; exit 1
+fi
+grep -q 'no wireframe' "$out/err.txt"

@@ -51,6 +51,7 @@ Fixture& fixture() {
 struct Drawn {
     Mask mask;
     Image display;
+    Image color;  // linear (debug views: the data itself)
     int64_t primitives = -1;
 };
 
@@ -80,6 +81,7 @@ Drawn draw(const GpuMesh* mesh, const GpuPatches* patches, RenderMode mode, cons
     if (!r.ok()) return d;
     d.mask = maskFromCoverage(r->coverage);
     d.display = toDisplay(r->color, true);
+    d.color = r->color;
     d.primitives = renderer().lastPrimitives();
     return d;
 }
@@ -137,6 +139,40 @@ TEST(GpuPatches, DisplacedSilhouetteMatchesTheCpuPath) {
     // The same fragment shader on the same surface: the shading agrees too.
     SilhouetteMetrics shade = compareSilhouettes(gpuDisp.mask, cpuDisp.mask, &gpuDisp.display, &cpuDisp.display);
     EXPECT_GT(shade.psnrDb, 24.0);
+}
+
+// Many patches with high factors in one frame (llvmpipe mixed up the
+// patches of a single big draw; GpuPatches draws them in batches): the
+// GPU's UVs, shown by the uv debug view, are the CPU path's everywhere.
+TEST(GpuPatches, UVsMatchTheCpuPathAtHighFactors) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();
+    GpuPatches g = makePatches(*f.cage);
+    Camera cam = f.camera;
+    cam.width = 640;
+    cam.height = 360;
+    LodOptions lo;
+    lo.tolerancePx = 0.5;
+    auto base = tessellateScene(f.ps, cam, lo, false);
+    ASSERT_TRUE(base.ok()) << base.error().message;
+    auto bm = GpuMesh::upload(base->result.mesh);
+    ASSERT_TRUE(bm.ok());
+    Drawn cpu = draw(&bm.value(), nullptr, RenderMode::Flat, cam, 1.0f, DebugView::UV);
+    Drawn gpu = draw(nullptr, &g, RenderMode::Flat, cam, 1.0f, DebugView::UV);
+    ASSERT_GT(gpu.primitives, 200000);
+    int64_t both = 0, off = 0;
+    for (size_t i = 0; i < cpu.mask.v.size(); ++i) {
+        if (!cpu.mask.v[i] || !gpu.mask.v[i]) continue;
+        ++both;
+        float worst = 0;
+        for (int c = 0; c < 2; ++c) {  // fract(s), fract(t): compare on the circle
+            float d = std::abs(cpu.color.texels[4 * i + c] - gpu.color.texels[4 * i + c]);
+            worst = std::max(worst, std::min(d, 1.0f - d));
+        }
+        if (worst > 0.02f) ++off;
+    }
+    ASSERT_GT(both, 50000);
+    EXPECT_LT(off * 100, both) << off << " of " << both << " pixels with UVs more than 0.02 apart";
 }
 
 TEST(GpuPatches, ScreenSpaceFactorsFollowTheEdgeLength) {

@@ -30,6 +30,8 @@ struct RenderArgs {
     std::optional<double> exposure;
     bool wireframe = false, noBackground = false, noShadows = false;
     std::vector<int> steps;
+    std::string backend = "cpu";
+    double gpuEdgePx = 2.0;
 };
 
 std::string lower(std::string s) {
@@ -99,6 +101,15 @@ Runner addRender(CLI::App& app) {
     app.add_option("--exposure", a->exposure, "Multiplies the linear colour before encoding (default 1)")
         ->check(CLI::PositiveNumber);
     app.add_option("--stats", a->stats, "Write timings and counts as JSON");
+    app.add_option("--backend", a->backend,
+                   "cpu: subdisp's adaptive tessellation (default); gpu: hardware tessellation of OpenSubdiv's\n"
+                   "GLSL patches with screen-space factors, displaced in the evaluation shader (modes\n"
+                   "displaced, flat, normal, parallax and the normals/tangents/uv views; no wireframe)")
+        ->check(CLI::IsMember({"cpu", "gpu"}))
+        ->capture_default_str();
+    app.add_option("--gpu-edge-px", a->gpuEdgePx, "gpu backend: target tessellated edge length on screen, pixels")
+        ->check(CLI::Range(0.25, 256.0))
+        ->capture_default_str();
 
     return [a]() -> int {
         auto total0 = std::chrono::steady_clock::now();
@@ -135,6 +146,11 @@ Runner addRender(CLI::App& app) {
             rs.maxSteps = a->steps[1];
         }
         int msaa = a->msaa ? *a->msaa : std::max(1, scene.msaa);
+        const bool gpu = a->backend == "gpu";
+        if (gpu && (rs.wireframe || rs.debug == DebugView::Rates))
+            return fail("--backend gpu: no wireframe or rates view (the triangles are the GPU's)");
+        rs.tessEdgePx = static_cast<float>(a->gpuEdgePx);
+        rs.countPrimitives = gpu;
 
         // ---- GL context, shaders (fail before the slow work) -------------
         auto ctx = createHeadlessContext();
@@ -164,7 +180,12 @@ Runner addRender(CLI::App& app) {
         if (!patches) return fail(patches.error().message);
         const Subdivision& sd = *patches.value();
         AdaptiveResult geo;
-        if (!uniform) {
+        std::optional<GpuPatches> gpuPatches;
+        if (gpu) {
+            auto g = GpuPatches::create(sd);
+            if (!g) return fail(where + ": " + g.error().message);
+            gpuPatches = std::move(g.value());
+        } else if (!uniform) {
             geo = tessellateAdaptive(sd, displacedGeometry ? ps.displacement() : Displacement{}, cam.value(), lo);
         } else {
             geo.rates = uniformRates(sd, *a->baseRate);
@@ -186,6 +207,7 @@ Runner addRender(CLI::App& app) {
         }
         DrawInputs in;
         in.mesh = &mesh.value();
+        in.patches = gpu ? &*gpuPatches : nullptr;
         in.material = &assets->material;
         in.environment = &assets->environment;
         in.height = assets->height ? &*assets->height : nullptr;
@@ -224,9 +246,11 @@ Runner addRender(CLI::App& app) {
                                 : rs.mode == RenderMode::Parallax
                                     ? std::string("parallax/") + parallaxKindName(rs.parallax)
                                     : renderModeName(rs.mode);
-        std::printf("render %s %dx%d msaa %d: %zu triangles, tessellate %.0f ms, draw %.0f ms, total %.0f ms -> %s\n",
-                    modeLabel.c_str(), oo.width, oo.height, images->samples, geo.mesh.numTriangles(),
-                    tessMs, images->drawMs, totalMs, a->out.c_str());
+        const size_t triangles =
+            gpu ? static_cast<size_t>(std::max<int64_t>(0, renderer->lastPrimitives())) : geo.mesh.numTriangles();
+        std::printf("render %s %dx%d msaa %d: %zu triangles, tessellate %.0f ms, draw %.0f ms, total %.0f ms -> %s%s\n",
+                    modeLabel.c_str(), oo.width, oo.height, images->samples, triangles, tessMs, images->drawMs, totalMs,
+                    a->out.c_str(), gpu ? " (gpu backend: tessellated while drawing)" : "");
         if (!a->stats.empty()) {
             nlohmann::json j;
             j["scene"] = scene.path;
@@ -236,8 +260,9 @@ Runner addRender(CLI::App& app) {
             j["height"] = oo.height;
             j["msaa"] = images->samples;
             j["patch_level"] = sd.patchLevel();
-            j["vertices"] = geo.mesh.numVertices();
-            j["triangles"] = geo.mesh.numTriangles();
+            j["backend"] = a->backend;
+            j["vertices"] = geo.mesh.numVertices();  // 0 for the gpu backend (not counted)
+            j["triangles"] = triangles;
             j["tessellate_ms"] = tessMs;
             j["draw_ms"] = images->drawMs;
             j["total_ms"] = totalMs;
