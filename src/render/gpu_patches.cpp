@@ -1,6 +1,7 @@
 #include "render/gpu_patches.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <glm/common.hpp>
 #include <opensubdiv/far/patchTableFactory.h>
 #include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/sdc/crease.h>
 
 namespace subdisp {
 
@@ -45,12 +47,26 @@ Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOpt
     Far::TopologyRefiner& refiner = *made.value();
     const bool hasUV = sd.hasUVs();
 
-    Far::TopologyRefiner::AdaptiveOptions ao(opts.isolation);
+    // Semi-sharp features are exact only once their sharpness has decayed to
+    // 0: isolate at least ceil(sharpness) levels around them (infinitely
+    // sharp ones are boundary patches at any level).
+    int isolation = opts.isolation;
+    {
+        const Far::TopologyLevel& L = refiner.GetLevel(0);
+        float sharpest = 0;
+        for (int e = 0; e < L.GetNumEdges(); ++e)
+            if (L.GetEdgeSharpness(e) < OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE) sharpest = std::max(sharpest, L.GetEdgeSharpness(e));
+        for (int v = 0; v < L.GetNumVertices(); ++v)
+            if (L.GetVertexSharpness(v) < OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE)
+                sharpest = std::max(sharpest, L.GetVertexSharpness(v));
+        isolation = std::max(isolation, std::min(10, static_cast<int>(std::ceil(sharpest))));
+    }
+    Far::TopologyRefiner::AdaptiveOptions ao(isolation);
     ao.useInfSharpPatch = true;
     ao.considerFVarChannels = hasUV;
     refiner.RefineAdaptive(ao);
 
-    Far::PatchTableFactory::Options po(opts.isolation);
+    Far::PatchTableFactory::Options po(isolation);
     po.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_BSPLINE_BASIS);
     po.useInfSharpPatch = true;
     po.generateFVarTables = hasUV;

@@ -32,7 +32,9 @@
 namespace subdisp {
 
 struct GpuPatchesOptions {
-    int isolation = 3;  // adaptive refinement levels around irregular features (1..10)
+    // Adaptive refinement levels around irregular features (1..10); raised
+    // to ceil(sharpness) of the sharpest semi-sharp crease or corner.
+    int isolation = 3;
 };
 
 class GpuPatches {

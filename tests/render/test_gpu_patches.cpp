@@ -3,6 +3,7 @@
 // evaluation shader, against the CPU path's adaptive tessellation of the
 // same displaced surface, drawn by the same fragment shader.
 #include "render_test_support.h"
+#include "../test_support.h"
 
 #include <cmath>
 
@@ -214,6 +215,37 @@ TEST(GpuPatches, WhatIsOffScreenGeneratesNothing) {
     EXPECT_GT(part.primitives, 0);
     EXPECT_LT(part.primitives, seen * 3 / 4) << part.primitives << " of " << seen;
 }
+
+// Irregular cages: extraordinary vertices (B-spline end caps after
+// isolation), creases, non-quads, boundaries and holes. The undisplaced
+// outline of the GPU's patches against the CPU's limit tessellation.
+class GpuPatchesShapes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GpuPatchesShapes, LimitOutlineMatchesTheCpuPath) {
+    ASSERT_TRUE(context());
+    fixture();  // material and lights
+    auto sd = test::makeSubdivision(test::loadMesh(std::string(SUBDISP_MODELS "/opensubdiv/") + GetParam()));
+    ASSERT_TRUE(sd);
+    GpuPatches g = makePatches(*sd);
+    ASSERT_GT(g.numPatches(), 0);
+    Camera cam = Camera::frame(bounds(sd->mesh()), 40.0, 320, 240);
+    TessMesh tm = tessellate(*sd, uniformRates(*sd, 64), Displacement{});
+    auto m = GpuMesh::upload(tm);
+    ASSERT_TRUE(m.ok());
+    Drawn cpu = draw(&m.value(), nullptr, RenderMode::Flat, cam);
+    Drawn gpu = draw(nullptr, &g, RenderMode::Flat, cam, 1.0f);
+    SilhouetteMetrics sm = compareSilhouettes(gpu.mask, cpu.mask);
+    EXPECT_GT(sm.iou, 0.99) << GetParam();
+    EXPECT_LE(sm.hausdorff95Px, 1.5) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Cages, GpuPatchesShapes,
+                         ::testing::Values("catmark_cube_creases1.obj", "catmark_nonquads.obj", "catmark_hole_test1.obj",
+                                           "catmark_edgecorner.obj", "catmark_pole64.obj"),
+                         [](const auto& param) {
+                             std::string n = param.param;
+                             return n.substr(0, n.find('.'));
+                         });
 
 TEST(GpuPatches, ErrorsAreMessagesNotCrashes) {
     ASSERT_TRUE(context());
