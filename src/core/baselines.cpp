@@ -7,6 +7,8 @@
 #include <glm/geometric.hpp>
 #include <opensubdiv/far/primvarRefiner.h>
 
+#include "core/primvar.h"
+
 namespace subdisp {
 
 TessRates edgeLengthRates(const Subdivision& sd, const Camera& cam, double dicingPx, int maxRate) {
@@ -42,16 +44,7 @@ TessRates edgeLengthRates(const Subdivision& sd, const Camera& cam, double dicin
 }
 
 namespace {
-struct V3 {
-    double v[3] = {0, 0, 0};
-    void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0; }
-    void AddWithWeight(const V3& s, double w) {
-        v[0] += w * s.v[0];
-        v[1] += w * s.v[1];
-        v[2] += w * s.v[2];
-    }
-    glm::dvec3 g() const { return {v[0], v[1], v[2]}; }
-};
+using V3 = Primvar<3>;
 }  // namespace
 
 FarUniformMesh farUniform(const Subdivision& base, const Subdivision& cage, const Displacement& disp, int level) {
@@ -67,13 +60,8 @@ FarUniformMesh farUniform(const Subdivision& base, const Subdivision& cage, cons
     std::vector<V3> pos(R.GetNumVerticesTotal());
     for (int i = 0; i < m.numVertices(); ++i)
         for (int k = 0; k < 3; ++k) pos[i].v[k] = m.positions[i][k];
+    const V3* src = interpolateLevels(R, pos.data());
     Far::PrimvarRefinerReal<double> pr(R);
-    V3* src = pos.data();
-    for (int l = 1; l <= level; ++l) {
-        V3* dst = src + R.GetLevel(l - 1).GetNumVertices();
-        pr.Interpolate(l, src, dst);
-        src = dst;
-    }
     const Far::TopologyLevel& Lk = R.GetLevel(level);
     const int nv = Lk.GetNumVertices();
     std::vector<V3> lim(nv), t1(nv), t2(nv);
@@ -85,12 +73,7 @@ FarUniformMesh farUniform(const Subdivision& base, const Subdivision& cage, cons
     if (disp.active() && m.hasUVs()) {
         std::vector<V3> uv(R.GetNumFVarValuesTotal(0));
         for (size_t i = 0; i < m.uvs.size(); ++i) { uv[i].v[0] = m.uvs[i].x; uv[i].v[1] = m.uvs[i].y; }
-        V3* us = uv.data();
-        for (int l = 1; l <= level; ++l) {
-            V3* ud = us + R.GetLevel(l - 1).GetNumFVarValues(0);
-            pr.InterpolateFaceVarying(l, us, ud, 0);
-            us = ud;
-        }
+        const V3* us = interpolateFaceVaryingLevels(R, uv.data());
         std::vector<V3> ulim(Lk.GetNumFVarValues(0));
         pr.LimitFaceVarying(us, ulim, 0);
         std::vector<uint8_t> set(nv, 0);
@@ -111,11 +94,11 @@ FarUniformMesh farUniform(const Subdivision& base, const Subdivision& cage, cons
     }
     out.P.resize(nv);
     for (int i = 0; i < nv; ++i) {
-        glm::dvec3 n = glm::cross(t1[i].g(), t2[i].g());
+        glm::dvec3 n = glm::cross(t1[i].xyz(), t2[i].xyz());
         double ln = glm::length(n);
         n = ln > 0 ? n / ln : glm::dvec3(0, 0, 1);
         double off = disp.active() ? disp.scale * (disp.map->sample(vertexUV[i].x, vertexUV[i].y) - disp.midlevel) : 0.0;
-        out.P[i] = lim[i].g() + off * n;
+        out.P[i] = lim[i].xyz() + off * n;
     }
     for (int f = 0; f < Lk.GetNumFaces(); ++f) {
         if (Lk.IsFaceHole(f) || !cage.faceHasLimit(f)) continue;

@@ -1,5 +1,6 @@
 #include "core/subdivision.h"
 #include "core/io_mesh.h"
+#include "core/primvar.h"
 #include "core/simd_dispatch.h"
 
 #include <algorithm>
@@ -271,15 +272,7 @@ glm::dvec2 Subdivision::toBaseParam(int f, glm::dvec2 uv) const {
 
 namespace {
 
-struct PrimD {
-    double v[3] = {0, 0, 0};
-    void Clear(void* = nullptr) { v[0] = v[1] = v[2] = 0; }
-    void AddWithWeight(const PrimD& s, double w) {
-        v[0] += w * s.v[0];
-        v[1] += w * s.v[1];
-        v[2] += w * s.v[2];
-    }
-};
+using PrimD = Primvar<3>;
 
 // Local parameter of a corner / edge midpoint / centre of a refined quad or
 // triangle face (level >= 1), in that face's own Bfr parameterization.
@@ -310,19 +303,8 @@ Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& bas
         uv.resize(R.GetNumFVarValuesTotal(0));
         for (size_t i = 0; i < bm.uvs.size(); ++i) { uv[i].v[0] = bm.uvs[i].x; uv[i].v[1] = bm.uvs[i].y; }
     }
-    Far::PrimvarRefinerReal<double> pr(R);
-    PrimD* src = pos.data();
-    PrimD* usrc = uv.empty() ? nullptr : uv.data();
-    for (int l = 1; l <= level; ++l) {
-        PrimD* dst = src + R.GetLevel(l - 1).GetNumVertices();
-        pr.Interpolate(l, src, dst);
-        src = dst;
-        if (usrc) {
-            PrimD* udst = usrc + R.GetLevel(l - 1).GetNumFVarValues(0);
-            pr.InterpolateFaceVarying(l, usrc, udst, 0);
-            usrc = udst;
-        }
-    }
+    const PrimD* src = interpolateLevels(R, pos.data());
+    const PrimD* usrc = uv.empty() ? nullptr : interpolateFaceVaryingLevels(R, uv.data());
 
     // Where each face of every level lies in its base face.
     const Far::TopologyLevel& L0 = R.GetLevel(0);

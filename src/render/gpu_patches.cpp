@@ -4,30 +4,18 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
 #include <epoxy/gl.h>
-#include <glm/common.hpp>
 #include <opensubdiv/far/patchTableFactory.h>
-#include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/sdc/crease.h>
+
+#include "core/primvar.h"
 
 namespace subdisp {
 
 namespace {
-
-// A primvar of N doubles, as Far::PrimvarRefiner and PatchTable's local
-// point evaluation want it (Clear, AddWithWeight).
-template <int N>
-struct Primvar {
-    double v[N];
-    void Clear() { std::fill(v, v + N, 0.0); }
-    void AddWithWeight(const Primvar& s, double w) {
-        for (int k = 0; k < N; ++k) v[k] += w * s.v[k];
-    }
-};
 
 Result<gl::Texture> textureBuffer(const gl::Buffer& b, GLenum format) {
     auto t = gl::createTexture(GL_TEXTURE_BUFFER);
@@ -54,11 +42,11 @@ Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOpt
     {
         const Far::TopologyLevel& L = refiner.GetLevel(0);
         float sharpest = 0;
-        for (int e = 0; e < L.GetNumEdges(); ++e)
-            if (L.GetEdgeSharpness(e) < OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE) sharpest = std::max(sharpest, L.GetEdgeSharpness(e));
-        for (int v = 0; v < L.GetNumVertices(); ++v)
-            if (L.GetVertexSharpness(v) < OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE)
-                sharpest = std::max(sharpest, L.GetVertexSharpness(v));
+        auto consider = [&](float sharpness) {
+            if (sharpness < OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE) sharpest = std::max(sharpest, sharpness);
+        };
+        for (int e = 0; e < L.GetNumEdges(); ++e) consider(L.GetEdgeSharpness(e));
+        for (int v = 0; v < L.GetNumVertices(); ++v) consider(L.GetVertexSharpness(v));
         isolation = std::max(isolation, std::min(10, static_cast<int>(std::ceil(sharpest))));
     }
     Far::TopologyRefiner::AdaptiveOptions ao(isolation);
@@ -83,24 +71,11 @@ Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOpt
     const double* cp = sd.controlPoints();
     for (int i = 0; i < n0; ++i)
         for (int k = 0; k < 3; ++k) pts[i].v[k] = cp[3 * i + k];
-    Far::PrimvarRefiner primvar(refiner);
-    {
-        P3* src = pts.data();
-        for (int l = 1; l <= refiner.GetMaxLevel(); ++l) {
-            P3* dst = src + refiner.GetLevel(l - 1).GetNumVertices();
-            primvar.Interpolate(l, src, dst);
-            src = dst;
-        }
-    }
+    interpolateLevels(refiner, pts.data());
     if (nLocal > 0) table->ComputeLocalPointValues(pts.data(), pts.data() + nTotal);
 
     GpuPatches g;
-    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-    for (int i = 0; i < n0; ++i) {
-        lo = glm::min(lo, glm::dvec3(cp[3 * i], cp[3 * i + 1], cp[3 * i + 2]));
-        hi = glm::max(hi, glm::dvec3(cp[3 * i], cp[3 * i + 1], cp[3 * i + 2]));
-    }
-    if (n0 > 0) g.origin_ = 0.5 * (lo + hi);
+    if (const Bounds3 b = bounds(sd.mesh()); !b.empty()) g.origin_ = b.center();
     // Patches: every array must be 16-point B-splines (one program).
     std::vector<uint32_t> indices;
     std::vector<int32_t> params;
@@ -159,22 +134,13 @@ Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOpt
 
     if (hasUV && table->GetNumFVarChannels() > 0) {
         using P2 = Primvar<2>;
-        const int nfTotal = [&] {
-            int n = 0;
-            for (int l = 0; l <= refiner.GetMaxLevel(); ++l) n += refiner.GetLevel(l).GetNumFVarValues(0);
-            return n;
-        }();
+        const int nfTotal = refiner.GetNumFVarValuesTotal(0);
         const int nfLocal = table->GetNumLocalPointsFaceVarying(0);
         std::vector<P2> uv(static_cast<size_t>(nfTotal) + nfLocal);
         const int nf0 = refiner.GetLevel(0).GetNumFVarValues(0);
         const double* uv0 = sd.uvValues();
         for (int i = 0; i < nf0; ++i) uv[i] = {{uv0[2 * i], uv0[2 * i + 1]}};
-        P2* src = uv.data();
-        for (int l = 1; l <= refiner.GetMaxLevel(); ++l) {
-            P2* dst = src + refiner.GetLevel(l - 1).GetNumFVarValues(0);
-            primvar.InterpolateFaceVarying(l, src, dst, 0);
-            src = dst;
-        }
+        interpolateFaceVaryingLevels(refiner, uv.data());
         if (nfLocal > 0) table->ComputeLocalPointValuesFaceVarying(uv.data(), uv.data() + nfTotal, 0);
         const Far::PatchDescriptor fd = table->GetFVarPatchDescriptor(0);
         g.fvarType_ = static_cast<int>(fd.GetType());
