@@ -2,7 +2,6 @@
 // Hardware-tessellation backend, control stage: OpenSubdiv's B-spline
 // patch control shader (B-spline -> Bezier points, screen-space factors).
 #include "patch_common.glsl"
-patch out int tcPatchIndex;  // the patch index for the evaluation stage
 #include "osd:bspline.tesc"
 // OsdGetPatchIndex(gl_PrimitiveID) = the patch index of the points.
 int OsdPrimitiveIdBase() { return inpt[0].patchIndex - gl_PrimitiveID; }

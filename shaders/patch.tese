@@ -19,7 +19,6 @@ layout(quads) in;
 layout(OSD_SPACING) in;
 
 patch in vec4 tessOuterLo, tessOuterHi;
-patch in int tcPatchIndex;
 in block {
     OsdPerPatchVertexBezier v;
     OSD_USER_VARYING_DECLARE
@@ -58,7 +57,7 @@ void main() {
     // (the patch's local one times its face level).
     vec2 st = UV, stU = vec2(1, 0), stV = vec2(0, 1);
     if (u_fvarStride > 0) {
-        int patchIndex = tcPatchIndex;
+        int patchIndex = inpt[0].patchIndex;
         ivec2 fp = texelFetch(u_fvarParams, patchIndex).xy;
         OsdPatchParam param = OsdPatchParamInit(fp.x, fp.y, 0.0);
         float wP[20], wDs[20], wDt[20], wDss[20], wDst[20], wDtt[20];

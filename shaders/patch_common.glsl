@@ -40,9 +40,7 @@ int OsdBaseVertex() { return 0; }
 #define OSD_USER_VARYING_ATTRIBUTE_DECLARE layout(location = 1) in int a_patchIndex;
 #define OSD_USER_VARYING_DECLARE int patchIndex;
 #define OSD_USER_VARYING_PER_VERTEX() outpt.patchIndex = a_patchIndex
-#define OSD_USER_VARYING_PER_CONTROL_POINT(ID_OUT, ID_IN) \
-    outpt[ID_OUT].patchIndex = inpt[ID_IN].patchIndex; \
-    tcPatchIndex = inpt[0].patchIndex
+#define OSD_USER_VARYING_PER_CONTROL_POINT(ID_OUT, ID_IN) outpt[ID_OUT].patchIndex = inpt[ID_IN].patchIndex
 
 #include "osd:common"
 

@@ -261,9 +261,7 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
             u.i("u_fvarStride", in.patches->fvarStride());
             const bool displace = s.mode == RenderMode::Displaced;
             u.b("u_displace", displace);
-            u.f("u_cullMargin", displace ? std::max(std::abs(in.height->scale * (in.height->minValue - in.height->midlevel)),
-                                                    std::abs(in.height->scale * (in.height->maxValue - in.height->midlevel)))
-                                         : 0.0);
+            u.f("u_cullMargin", displace ? in.height->maxAbsOffset : 0.0f);
             if (displace) {
                 const HeightTexture& h = *in.height;
                 u.f("u_heightScale", h.scale);

@@ -87,13 +87,14 @@ struct Preprocessor {
             err = makeError(path, "cannot read shader");
             return false;
         }
+        included.insert(fs::weakly_canonical(path).string());
         return emitText(path, text, defines);
     }
 
+    // Appends `text`, named `path` in the source-string table.
     bool emitText(const std::string& path, const std::string& text, const ShaderDefines* defines) {
         int index = static_cast<int>(out.files.size());
         out.files.push_back(path);
-        included.insert(fs::weakly_canonical(path).string());
         std::istringstream in(text);
         std::string line;
         int lineNo = 0;
@@ -125,34 +126,31 @@ struct Preprocessor {
                     err = makeError(path, lineNo, "malformed #include (want #include \"file.glsl\")");
                     return false;
                 }
-                if (target.rfind("osd:", 0) == 0) {  // OpenSubdiv's GLSL, from the library
-                    std::string generated;
+                // A file, or OpenSubdiv's GLSL from the library ("osd:NAME").
+                const bool osd = target.rfind("osd:", 0) == 0;
+                std::string key, generated;
+                fs::path found;
+                if (osd) {
                     if (!osdSource(target, generated)) {
                         err = makeError(path, lineNo, "cannot include \"" + target + "\": no such OpenSubdiv source");
                         return false;
                     }
-                    if (!included.count(target)) {
-                        included.insert(target);
-                        int next = static_cast<int>(out.files.size());
-                        out.text += "#line 1 " + std::to_string(next) + "\n";
-                        if (!emitText(target, generated, nullptr)) return false;
-                        out.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(index) + "\n";
-                    } else {
-                        out.text += "\n";
+                    key = target;
+                } else {
+                    fs::path local = fs::path(path).parent_path() / target;
+                    found = fs::exists(local) ? local : fs::path(root) / target;
+                    if (!fs::exists(found)) {
+                        err = makeError(path, lineNo, "cannot include \"" + target + "\": no such file");
+                        return false;
                     }
-                    continue;
+                    key = fs::weakly_canonical(found).string();
                 }
-                fs::path local = fs::path(path).parent_path() / target;
-                fs::path found = fs::exists(local) ? local : fs::path(root) / target;
-                if (!fs::exists(found)) {
-                    err = makeError(path, lineNo, "cannot include \"" + target + "\": no such file");
-                    return false;
-                }
-                std::string key = fs::weakly_canonical(found).string();
                 if (!included.count(key)) {
                     int next = static_cast<int>(out.files.size());
                     out.text += "#line 1 " + std::to_string(next) + "\n";
-                    if (!emit(found.lexically_normal().string(), nullptr)) return false;
+                    included.insert(key);
+                    if (!(osd ? emitText(target, generated, nullptr) : emit(found.lexically_normal().string(), nullptr)))
+                        return false;
                     out.text += "#line " + std::to_string(lineNo + 1) + " " + std::to_string(index) + "\n";
                 } else {
                     out.text += "\n";  // keeps the numbering of this file

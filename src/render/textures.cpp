@@ -6,6 +6,8 @@
 
 #include <epoxy/gl.h>
 
+#include "core/displace.h"
+
 namespace subdisp {
 namespace {
 
@@ -304,6 +306,7 @@ Result<HeightTexture> HeightTexture::create(const HeightMap& map, double scale, 
     h.midlevel = static_cast<float>(midlevel);
     h.minValue = static_cast<float>(map.minValue());
     h.maxValue = static_cast<float>(map.maxValue());
+    h.maxAbsOffset = static_cast<float>(Displacement{&map, scale, midlevel}.maxAbsOffset());
     Image img;
     img.width = h.width;
     img.height = h.height;

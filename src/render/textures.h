@@ -108,6 +108,7 @@ struct HeightTexture {
     int width = 0, height = 0;
     float scale = 0, midlevel = 0;
     float minValue = 0, maxValue = 0;  // of the texels
+    float maxAbsOffset = 0;            // largest |scale (h - midlevel)| (Displacement::maxAbsOffset)
     static Result<HeightTexture> create(const HeightMap& map, double scale, double midlevel);
 };
 

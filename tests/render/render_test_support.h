@@ -13,6 +13,8 @@
 
 #include "core/camera.h"
 #include "core/image.h"
+#include "core/pipeline.h"
+#include "core/scene.h"
 #include "core/tessellate.h"
 #include "render/context.h"
 #include "render/offscreen.h"
@@ -46,6 +48,15 @@ inline Renderer& renderer() {
         r = std::make_unique<Renderer>(std::move(made.value()));
     }
     return *r;
+}
+
+// The bundled default scene (models/default_scene.json) at w x h, prepared.
+inline Result<PreparedScene> defaultScene(int w, int h) {
+    auto scene = loadScene(SUBDISP_MODELS "/default_scene.json");
+    if (!scene) return scene.error();
+    scene->width = w;
+    scene->height_px = h;
+    return prepareScene(scene.value());
 }
 
 // An n x n grid on the square [-h, h]^2 of the plane z = zOffset, facing +Z,

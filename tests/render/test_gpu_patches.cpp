@@ -31,11 +31,7 @@ Fixture& fixture() {
     static std::unique_ptr<Fixture> f;
     if (!f) {
         context();
-        auto scene = loadScene(SUBDISP_MODELS "/default_scene.json");
-        EXPECT_TRUE(scene.ok()) << scene.error().message;
-        scene->width = 320;
-        scene->height_px = 180;
-        auto ps = prepareScene(scene.value());
+        auto ps = test::defaultScene(320, 180);
         EXPECT_TRUE(ps.ok()) << ps.error().message;
         auto assets = SceneAssets::load(ps.value());
         EXPECT_TRUE(assets.ok()) << assets.error().message;

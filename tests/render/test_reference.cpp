@@ -34,11 +34,7 @@ struct Case {
 
 void checkReference(const Case& c) {
     ASSERT_TRUE(context());
-    auto scene = loadScene(SUBDISP_MODELS "/default_scene.json");
-    ASSERT_TRUE(scene.ok()) << scene.error().message;
-    scene->width = 128;
-    scene->height_px = 72;
-    auto ps = prepareScene(scene.value());
+    auto ps = test::defaultScene(128, 72);
     ASSERT_TRUE(ps.ok()) << ps.error().message;
     auto cam = sceneCamera(ps.value());
     ASSERT_TRUE(cam.ok()) << cam.error().message;

@@ -249,7 +249,8 @@ Runner addSilhouette(CLI::App& app) {
 
         auto draw = [&](const TessMesh& mesh, const Camera& cam, RenderSettings rs,
                         const GpuPatches* patches = nullptr) -> Result<Rendered> {
-            auto gm = GpuMesh::upload(patches ? TessMesh{} : mesh);
+            static const TessMesh none;  // the gpu method draws patches, no mesh (and copies none)
+            auto gm = GpuMesh::upload(patches ? none : mesh);
             if (!gm) return gm.error();
             DrawInputs in;
             in.mesh = &gm.value();
