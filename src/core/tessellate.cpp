@@ -360,6 +360,57 @@ struct Tessellator::Impl {
         o.s->pos[o.idx] = o.pos;
     }
 
+    // Impl::store(OutVertex) for points [0, n) of a batch, one stream at a time
+    // (the same conversions, so the same bits).
+    static void writeStreams(const SurfaceBatch& b, const double* u, const double* v, int n, int f, const Streams& s,
+                             int32_t first, int32_t firstPos) {
+        glm::dvec3* __restrict P = s.P + first;
+        glm::vec3* __restrict N = s.N + first;
+        glm::vec4* __restrict T = s.T + first;
+        glm::vec2* __restrict UV = s.UV + first;
+        int32_t* __restrict face = s.face + first;
+        glm::vec2* __restrict param = s.param + first;
+        float* __restrict offset = s.offset + first;
+        int32_t* __restrict pos = s.pos + first;
+        for (int k = 0; k < n; ++k) P[k] = {b.P[0][k], b.P[1][k], b.P[2][k]};
+        for (int k = 0; k < n; ++k)
+            N[k] = {static_cast<float>(b.N[0][k]), static_cast<float>(b.N[1][k]), static_cast<float>(b.N[2][k])};
+        for (int k = 0; k < n; ++k)
+            T[k] = {static_cast<float>(b.T[0][k]), static_cast<float>(b.T[1][k]), static_cast<float>(b.T[2][k]),
+                    static_cast<float>(b.T[3][k])};
+        for (int k = 0; k < n; ++k) UV[k] = {static_cast<float>(b.uv[0][k]), static_cast<float>(b.uv[1][k])};
+        for (int k = 0; k < n; ++k) param[k] = {static_cast<float>(u[k]), static_cast<float>(v[k])};
+        for (int k = 0; k < n; ++k) offset[k] = static_cast<float>(b.offset[k]);
+        for (int k = 0; k < n; ++k) face[k] = f;
+        for (int k = 0; k < n; ++k) pos[k] = firstPos + k;
+    }
+
+    // evalPoints into consecutive output vertices first, first + 1, ...
+    // (position ids firstPos, ...): the same values, written stream by
+    // stream from the batch (loops the compiler vectorises, consecutive
+    // stores) instead of one vertex, eight streams, at a time.
+    static void evalPointsToStreams(const FaceEvaluator& ev, int f, const double* coords, int count,
+                                    const Displacement& disp, bool batch, const Streams& s, int32_t first,
+                                    int32_t firstPos) {
+        if (!batch) {
+            evalPoints(ev, f, coords, count, disp, false,
+                       [&](int c) { return OutVertex{&s, first + c, firstPos + c}; });
+            return;
+        }
+        constexpr int K = SurfaceBatch::kMax;
+        SurfaceBatch b;
+        double u[K], v[K];
+        for (int i0 = 0; i0 < count; i0 += K) {
+            const int n = std::min(K, count - i0);
+            for (int k = 0; k < n; ++k) {
+                u[k] = coords[2 * (i0 + k)];
+                v[k] = coords[2 * (i0 + k) + 1];
+            }
+            evalSurfaceBatch(ev, u, v, n, disp, b);
+            writeStreams(b, u, v, n, f, s, first + i0, firstPos + i0);
+        }
+    }
+
     // A surface point as the output keeps it (attributes in float).
     static void store(VertexData& out, int f, double u, double v, const glm::dvec3& P, const glm::dvec3& N,
                       const glm::dvec4& T, const glm::dvec2& uv, double offset) {
@@ -461,7 +512,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     tbb::task_arena arena(threads);
     tbb::enumerable_thread_specific<std::vector<double>> coordBuf;
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
-    tbb::enumerable_thread_specific<std::vector<int>> orderBuf;
+    tbb::enumerable_thread_specific<std::vector<int>> orderBuf, slotBuf;
     tbb::enumerable_thread_specific<std::vector<double>> sortedBuf;
 
     // Boundary coordinates of face f at its current rates (ring order).
@@ -622,29 +673,39 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             assert(fc.nb == nb && fc.ni == nc - nb && fc.nt == tess.GetNumFacets());
             VertexData* interior = I.oneShot ? nullptr : I.points.at(I.interiorPts[f]);
             // Cached, or (one-shot) straight into the output.
-            auto intoOutput = [&](int c) { return Impl::OutVertex{&streams, interiorStart[f] + c, interiorPos[f] + c}; };
+            // A quad's interior grid is numbered row by row (constant v, u
+            // increasing), not in Bfr's ring order: the batch kernels compute
+            // a row's v-pass once, and the points are written to consecutive
+            // slots. The order depends only on the rates, so every path
+            // (batch or not, cached or one-shot) numbers alike.
             std::vector<int>& order = orderBuf.local();
             std::vector<double>& sorted = sortedBuf.local();
-            if (opts.batch && ev->fastPositions() && rowOrder(coords.data() + 2 * nb, fc.ni, order)) {
+            const bool rows = rowOrder(coords.data() + 2 * nb, fc.ni, order);
+            const double* pts = coords.data() + 2 * nb;
+            if (rows) {
                 sorted.resize(2 * static_cast<size_t>(fc.ni));
                 for (int c = 0; c < fc.ni; ++c) {
-                    sorted[2 * c] = coords[2 * (nb + order[c])];
-                    sorted[2 * c + 1] = coords[2 * (nb + order[c]) + 1];
+                    sorted[2 * c] = pts[2 * order[c]];
+                    sorted[2 * c + 1] = pts[2 * order[c] + 1];
                 }
-                if (I.oneShot)
-                    Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp, true, [&](int c) { return intoOutput(order[c]); });
-                else
-                    Impl::evalPoints(*ev, f, sorted.data(), fc.ni, I.disp, true,
-                                     [&](int c) -> VertexData& { return interior[order[c]]; });
-            } else {
-                if (I.oneShot)
-                    Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp, opts.batch, intoOutput);
-                else
-                    Impl::evalPoints(*ev, f, coords.data() + 2 * nb, fc.ni, I.disp, opts.batch,
-                                     [&](int c) -> VertexData& { return interior[c]; });
+                pts = sorted.data();
+            }
+            if (I.oneShot)
+                Impl::evalPointsToStreams(*ev, f, pts, fc.ni, I.disp, opts.batch, streams, interiorStart[f],
+                                          interiorPos[f]);
+            else
+                Impl::evalPoints(*ev, f, pts, fc.ni, I.disp, opts.batch,
+                                 [&](int c) -> VertexData& { return interior[c]; });
+            int* facets = I.facetPool.at(I.facetBlocks[f]);
+            tess.GetFacets(facets);
+            if (rows) {  // Bfr's interior index (ring order) -> row-order slot
+                std::vector<int>& slot = slotBuf.local();
+                slot.resize(fc.ni);
+                for (int c = 0; c < fc.ni; ++c) slot[order[c]] = c;
+                for (int k = 0; k < 3 * fc.nt; ++k)
+                    if (facets[k] >= nb) facets[k] = nb + slot[facets[k] - nb];
             }
             count += fc.ni;
-            tess.GetFacets(I.facetPool.at(I.facetBlocks[f]));
             fc.valid = true;
         }
     };
