@@ -175,8 +175,6 @@ Status Renderer::prepare(const DrawInputs& in, const RenderSettings& s) {
 Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
     if (s.mode == RenderMode::Parallax && (in.mesh || in.patches) && !in.height)
         return Error{"parallax mode needs a height map (none was given)"};
-    if (in.patches && s.mode == RenderMode::Displaced && !in.height)
-        return Error{"displacing GPU patches needs a height map (none was given)"};
     if (in.patches && !(s.tessEdgePx > 0.0f))
         return Error{"the tessellated edge length must be > 0 pixels"};
     impl_->lastPrimitives = -1;
@@ -259,7 +257,9 @@ Status Renderer::draw(const DrawInputs& in, const RenderSettings& s) {
             u.f("u_tessLevel", std::max(vp[3], 1) / (2.0 * s.tessEdgePx));
             u.i("u_fvarType", in.patches->fvarPatchType());
             u.i("u_fvarStride", in.patches->fvarStride());
-            const bool displace = s.mode == RenderMode::Displaced;
+            // Displaced without a height map: the limit surface, as a CPU
+            // mesh of a scene without one is.
+            const bool displace = s.mode == RenderMode::Displaced && in.height;
             u.b("u_displace", displace);
             u.f("u_cullMargin", displace ? in.height->maxAbsOffset : 0.0f);
             if (displace) {

@@ -10,7 +10,11 @@
 #  4. dropped files: a bad mesh and a missing file give messages in the UI
 #     (not a crash; the model stays), a good mesh replaces the model;
 #  5. a window resized after the first frame: the screenshot and the dicing
-#     camera take the new size.
+#     camera take the new size;
+#  6. the GPU backend (--backend gpu): the screenshot equals `subdisp render
+#     --backend gpu` of the same camera with the same triangle count, and the
+#     orbit started no CPU tessellation after the first (patches follow the
+#     camera by themselves).
 set -eu
 view=$1; cli=$2; scene=$3; out=$4; data=$5; models=$6
 mkdir -p "$out"
@@ -31,6 +35,15 @@ read -r eye target up fov <<< "$cam"
   --screenshot "$out/cube_drop.png" --stats "$out/cube_drop.json"
 
 "$view" "${common[@]}" --frames 4 --no-panel --resize 400x300 --screenshot "$out/resized.png" --stats "$out/resized.json"
+
+"$view" "${common[@]}" --frames 6 --orbit 5 --no-panel --backend gpu --gpu-edge-px 4 \
+  --screenshot "$out/gpu.png" --stats "$out/gpu.json"
+cam=$(/usr/bin/python3 -c "
+import json,sys; c=json.load(open(sys.argv[1]))['camera']; f=lambda v: ','.join(repr(x) for x in v)
+print(f(c['eye']), f(c['target']), f(c['up']), repr(c['fov']))" "$out/gpu.json")
+read -r eye target up fov <<< "$cam"
+"$cli" render "${common[@]}" --eye "$eye" --target "$target" --up "$up" --fov "$fov" --backend gpu --gpu-edge-px 4 \
+  --out "$out/ref_gpu.png" > "$out/ref_gpu.txt"
 
 PYTHONPATH="$(dirname "$0")" /usr/bin/python3 - "$out" <<'PY'
 import json, sys, os
@@ -99,5 +112,17 @@ assert not [m for m in cd["messages"] if m["error"]], cd["messages"]
 rs = stats("resized")
 assert png(os.path.join(out, "resized.png"))[:2] == (400, 300) and rs["framebuffer"] == [400, 300], rs["framebuffer"]
 assert (rs["dicing_camera"]["width"], rs["dicing_camera"]["height"]) == (400, 300), rs["dicing_camera"]
-print("viewer ok: screenshot matches the renderer, panel visible, frozen LOD, drops, resize")
+# 6. GPU backend.
+import re
+g = stats("gpu")
+assert g["backend"] == "gpu" and g["gpu_drawn"] and g["gpu_patches"] > 0, g
+ref_tris = int(re.search(r"(\d+) triangles", open(os.path.join(out, "ref_gpu.txt")).read()).group(1))
+assert g["gpu_primitives"] == ref_tris, (g["gpu_primitives"], ref_tris)
+assert g["requests_submitted"] == 1, ("camera moves started CPU tessellations", g["requests_submitted"])
+gpu, ref_gpu = png(os.path.join(out, "gpu.png")), png(os.path.join(out, "ref_gpu.png"))
+diffs = [max(abs(a - b) for a, b in zip(rgb(gpu, x, y), rgb(ref_gpu, x, y))) for x, y in px]
+mean, big = sum(diffs) / len(diffs), sum(d > 8 for d in diffs) / len(diffs)
+print(f"viewer gpu vs subdisp render --backend gpu: {ref_tris} triangles, mean diff {mean:.3f}/255, {100*big:.3f}% > 8")
+assert mean < 1.0 and big < 0.005, (mean, big)
+print("viewer ok: screenshot matches the renderer, panel visible, frozen LOD, drops, resize, gpu backend")
 PY

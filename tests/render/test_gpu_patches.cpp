@@ -243,6 +243,54 @@ INSTANTIATE_TEST_SUITE_P(Cages, GpuPatchesShapes,
                              return n.substr(0, n.find('.'));
                          });
 
+// Displaced mode without a height map draws the limit surface (as the CPU
+// path does for a scene without one): the very pixels of a height map
+// applied with a zero scale (p + 0 n, dS/du = Du + 0), which differ from the
+// displaced surface's.
+TEST(GpuPatches, DisplacedWithoutAHeightMapIsTheLimitSurface) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();
+    ASSERT_TRUE(f.assets.height);
+    GpuPatches g = makePatches(*f.cage);
+    Camera cam = f.camera;
+    cam.width = 320;
+    cam.height = 180;
+    auto render = [&](const HeightTexture* h) {
+        DrawInputs in;
+        in.patches = &g;
+        in.material = &f.assets.material;
+        in.height = h;
+        in.camera = cam;
+        in.lights = Lights::fromScene(f.ps.scene.light);
+        RenderSettings s;  // Displaced
+        s.tessEdgePx = 4.0f;
+        OffscreenOptions o;
+        o.width = cam.width;
+        o.height = cam.height;
+        o.samples = 1;
+        auto r = renderOffscreen(renderer(), in, s, o);
+        EXPECT_TRUE(r.ok()) << r.error().message;
+        return r.ok() ? r->color : Image{};
+    };
+    HeightTexture& h = *f.assets.height;
+    const float scale = h.scale;
+    const Image displaced = render(&h);
+    h.scale = 0.0f;
+    const Image flat = render(&h);
+    h.scale = scale;
+    const Image none = render(nullptr);
+    ASSERT_FALSE(none.texels.empty());
+    ASSERT_EQ(none.texels.size(), flat.texels.size());
+    ASSERT_EQ(none.texels.size(), displaced.texels.size());
+    size_t sameAsFlat = 0, sameAsDisplaced = 0;
+    for (size_t i = 0; i < none.texels.size(); ++i) {
+        sameAsFlat += none.texels[i] == flat.texels[i];
+        sameAsDisplaced += none.texels[i] == displaced.texels[i];
+    }
+    EXPECT_EQ(sameAsFlat, none.texels.size());
+    EXPECT_LT(sameAsDisplaced, none.texels.size() * 9 / 10);
+}
+
 TEST(GpuPatches, ErrorsAreMessagesNotCrashes) {
     ASSERT_TRUE(context());
     Fixture& f = fixture();
@@ -255,13 +303,10 @@ TEST(GpuPatches, ErrorsAreMessagesNotCrashes) {
     DrawInputs in;
     in.patches = &ok;
     in.camera = f.camera;
-    RenderSettings s;  // Displaced without a height map
+    RenderSettings s;
     OffscreenOptions o;
     o.width = 32;
     o.height = 18;
-    auto r = renderOffscreen(renderer(), in, s, o);
-    ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("height map"), std::string::npos) << r.error().message;
     in.height = f.assets.height ? &*f.assets.height : nullptr;
     s.tessEdgePx = 0.0f;
     auto r2 = renderOffscreen(renderer(), in, s, o);

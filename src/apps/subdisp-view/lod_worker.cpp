@@ -173,6 +173,7 @@ std::unique_ptr<LodResult> LodWorker::compute(LodRequest req, uint64_t id) {
     const Subdivision& sd = *patches.value();
     res->patchLevel = level;
     res->patches = sd.numFaces();
+    res->cage = &sd;
     Displacement disp;
     disp.map = ps.height.get();
     disp.scale = req.heightScale;

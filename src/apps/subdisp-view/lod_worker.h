@@ -18,7 +18,8 @@
 // Threading contract: the worker owns the current PreparedScene and is the
 // only thread that calls PreparedScene::patches() (it builds refined cages
 // lazily). Other threads may read a scene they got from a result (scene,
-// bounds, height map), nothing else. No GL here.
+// bounds, height map) and the result's cage (a Subdivision that is never
+// changed once built), nothing else. No GL here.
 #pragma once
 
 #include <condition_variable>
@@ -81,6 +82,9 @@ struct LodResult {
     bool sceneChanged = false;             // request.load succeeded (compare `scene` to notice a load
                                            // made by an earlier request whose result was replaced)
     int patchLevel = 0, patches = 0;       // of the tessellated cage
+    // That cage (owned by `scene`, which keeps it alive and never changes
+    // it): what the GPU backend builds its patch table from. Read-only.
+    const Subdivision* cage = nullptr;
     // displaced: the displaced surface, or the only one when the scene does
     // not displace (then it serves the undisplaced modes too and
     // `undisplaced` stays empty).

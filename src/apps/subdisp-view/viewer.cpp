@@ -133,6 +133,8 @@ int Viewer::setup() {
         if (o == "frames") st_.frames = true;
     }
     st_.freeze = args_.freeze;
+    st_.gpuBackend = args_.backend == "gpu";
+    st_.gpuEdgePx = static_cast<float>(args_.gpuEdgePx);
     st_.preview = !args_.noPreview;
     st_.showPanel = !args_.noPanel;
     LodOptions lo = cli::lodOptions(args_.lod, scene_);
@@ -318,6 +320,7 @@ int Viewer::run() {
     worker_.reset();
     displacedGpu_ = {};
     undisplacedGpu_ = {};
+    gpuPatches_.reset();
     frustum_ = {};
     renderer_.reset();
     overlays_.reset();
@@ -475,6 +478,7 @@ bool Viewer::handleInput(double dt) {
         if (pressed(GLFW_KEY_3)) st_.mode = RenderMode::NormalMap;
         if (pressed(GLFW_KEY_4)) st_.mode = RenderMode::Flat;
         if (pressed(GLFW_KEY_G)) st_.wireframe = !st_.wireframe;
+        if (pressed(GLFW_KEY_T)) st_.gpuBackend = !st_.gpuBackend;
         if (pressed(GLFW_KEY_M))
             st_.heat = st_.heat == Heat::None ? Heat::Rates : st_.heat == Heat::Rates ? Heat::Error : Heat::None;
         if (pressed(GLFW_KEY_E)) st_.edges = !st_.edges;
@@ -528,6 +532,15 @@ LodRequest Viewer::desiredRequest(bool interacting) const {
     // (the undisplaced adaptive tessellation is cheap next to the displaced one).
     r.displaced = true;
     r.undisplaced = true;
+    // The GPU backend draws the displaced surface from the cage by itself,
+    // with factors from the current camera; when nothing CPU-tessellated is
+    // on screen (single view, displaced mode), camera moves start no CPU
+    // work (other changes still do: the HUD compares against that mesh).
+    if (st_.gpuBackend && st_.compare == Compare::None && st_.mode == RenderMode::Displaced && lastRequest_ &&
+        !frozen_) {
+        r.camera = lastRequest_->camera;
+        r.lod.measure = lastRequest_->lod.measure;
+    }
     r.baseRates = st_.baseRates;
     r.edgeSegments = 6;
     return r;
@@ -578,6 +591,8 @@ void Viewer::integrate(std::unique_ptr<LodResult> res) {
     // A load made by this request, or by an earlier one whose result this
     // one replaced: the result's scene is what its meshes belong to.
     if (res->scene && res->scene != ps_) {
+        cage_ = nullptr;  // it belonged to the old scene
+        gpuPatches_.reset();
         bool newMesh = res->scene->scene.mesh != scene_.mesh;
         bool newScene = res->scene->scene.path != scene_.path;
         ps_ = res->scene;
@@ -619,6 +634,11 @@ void Viewer::integrate(std::unique_ptr<LodResult> res) {
     }
     if (!res->ok()) return;
     shownDicing_ = res->request.camera;
+    if (res->cage != cage_) {
+        cage_ = res->cage;
+        gpuPatches_.reset();
+        gpuFailed_ = false;
+    }
     patchLevel_ = res->patchLevel;
     patches_ = res->patches;
     JobRecord rec;
@@ -669,6 +689,7 @@ void Viewer::refreshValues(GpuSurface& g) {
 // ---- drawing ----------------------------------------------------------------------
 
 Status Viewer::drawScene(glm::ivec2 fb) {
+    gpuDrawn_ = false;
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb.x, fb.y);
     GLuint q = queries_[frameIndex_ % queries_.size()];
@@ -706,6 +727,7 @@ Status Viewer::drawView(int x0, int width, int height, bool parallaxSide, bool f
                                                   : RenderMode::Displaced;
     if (mode == RenderMode::Parallax && !heightTex_) mode = RenderMode::NormalMap;
     GpuSurface& g = mode == RenderMode::Displaced || !undisplacedGpu_.build ? displacedGpu_ : undisplacedGpu_;
+    const GpuPatches* patches = st_.gpuBackend && mode == RenderMode::Displaced ? ensureGpuPatches() : nullptr;
     Camera cam = viewCamera(width, height);
     glViewport(x0, 0, width, height);
 
@@ -723,7 +745,7 @@ Status Viewer::drawView(int x0, int width, int height, bool parallaxSide, bool f
     s.exposure = st_.exposure;
     s.clear = first;
     s.viewport = {0, 0};  // keep ours (the split halves)
-    if (st_.heat != Heat::None && g.build) {
+    if (st_.heat != Heat::None && g.build && !patches) {
         refreshValues(g);
         s.debug = DebugView::Rates;
         s.rateMin = 0;
@@ -739,21 +761,33 @@ Status Viewer::drawView(int x0, int width, int height, bool parallaxSide, bool f
     double az = glm::radians(static_cast<double>(st_.lightAzimuth)),
            el = glm::radians(static_cast<double>(st_.lightElevation));
     in.lights.direction = {std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
+    if (patches) {  // the CPU mesh's overlays (wireframe, heatmaps, tint, glyphs) do not apply
+        in.mesh = nullptr;
+        in.patches = patches;
+        s.tessEdgePx = st_.gpuEdgePx;
+        // Counting waits for the GPU: only when someone reads it (HUD, stats).
+        s.countPrimitives = st_.showPanel || scriptMode();
+        s.wireframe = false;
+    }
     if (Status r = renderer_->draw(in, s); !r) return r;
+    if (patches) {
+        if (s.countPrimitives) gpuPrimitives_ = renderer_->lastPrimitives();
+        gpuDrawn_ = true;
+    }
     if (!g.build) return okStatus();
 
     OverlaySettings os;
     os.encodeSrgb = true;
     os.exposure = st_.exposure;
-    if (st_.culledTint) {
+    if (st_.culledTint && !patches) {
         const std::array<glm::vec4, 4> palette = {glm::vec4(1.0f, 0.45f, 0.0f, 0.55f),   // 1 frustum
                                                   glm::vec4(0.7f, 0.1f, 0.9f, 0.55f),    // 2 back-facing
                                                   glm::vec4(0.0f), glm::vec4(0.0f)};
         if (Status r = overlays_->drawTint(g.mesh, g.culled, cam, palette, os); !r) return r;
     }
-    if (st_.edges)
+    if (st_.edges && !patches)
         if (Status r = overlays_->drawLines(g.edges, cam, LineStyle{}, os); !r) return r;
-    if (st_.normals || st_.frames) {
+    if ((st_.normals || st_.frames) && !patches) {
         double len = st_.glyphLength * baseDiag_;
         if (!g.glyphsValid || g.glyphLength != len || g.glyphTangents != st_.frames) {
             LineSet gl = frameGlyphs(g.build->mesh, len, 20000, st_.frames);
@@ -772,6 +806,24 @@ Status Viewer::drawView(int x0, int width, int height, bool parallaxSide, bool f
         if (Status r = overlays_->drawLines(frustum_, cam, LineStyle{}, os); !r) return r;
     }
     return okStatus();
+}
+
+// The patch table of the LOD's cage, built on first use (null: no cage yet,
+// or it failed, which is reported once and turns the backend off).
+const GpuPatches* Viewer::ensureGpuPatches() {
+    if (gpuPatches_) return &*gpuPatches_;
+    if (!cage_ || gpuFailed_) return nullptr;
+    auto t0 = Clock::now();
+    auto g = GpuPatches::create(*cage_);
+    if (!g) {
+        gpuFailed_ = true;
+        st_.gpuBackend = false;
+        message("GPU patches: " + g.error().message, true);
+        return nullptr;
+    }
+    gpuPatches_ = std::move(g.value());
+    gpuBuildMs_ = msSince(t0);
+    return &*gpuPatches_;
 }
 
 // ---- output --------------------------------------------------------------------------
@@ -813,6 +865,12 @@ bool Viewer::writeStats() {
     j["mode"] = renderModeName(st_.mode);
     j["compare"] = st_.compare == Compare::Split ? "split" : st_.compare == Compare::AB ? "ab" : "none";
     j["frozen"] = frozen_.has_value();
+    j["backend"] = st_.gpuBackend ? "gpu" : "cpu";
+    j["gpu_drawn"] = gpuDrawn_;
+    j["gpu_edge_px"] = st_.gpuEdgePx;
+    j["gpu_patches"] = gpuPatches_ ? gpuPatches_->numPatches() : 0;
+    j["gpu_primitives"] = gpuPrimitives_;
+    j["gpu_patch_table_ms"] = gpuBuildMs_;
     j["patch_level"] = patchLevel_;
     j["patches"] = patches_;
     if (displacedGpu_.build) {

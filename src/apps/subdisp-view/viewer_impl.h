@@ -15,6 +15,7 @@
 #include "lod_worker.h"
 #include "orbit_camera.h"
 #include "render/context.h"
+#include "render/gpu_patches.h"
 #include "render/offscreen.h"
 #include "render/overlays.h"
 #include "render/renderer.h"
@@ -47,6 +48,10 @@ struct ViewState {
     int patchLevel = -1, threads = 0;
     BaseRates baseRates = BaseRates::Adaptive;
     bool freeze = false;
+    // Displaced surface drawn by the hardware-tessellation backend (GPU
+    // patches of the LOD's cage) instead of the CPU tessellation.
+    bool gpuBackend = false;
+    float gpuEdgePx = 2;
     // Overlays.
     bool wireframe = false, edges = false, culledTint = false, normals = false, frames = false;
     Heat heat = Heat::None;
@@ -102,6 +107,7 @@ private:
     void uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const LodResult& res, JobRecord& rec);
     Status drawScene(glm::ivec2 fb);
     Status drawView(int x0, int width, int height, bool parallaxSide, bool first);
+    const GpuPatches* ensureGpuPatches();
     void refreshValues(GpuSurface& g);
     Status takeScreenshot(const std::string& path);
     bool writeStats();
@@ -131,6 +137,15 @@ public:
     std::optional<Camera> frozen_;
     GpuLines frustum_;
     GpuSurface displacedGpu_, undisplacedGpu_;
+    // The GPU backend: the patch table of `cage_` (the cage of the last LOD
+    // result, owned by ps_; built on first use, dropped when it changes)
+    // and what it drew.
+    std::optional<GpuPatches> gpuPatches_;
+    const Subdivision* cage_ = nullptr;
+    bool gpuFailed_ = false;                       // for this cage: not retried every frame
+    int64_t gpuPrimitives_ = -1;
+    double gpuBuildMs_ = 0;
+    bool gpuDrawn_ = false;                        // the last frame drew the displaced surface with patches
     bool haveSurface_ = false;
     std::optional<LodRequest> lastRequest_;
     std::deque<JobRecord> jobs_;

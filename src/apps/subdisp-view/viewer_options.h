@@ -23,6 +23,8 @@ struct ViewerArgs {
     std::optional<int> msaa;
     bool freeze = false, noPreview = false;
     std::string envSphere, envEquirect;
+    std::string backend = "cpu";    // displaced surface: cpu (adaptive tessellation) | gpu (OpenSubdiv patches)
+    double gpuEdgePx = 2;           // gpu backend: target tessellated edge length in pixels
     std::vector<std::string> envCube;
     // Scripted mode.
     int frames = 0;                 // 0 = interactive

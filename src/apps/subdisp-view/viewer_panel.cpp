@@ -84,6 +84,15 @@ void Viewer::drawPanel() {
             st_.baseRates = br ? BaseRates::SameAsDisplaced : BaseRates::Adaptive;
         tooltip("Undisplaced tessellation for parallax / normal / flat: its own adaptive rates, or the displaced "
                 "surface's rates (same triangles; incremental Tessellator).");
+        ImGui::Checkbox("GPU tessellation (T)", &st_.gpuBackend);
+        tooltip("Draw the displaced surface as OpenSubdiv patches, tessellated and displaced by the GPU's "
+                "tessellation shaders (screen-space edge lengths, no error bound), instead of the CPU's adaptive "
+                "mesh. Camera moves then start no CPU tessellation in the single displaced view.");
+        ImGui::BeginDisabled(!st_.gpuBackend);
+        ImGui::SliderFloat("GPU edge (px)", &st_.gpuEdgePx, 0.5f, 16.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+        tooltip("Target length of the tessellated edges on screen (OpenSubdiv's screen-space factors, at most "
+                "gl_MaxTessGenLevel / 2 segments per patch edge).");
+        ImGui::EndDisabled();
         ImGui::Checkbox("Freeze LOD (L)", &st_.freeze);
         tooltip("Keep the dicing camera while the view moves; its frustum is drawn in yellow.");
     }
@@ -191,6 +200,7 @@ void Viewer::drawPanel() {
             "R reset  F fit  L freeze LOD  1-4 mode\n"
             "B compare none/split/AB  Space A/B\n"
             "G wireframe  M heatmap  E edges  C culled\n"
+            "T GPU tessellation\n"
             "N normals  H/Tab panel  P/F12 screenshot\n"
             "Esc/Q quit");
     }
@@ -211,6 +221,14 @@ void Viewer::drawHud() {
     const bool parallaxShown = st_.compare == Compare::None ? st_.mode != RenderMode::Displaced
                                                             : st_.compare == Compare::AB && st_.abShowsParallax;
     const GpuSurface& g = parallaxShown && undisplacedGpu_.build ? undisplacedGpu_ : displacedGpu_;
+    if (gpuDrawn_ && gpuPatches_) {
+        if (gpuPrimitives_ >= 0)
+            ImGui::Text("GPU patches: %d, %lld triangles (%.2f px edges)", gpuPatches_->numPatches(),
+                        static_cast<long long>(gpuPrimitives_), st_.gpuEdgePx);
+        else
+            ImGui::Text("GPU patches: %d (%.2f px edges)", gpuPatches_->numPatches(), st_.gpuEdgePx);
+        ImGui::TextDisabled("patch table %.0f ms; CPU mesh below (not drawn)", gpuBuildMs_);
+    }
     if (g.build) {
         const SurfaceBuild& b = *g.build;
         ImGui::Text("%s mesh: %zu vertices, %zu triangles", b.displaced ? "displaced" : "base", b.mesh.numVertices(),
