@@ -8,6 +8,7 @@
 //                          without subdisp's patch kernels; NoFit: boundary
 //                          patches on Bfr, as before they were fitted;
 //                          Cached: through Tessellator::run, which caches)
+//   TessellateLimit      - the same rates, limit surface only (no displacement)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   RegularKernelRows    - the bicubic kernels with and without row-cache hits
 //   BindFaces            - binding every face (Bfr surfaces, patch points,
@@ -93,11 +94,12 @@ void BfrEvaluateNaive(benchmark::State& state) {
 BENCHMARK(BfrEvaluateNaive)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A fresh tessellate() per iteration; items are output vertices.
-void tessellateLoop(benchmark::State& state, const Subdivision& sd, const TessOptions& to) {
+void tessellateLoop(benchmark::State& state, const Subdivision& sd, const TessOptions& to, bool displace = true) {
     Fixture& fx = fixture();
+    const Displacement disp = displace ? fx.ps.displacement() : Displacement{};
     size_t nv = 0;
     for (auto _ : state) {
-        TessMesh m = tessellate(sd, fx.adaptive.rates, fx.ps.displacement(), to);
+        TessMesh m = tessellate(sd, fx.adaptive.rates, disp, to);
         nv = m.numVertices();
         benchmark::DoNotOptimize(m.P.data());
     }
@@ -111,6 +113,15 @@ void TessellateDisplace(benchmark::State& state) {
     tessellateLoop(state, *fixture().sd, to);
 }
 BENCHMARK(TessellateDisplace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same rates on the limit surface alone (no height sampling, no
+// displaced frame): what the displacement costs.
+void TessellateLimit(benchmark::State& state) {
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    tessellateLoop(state, *fixture().sd, to, false);
+}
+BENCHMARK(TessellateLimit)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Before/after the batch path: one evalSurface call per point.
 void TessellateDisplacePerPoint(benchmark::State& state) {

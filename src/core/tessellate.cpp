@@ -512,7 +512,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     tbb::task_arena arena(threads);
     tbb::enumerable_thread_specific<std::vector<double>> coordBuf;
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
-    tbb::enumerable_thread_specific<std::vector<int>> orderBuf, slotBuf;
+    tbb::enumerable_thread_specific<std::vector<int>> orderBuf;
+    tbb::enumerable_thread_specific<std::vector<int32_t>> slotBuf;
     tbb::enumerable_thread_specific<std::vector<double>> sortedBuf;
 
     // Boundary coordinates of face f at its current rates (ring order).
@@ -634,6 +635,27 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     };
     const Impl::Streams streams{oP, oN, oT, oUV, oFace, oParam, oOffset, oPos};
 
+    // Output vertex of each point of face f's boundary ring (Bfr's order:
+    // corner i, then edge i's points from corner i on), into map[0, nb).
+    auto boundaryMap = [&](int f, int32_t* map) {
+        auto fe = L.GetFaceEdges(f);
+        auto fv = L.GetFaceVertices(f);
+        const int n = fe.size();
+        const int* sig = newSig.data() + I.sigOff(f);
+        int b = 0;
+        for (int i = 0; i < n; ++i) {
+            map[b] = keyOut[I.faceKey[I.cornerOff[f] + i]];
+            const int e = fe[i], r = sig[i];
+            if (r > 1) {
+                const int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
+                const int32_t start = side >= 0 ? sideOut[side] : ownerOut[e];
+                const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
+                for (int j = 1; j < r; ++j) map[b + j] = start + ((forward ? j : r - j) - 1);
+            }
+            b += r;
+        }
+    };
+
     // ---- phase A: primary corners, owner edge blocks, interiors ----
     auto phaseA = [&](int f) {
         FaceEvaluator* ev = I.evaluator(f);
@@ -696,14 +718,30 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             else
                 Impl::evalPoints(*ev, f, pts, fc.ni, I.disp, opts.batch,
                                  [&](int c) -> VertexData& { return interior[c]; });
+            // Facets, from Bfr's point numbering (boundary ring, then the
+            // interior in ring order) to the stored one through one table
+            // per face: c -> row-order slot (cached) or straight to the
+            // output's vertex indices (one-shot: phase D then has nothing
+            // to do for this face's triangles). A table lookup per index,
+            // not a branch on boundary vs interior.
             int* facets = I.facetPool.at(I.facetBlocks[f]);
             tess.GetFacets(facets);
-            if (rows) {  // Bfr's interior index (ring order) -> row-order slot
-                std::vector<int>& slot = slotBuf.local();
-                slot.resize(fc.ni);
-                for (int c = 0; c < fc.ni; ++c) slot[order[c]] = c;
-                for (int k = 0; k < 3 * fc.nt; ++k)
-                    if (facets[k] >= nb) facets[k] = nb + slot[facets[k] - nb];
+            std::vector<int32_t>& map = slotBuf.local();
+            map.resize(static_cast<size_t>(nb) + fc.ni);
+            const int32_t base = I.oneShot ? interiorStart[f] : nb;
+            if (I.oneShot) boundaryMap(f, map.data());
+            else
+                for (int c = 0; c < nb; ++c) map[c] = c;
+            if (rows)
+                for (int c = 0; c < fc.ni; ++c) map[nb + order[c]] = base + c;
+            else
+                for (int c = 0; c < fc.ni; ++c) map[nb + c] = base + c;
+            const int nidx = 3 * fc.nt;
+            if (I.oneShot) {
+                uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
+                for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[facets[k]]);
+            } else {
+                for (int k = 0; k < nidx; ++k) facets[k] = map[facets[k]];
             }
             count += fc.ni;
             fc.valid = true;
@@ -794,15 +832,11 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 if (!sd.faceHasLimit(f) || dropped(f)) continue;
                 const Impl::FaceCache& fc = I.faces[f];
                 auto fe = L.GetFaceEdges(f);
-                auto fv = L.GetFaceVertices(f);
                 const int n = fe.size();
                 const int* sig = newSig.data() + I.sigOff(f);
-                bm.assign(fc.nb, -1);
-                int b = 0;
                 for (int i = 0; i < n; ++i) {
                     int32_t k = I.faceKey[I.cornerOff[f] + i];
                     if (keyMaker[k] == f) put(keyOut[k], I.keyData[k], keyPos[k]);
-                    bm[b] = keyOut[k];
                     const int e = fe[i], r = sig[i];
                     if (r > 1) {
                         int32_t side = I.faceEdgeSide[I.cornerOff[f] + i];
@@ -811,21 +845,17 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                             const VertexData* pts = I.points.at(side >= 0 ? I.sidePts[side] : I.ownerPts[e]);
                             for (int kk = 1; kk < r; ++kk) put(start + kk - 1, pts[kk - 1], edgePos[e] + kk - 1);
                         }
-                        const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
-                        for (int j = 1; j < r; ++j) bm[b + j] = start + ((forward ? j : r - j) - 1);
                     }
-                    b += r;
                 }
-                if (!I.oneShot) {
-                    const VertexData* interior = I.points.at(I.interiorPts[f]);
-                    for (int c = 0; c < fc.ni; ++c) put(interiorStart[f] + c, interior[c], interiorPos[f] + c);
-                }
+                if (I.oneShot) continue;  // interiors and triangles were written in phase A
+                const VertexData* interior = I.points.at(I.interiorPts[f]);
+                for (int c = 0; c < fc.ni; ++c) put(interiorStart[f] + c, interior[c], interiorPos[f] + c);
+                bm.resize(static_cast<size_t>(fc.nb) + fc.ni);
+                boundaryMap(f, bm.data());
+                for (int c = 0; c < fc.ni; ++c) bm[fc.nb + c] = interiorStart[f] + c;
                 const int* facets = I.facetPool.at(I.facetBlocks[f]);
                 uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
-                for (int k = 0; k < 3 * fc.nt; ++k) {
-                    int c = facets[k];
-                    dst[k] = static_cast<uint32_t>(c < fc.nb ? bm[c] : interiorStart[f] + (c - fc.nb));
-                }
+                for (int k = 0; k < 3 * fc.nt; ++k) dst[k] = static_cast<uint32_t>(bm[facets[k]]);
             }
         });
     });
