@@ -34,8 +34,9 @@ glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const gl
         T = (dSdu * stDv.y - dSdv * stDu.y) * invDet;
         B = (-dSdu * stDv.x + dSdv * stDu.x) * invDet;
         glm::dvec3 Tp = T - N * glm::dot(N, T);
-        const double lp = glm::length(Tp);
-        if (lp <= 1e-12 * glm::length(T) || !std::isfinite(lp)) ok = false;
+        // Squared lengths (|Tp| <= 1e-12 |T|): the batch kernel's tests.
+        const double lp2 = glm::dot(Tp, Tp);
+        if (lp2 <= 1e-24 * glm::dot(T, T) || !std::isfinite(lp2)) ok = false;
         else {
             T = Tp;
             w = glm::dot(glm::cross(N, T), B) < 0.0 ? -1.0 : 1.0;
@@ -43,11 +44,11 @@ glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const gl
     }
     if (!ok) {
         T = dSdu - N * glm::dot(N, dSdu);
-        if (!(glm::length(T) > 1e-300)) T = dSdv - N * glm::dot(N, dSdv);
+        if (!(glm::dot(T, T) > 0.0)) T = dSdv - N * glm::dot(N, dSdv);  // |T| > 1e-300, squared
         w = 1.0;
     }
     // The common case without the fallback's cross product and square root.
-    const double l = glm::length(T);
+    const double l = std::sqrt(glm::dot(T, T));
     if (l > 0 && std::isfinite(l)) {
         glm::dvec3 r = T * (1.0 / l);
         if (std::isfinite(r.x + r.y + r.z)) return {r, w};
@@ -100,11 +101,12 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
         return;
     }
     glm::dvec3 Ns = glm::cross(dSdu, dSdv);
-    double sc = std::max(glm::length(dSdu), glm::length(dSdv));
-    double ln = glm::length(Ns);
+    // |Ns| > 1e-12 max(|dS/du|, |dS/dv|)^2, in squares (as the batch kernel).
+    const double sc2 = std::max(glm::dot(dSdu, dSdu), glm::dot(dSdv, dSdv));
+    const double ln2 = glm::dot(Ns, Ns);
     // Degenerate displaced frame: keep the limit normal (which has its own
     // fallback), so the result is always a unit vector.
-    out.N = (ln > 1e-12 * sc * sc && std::isfinite(ln)) ? Ns * (1.0 / ln) : n;
+    out.N = (ln2 > 1e-24 * sc2 * sc2 && std::isfinite(ln2)) ? Ns * (1.0 / std::sqrt(ln2)) : n;
     out.T = tangentFrame(dSdu, dSdv, s.uvDu, s.uvDv, out.N);
     if (derivs) {
         derivs->dSdu = dSdu;
@@ -147,13 +149,16 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
     for (int k = 0; k < n; ++k) {
         const V3 Du = load(s.Du, k), Dv = load(s.Dv, k), P = load(s.P, k);
         // limitNormal(), regular case.
+        // Tests on squared lengths (as the scalar code): 3 square roots per
+        // point instead of 9.
         const V3 Nr = cross(Du, Dv);
-        const double scale1 = maxOf(length(Du), length(Dv));
-        const double len = length(Nr);
+        const double s2 = maxOf(dot(Du, Du), dot(Dv, Dv));
+        const double len2 = dot(Nr, Nr);
+        const double len = std::sqrt(len2);
         double bad = 0;
-        bad = unless(bad, finite(len));
-        bad = unless(bad, len > 1e-12 * scale1 * scale1);
-        bad = unless(bad, len > 0);
+        bad = unless(bad, finite(len2));
+        bad = unless(bad, len2 > 1e-24 * s2 * s2);
+        bad = unless(bad, len2 > 0);
         const double invLen = 1.0 / len;
         const V3 nrm = Nr * invLen;
         V3 dSdu = Du, dSdv = Dv, Pd = P;
@@ -172,12 +177,12 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
             dSdv = Dv + scale * hv * nrm + off * nv;
         }
         const V3 Ns = cross(dSdu, dSdv);
-        const double sc = maxOf(length(dSdu), length(dSdv));
-        const double ln = length(Ns);
+        const double sc2 = maxOf(dot(dSdu, dSdu), dot(dSdv, dSdv));
+        const double ln2 = dot(Ns, Ns);
         double useNs = 1;
-        useNs = only(useNs, ln > 1e-12 * sc * sc);
-        useNs = only(useNs, finite(ln));
-        const V3 N = select(useNs != 0, Ns * (1.0 / ln), nrm);
+        useNs = only(useNs, ln2 > 1e-24 * sc2 * sc2);
+        useNs = only(useNs, finite(ln2));
+        const V3 N = select(useNs != 0, Ns * (1.0 / std::sqrt(ln2)), nrm);
         // tangentFrame(), without its last resort.
         const double ax = s.uvDu[0][k], ay = s.uvDu[1][k], bx = s.uvDv[0][k], by = s.uvDv[1][k];
         const double det = ax * by - bx * ay;
@@ -187,16 +192,17 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
         const V3 T0 = (dSdu * by - dSdv * ay) * invDet;
         const V3 B0 = (-dSdu * bx + dSdv * ax) * invDet;
         const V3 Tp = T0 - N * dot(N, T0);
-        const double lp = length(Tp);
+        const double lp2 = dot(Tp, Tp);
         double ok = 1;
         ok = only(ok, std::abs(det) > 1e-12 * scaleJ * scaleJ);
         ok = only(ok, scaleJ > 0);
-        ok = only(ok, !(lp <= 1e-12 * length(T0)));
-        ok = only(ok, finite(lp));
+        ok = only(ok, !(lp2 <= 1e-24 * dot(T0, T0)));
+        ok = only(ok, finite(lp2));
         double w = dot(cross(N, Tp), B0) < 0.0 ? -1.0 : 1.0;
         w = ok != 0 ? w : 1.0;
         const V3 Tf = dSdu - N * dot(N, dSdu);
-        bad = ok != 0 ? bad : unless(bad, length(Tf) > 1e-300);
+        const double lf2 = dot(Tf, Tf);
+        bad = ok != 0 ? bad : unless(bad, lf2 > 0.0);
         const V3 T = select(ok != 0, Tp, Tf);
         const double l = length(T);
         const V3 r = T * (1.0 / l);
@@ -265,11 +271,11 @@ glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, cons
     ev.evaluatePositionUV(u, v, s.P, s.Du, s.Dv, s.uv);
     if (!disp.active() && !baseNormal) return s.P;
     glm::dvec3 N = glm::cross(s.Du, s.Dv);
-    double sc = std::max(glm::length(s.Du), glm::length(s.Dv));
-    double len = glm::length(N);
+    const double s2 = std::max(glm::dot(s.Du, s.Du), glm::dot(s.Dv, s.Dv));
+    const double len2 = glm::dot(N, N);
     glm::dvec3 n;
-    if (std::isfinite(len) && len > 1e-12 * sc * sc && len > 0) {
-        n = N * (1.0 / len);  // the same value limitNormal() returns in this case
+    if (std::isfinite(len2) && len2 > 1e-24 * s2 * s2 && len2 > 0) {
+        n = N * (1.0 / std::sqrt(len2));  // the same test and value as limitNormal()
     } else {
         ev.evaluate(u, v, s, true);  // degenerate: the fallback needs second derivatives
         n = limitNormal(s, ev.parameterization(), u, v);

@@ -915,10 +915,12 @@ bool FaceEvaluator::uvBounds(glm::dvec2& lo, glm::dvec2& hi) const {
 glm::dvec3 limitNormal(const LimitSample& s, const Bfr::Parameterization& param, double u, double v) {
     glm::dvec3 N = glm::cross(s.Du, s.Dv);
     // The regular test uses first derivatives only, so that callers holding
-    // only first derivatives (evalSurfacePosition) decide the same way.
-    double scale1 = std::max(glm::length(s.Du), glm::length(s.Dv));
-    double len = glm::length(N);
-    if (std::isfinite(len) && len > 1e-12 * scale1 * scale1 && len > 0) return N * (1.0 / len);
+    // only first derivatives (evalSurfacePosition) decide the same way, and
+    // squared lengths, as the batch kernel (displace.cpp) does.
+    const double len2 = glm::dot(N, N);
+    const double s2 = std::max(glm::dot(s.Du, s.Du), glm::dot(s.Dv, s.Dv));
+    if (std::isfinite(len2) && len2 > 1e-24 * s2 * s2 && len2 > 0) return N * (1.0 / std::sqrt(len2));
+    const double scale1 = std::max(glm::length(s.Du), glm::length(s.Dv));
     double scale = std::max({scale1, glm::length(s.Duu), glm::length(s.Duv), glm::length(s.Dvv)});
     // Taylor expansion of N(u + t dx, v + t dy) toward the interior:
     // N = Du x Dv + t (A x Dv + Du x B) + t^2 (A x B), A = Duu dx + Duv dy,

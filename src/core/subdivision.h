@@ -200,7 +200,9 @@ private:
 };
 
 // Unit normal of the limit surface at a sample. Regular when
-// |Du x Dv| > 1e-12 max(|Du|,|Dv|)^2 (then exactly (Du x Dv) * (1/|Du x Dv|)). Where Du x Dv degenerates
+// |Du x Dv|^2 > 1e-24 max(|Du|^2,|Dv|^2)^2 (|Du x Dv| > 1e-12 max(|Du|,|Dv|)^2
+// in squares: no square roots for the test), and then exactly
+// (Du x Dv) * (1/|Du x Dv|). Where Du x Dv degenerates
 // (poles, collapsed edges, smooth corners) it uses the first non-degenerate
 // term of the Taylor expansion of the normal toward the face's interior
 // (second derivatives), then any unit vector perpendicular to a non-zero
