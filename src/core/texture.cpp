@@ -164,7 +164,7 @@ SUBDISP_ALWAYS_INLINE void crFilter(double fx, double fy, Texel&& texel, double&
 }
 }  // namespace
 
-void HeightMap::catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const {
+SUBDISP_ALWAYS_INLINE void HeightMap::catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const {
     const Level& L = levels_[0];
     int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
     if (wrap_ == Wrap::Repeat) {  // as in bilinear(): one period over, same texels (no division where in range)
