@@ -70,15 +70,15 @@ public:
         const int nRefined = refiner_->GetNumVerticesTotal() - nBase;
         pos_.resize(nBase + nRefined + table_->GetNumLocalPoints());
         for (int i = 0; i < nBase; ++i)
-            for (int k = 0; k < 3; ++k) pos_[i].p[k] = mesh.positions[i][k];
+            for (int k = 0; k < 3; ++k) pos_[i].v[k] = mesh.positions[i][k];
         int nUVBase = 0, nUVRefined = 0;
         if (uv) {
             nUVBase = refiner_->GetLevel(0).GetNumFVarValues(0);
             nUVRefined = refiner_->GetNumFVarValuesTotal(0) - nUVBase;
             uv_.resize(nUVBase + nUVRefined + table_->GetNumLocalPointsFaceVarying(0));
             for (int i = 0; i < nUVBase; ++i) {
-                uv_[i].p[0] = mesh.uvs[i].x;
-                uv_[i].p[1] = mesh.uvs[i].y;
+                uv_[i].v[0] = mesh.uvs[i].x;
+                uv_[i].v[1] = mesh.uvs[i].y;
             }
         }
         Far::PrimvarRefinerReal<double> pr(*refiner_);
@@ -125,9 +125,9 @@ public:
             du.AddWithWeight(pos_[cvs[i]], wDu[i]);
             dv.AddWithWeight(pos_[cvs[i]], wDv[i]);
         }
-        P = p.vec();
-        Du = du.vec();
-        Dv = dv.vec();
+        P = p.xyz();
+        Du = du.xyz();
+        Dv = dv.xyz();
         UV = glm::dvec2(0);
         if (!uv_.empty()) {
             double wUV[20];
@@ -135,7 +135,7 @@ public:
             V3 t;
             Far::ConstIndexArray fvs = table_->GetPatchFVarValues(*h, 0);
             for (int i = 0; i < fvs.size(); ++i) t.AddWithWeight(uv_[fvs[i]], wUV[i]);
-            UV = {t.p[0], t.p[1]};
+            UV = {t.v[0], t.v[1]};
         }
         return true;
     }

@@ -26,7 +26,7 @@ FarLimit farLimit(const ControlMesh& mesh, int level) {
     refiner.RefineUniform(uo);
     std::vector<V3> verts(refiner.GetNumVerticesTotal());
     for (int i = 0; i < mesh.numVertices(); ++i)
-        for (int k = 0; k < 3; ++k) verts[i].p[k] = mesh.positions[i][k];
+        for (int k = 0; k < 3; ++k) verts[i].v[k] = mesh.positions[i][k];
     Far::PrimvarRefinerReal<double> pr(refiner);
     V3* src = verts.data();
     for (int l = 1; l <= level; ++l) {
@@ -42,8 +42,8 @@ FarLimit farLimit(const ControlMesh& mesh, int level) {
     for (int i = 0; i < n; ++i) {
         out.smooth.push_back(!last.IsVertexBoundary(i) && !last.IsVertexNonManifold(i) &&
                              last.GetVertexRule(i) == OpenSubdiv::Sdc::Crease::RULE_SMOOTH);
-        out.P.push_back(lim[i].vec());
-        glm::dvec3 c = glm::cross(t1[i].vec(), t2[i].vec());
+        out.P.push_back(lim[i].xyz());
+        glm::dvec3 c = glm::cross(t1[i].xyz(), t2[i].xyz());
         out.N.push_back(glm::length(c) > 0 ? glm::normalize(c) : glm::dvec3(0));
     }
     return out;

@@ -13,23 +13,14 @@
 #include <glm/vec3.hpp>
 
 #include "core/io_mesh.h"
+#include "core/primvar.h"
 #include "core/subdivision.h"
 
 namespace subdisp::test {
 
 // A double 3-vector as Far's PrimvarRefiner and Limit want it (Clear,
 // AddWithWeight), for refining and limiting positions and UVs in tests.
-struct V3 {
-    double p[3] = {0, 0, 0};
-    void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
-    void AddWithWeight(const V3& s, double w) {
-        p[0] += w * s.p[0];
-        p[1] += w * s.p[1];
-        p[2] += w * s.p[2];
-    }
-    glm::dvec3 vec() const { return {p[0], p[1], p[2]}; }
-};
-
+using V3 = Primvar<3>;
 
 inline ControlMesh loadMesh(const std::string& path, Scheme scheme = Scheme::Catmark) {
     MeshReadOptions o;
