@@ -306,6 +306,19 @@ struct Tessellator::Impl {
             for (int i = 0; i < count; ++i) evalPoint(ev, f, coords[2 * i], coords[2 * i + 1], disp, dst(i));
             return;
         }
+        forEachBatch(ev, coords, count, disp, [&](const SurfaceBatch& b, const double* u, const double* v, int n, int i0) {
+            for (int k = 0; k < n; ++k)
+                store(dst(i0 + k), f, u[k], v[k], {b.P[0][k], b.P[1][k], b.P[2][k]}, {b.N[0][k], b.N[1][k], b.N[2][k]},
+                      {b.T[0][k], b.T[1][k], b.T[2][k], b.T[3][k]}, {b.uv[0][k], b.uv[1][k]}, b.offset[k]);
+        });
+    }
+
+    // The points coords[2i], coords[2i+1], i < count, through
+    // evalSurfaceBatch kMax at a time: sink(batch, u, v, n, i0) for points
+    // [i0, i0 + n).
+    template <class Sink>
+    static void forEachBatch(const FaceEvaluator& ev, const double* coords, int count, const Displacement& disp,
+                             Sink&& sink) {
         constexpr int K = SurfaceBatch::kMax;
         SurfaceBatch b;
         double u[K], v[K];
@@ -316,9 +329,7 @@ struct Tessellator::Impl {
                 v[k] = coords[2 * (i0 + k) + 1];
             }
             evalSurfaceBatch(ev, u, v, n, disp, b);
-            for (int k = 0; k < n; ++k)
-                store(dst(i0 + k), f, u[k], v[k], {b.P[0][k], b.P[1][k], b.P[2][k]}, {b.N[0][k], b.N[1][k], b.N[2][k]},
-                      {b.T[0][k], b.T[1][k], b.T[2][k], b.T[3][k]}, {b.uv[0][k], b.uv[1][k]}, b.offset[k]);
+            sink(b, u, v, n, i0);
         }
     }
 
@@ -397,18 +408,9 @@ struct Tessellator::Impl {
                        [&](int c) { return OutVertex{&s, first + c, firstPos + c}; });
             return;
         }
-        constexpr int K = SurfaceBatch::kMax;
-        SurfaceBatch b;
-        double u[K], v[K];
-        for (int i0 = 0; i0 < count; i0 += K) {
-            const int n = std::min(K, count - i0);
-            for (int k = 0; k < n; ++k) {
-                u[k] = coords[2 * (i0 + k)];
-                v[k] = coords[2 * (i0 + k) + 1];
-            }
-            evalSurfaceBatch(ev, u, v, n, disp, b);
+        forEachBatch(ev, coords, count, disp, [&](const SurfaceBatch& b, const double* u, const double* v, int n, int i0) {
             writeStreams(b, u, v, n, f, s, first + i0, firstPos + i0);
-        }
+        });
     }
 
     // A surface point as the output keeps it (attributes in float).
