@@ -270,13 +270,8 @@ glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, cons
     LimitSample s;
     ev.evaluatePositionUV(u, v, s.P, s.Du, s.Dv, s.uv);
     if (!disp.active() && !baseNormal) return s.P;
-    glm::dvec3 N = glm::cross(s.Du, s.Dv);
-    const double s2 = std::max(glm::dot(s.Du, s.Du), glm::dot(s.Dv, s.Dv));
-    const double len2 = glm::dot(N, N);
     glm::dvec3 n;
-    if (std::isfinite(len2) && len2 > 1e-24 * s2 * s2 && len2 > 0) {
-        n = N * (1.0 / std::sqrt(len2));  // the same test and value as limitNormal()
-    } else {
+    if (!regularLimitNormal(s.Du, s.Dv, n)) {
         ev.evaluate(u, v, s, true);  // degenerate: the fallback needs second derivatives
         n = limitNormal(s, ev.parameterization(), u, v);
     }

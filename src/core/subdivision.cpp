@@ -912,14 +912,20 @@ bool FaceEvaluator::uvBounds(glm::dvec2& lo, glm::dvec2& hi) const {
     return true;
 }
 
-glm::dvec3 limitNormal(const LimitSample& s, const Bfr::Parameterization& param, double u, double v) {
-    glm::dvec3 N = glm::cross(s.Du, s.Dv);
-    // The regular test uses first derivatives only, so that callers holding
-    // only first derivatives (evalSurfacePosition) decide the same way, and
-    // squared lengths, as the batch kernel (displace.cpp) does.
+// The regular test uses first derivatives only, so that callers holding
+// only first derivatives (evalSurfacePosition) decide the same way, and
+// squared lengths, as the batch kernel (displace.cpp) does.
+bool regularLimitNormal(const glm::dvec3& Du, const glm::dvec3& Dv, glm::dvec3& n) {
+    const glm::dvec3 N = glm::cross(Du, Dv);
     const double len2 = glm::dot(N, N);
-    const double s2 = std::max(glm::dot(s.Du, s.Du), glm::dot(s.Dv, s.Dv));
-    if (std::isfinite(len2) && len2 > 1e-24 * s2 * s2 && len2 > 0) return N * (1.0 / std::sqrt(len2));
+    const double s2 = std::max(glm::dot(Du, Du), glm::dot(Dv, Dv));
+    if (!(std::isfinite(len2) && len2 > 1e-24 * s2 * s2 && len2 > 0)) return false;
+    n = N * (1.0 / std::sqrt(len2));
+    return true;
+}
+
+glm::dvec3 limitNormal(const LimitSample& s, const Bfr::Parameterization& param, double u, double v) {
+    if (glm::dvec3 n; regularLimitNormal(s.Du, s.Dv, n)) return n;
     const double scale1 = std::max(glm::length(s.Du), glm::length(s.Dv));
     double scale = std::max({scale1, glm::length(s.Duu), glm::length(s.Duv), glm::length(s.Dvv)});
     // Taylor expansion of N(u + t dx, v + t dy) toward the interior:

@@ -208,5 +208,8 @@ private:
 // (second derivatives), then any unit vector perpendicular to a non-zero
 // tangent; never NaN.
 glm::dvec3 limitNormal(const LimitSample& s, const Bfr::Parameterization& param, double u, double v);
+// limitNormal()'s regular case alone, from first derivatives: true and the
+// normal when the test above holds (for callers without second derivatives).
+bool regularLimitNormal(const glm::dvec3& Du, const glm::dvec3& Dv, glm::dvec3& n);
 
 }  // namespace subdisp
