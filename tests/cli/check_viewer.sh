@@ -20,13 +20,20 @@ view=$1; cli=$2; scene=$3; out=$4; data=$5; models=$6
 mkdir -p "$out"
 rm -f "$out"/*.png "$out"/*.json
 common=(--scene "$scene" --size 480x270 --tolerance 4 --max-rate 16 --msaa 1)
+# subdisp render with the final camera of a viewer run's --stats JSON ($1),
+# the common flags and the rest of the arguments.
+render_as() {
+  local cam eye target up fov
+  cam=$(/usr/bin/python3 -c "
+import json,sys; c=json.load(open(sys.argv[1]))['camera']; f=lambda v: ','.join(repr(x) for x in v)
+print(f(c['eye']), f(c['target']), f(c['up']), repr(c['fov']))" "$1")
+  read -r eye target up fov <<< "$cam"
+  shift
+  "$cli" render "${common[@]}" --eye "$eye" --target "$target" --up "$up" --fov "$fov" "$@"
+}
 "$view" "${common[@]}" --frames 6 --orbit 5 --screenshot "$out/panel.png" --stats "$out/panel.json"
 "$view" "${common[@]}" --frames 6 --orbit 5 --no-panel --screenshot "$out/plain.png" --stats "$out/plain.json"
-cam=$(/usr/bin/python3 -c "
-import json,sys; c=json.load(open(sys.argv[1]))['camera']; f=lambda v: ','.join(repr(x) for x in v)
-print(f(c['eye']), f(c['target']), f(c['up']), repr(c['fov']))" "$out/plain.json")
-read -r eye target up fov <<< "$cam"
-"$cli" render "${common[@]}" --eye "$eye" --target "$target" --up "$up" --fov "$fov" \
+render_as "$out/plain.json" \
   --out "$out/ref.png" --mask "$out/ref_mask.png" > /dev/null
 "$view" "${common[@]}" --frames 6 --orbit 10 --freeze --no-panel --screenshot "$out/frozen.png" --stats "$out/frozen.json"
 "$view" "${common[@]}" --frames 3 --no-panel --drop "$data/bad/nan_coordinate.obj" --drop "$out/nonexistent.png" \
@@ -38,11 +45,7 @@ read -r eye target up fov <<< "$cam"
 
 "$view" "${common[@]}" --frames 6 --orbit 5 --no-panel --backend gpu --gpu-edge-px 4 \
   --screenshot "$out/gpu.png" --stats "$out/gpu.json"
-cam=$(/usr/bin/python3 -c "
-import json,sys; c=json.load(open(sys.argv[1]))['camera']; f=lambda v: ','.join(repr(x) for x in v)
-print(f(c['eye']), f(c['target']), f(c['up']), repr(c['fov']))" "$out/gpu.json")
-read -r eye target up fov <<< "$cam"
-"$cli" render "${common[@]}" --eye "$eye" --target "$target" --up "$up" --fov "$fov" --backend gpu --gpu-edge-px 4 \
+render_as "$out/gpu.json" --backend gpu --gpu-edge-px 4 \
   --out "$out/ref_gpu.png" > "$out/ref_gpu.txt"
 
 PYTHONPATH="$(dirname "$0")" /usr/bin/python3 - "$out" <<'PY'
@@ -63,9 +66,11 @@ fg = [mask[3][y][x * mask[2]] >= 128 for x, y in px]
 cover = sum(fg) / len(px)
 assert 0.05 < cover < 0.95, ("model coverage in the reference", cover)
 # 1. The viewer shows what the renderer shows for that camera.
-diffs = [max(abs(a - b) for a, b in zip(rgb(plain, x, y), rgb(ref, x, y))) for x, y in px]
-mean = sum(diffs) / len(diffs)
-big = sum(d > 8 for d in diffs) / len(diffs)
+def difference(a, b):
+    """Mean max-channel difference (of 255) and the share of pixels off by > 8."""
+    diffs = [max(abs(p - q) for p, q in zip(rgb(a, x, y), rgb(b, x, y))) for x, y in px]
+    return sum(diffs) / len(diffs), sum(d > 8 for d in diffs) / len(diffs)
+mean, big = difference(plain, ref)
 print(f"viewer vs headless render: mean max-channel diff {mean:.3f}/255, {100*big:.3f}% of pixels off by > 8")
 assert mean < 1.0 and big < 0.005, (mean, big)
 # ... and the model is not the background: foreground and background colours differ.
@@ -120,8 +125,7 @@ ref_tris = int(re.search(r"(\d+) triangles", open(os.path.join(out, "ref_gpu.txt
 assert g["gpu_primitives"] == ref_tris, (g["gpu_primitives"], ref_tris)
 assert g["requests_submitted"] == 1, ("camera moves started CPU tessellations", g["requests_submitted"])
 gpu, ref_gpu = png(os.path.join(out, "gpu.png")), png(os.path.join(out, "ref_gpu.png"))
-diffs = [max(abs(a - b) for a, b in zip(rgb(gpu, x, y), rgb(ref_gpu, x, y))) for x, y in px]
-mean, big = sum(diffs) / len(diffs), sum(d > 8 for d in diffs) / len(diffs)
+mean, big = difference(gpu, ref_gpu)
 print(f"viewer gpu vs subdisp render --backend gpu: {ref_tris} triangles, mean diff {mean:.3f}/255, {100*big:.3f}% > 8")
 assert mean < 1.0 and big < 0.005, (mean, big)
 print("viewer ok: screenshot matches the renderer, panel visible, frozen LOD, drops, resize, gpu backend")
