@@ -10,6 +10,7 @@
 //                          Cached: through Tessellator::run, which caches)
 //   TessellateLimit      - the same rates, limit surface only (no displacement)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
+//   SurfaceBatchKernel   - evalSurfaceBatch alone on bound faces (the floor)
 //   RegularKernelRows    - the bicubic kernels with and without row-cache hits
 //   BindFaces            - binding every face (Bfr surfaces, patch points,
 //                          the kernels' check against Bfr)
@@ -22,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <deque>
 #include <cstring>
 
 #include <glm/trigonometric.hpp>
@@ -98,13 +100,26 @@ void tessellateLoop(benchmark::State& state, const Subdivision& sd, const TessOp
     Fixture& fx = fixture();
     const Displacement disp = displace ? fx.ps.displacement() : Displacement{};
     size_t nv = 0;
+    TessStats sum;
     for (auto _ : state) {
-        TessMesh m = tessellate(sd, fx.adaptive.rates, disp, to);
+        TessStats st;
+        TessMesh m = tessellate(sd, fx.adaptive.rates, disp, to, &st);
         nv = m.numVertices();
         benchmark::DoNotOptimize(m.P.data());
+        sum.msPrepare += st.msPrepare, sum.msBind += st.msBind, sum.msNumber += st.msNumber;
+        sum.msEvaluate += st.msEvaluate, sum.msWrite += st.msWrite, sum.milliseconds += st.milliseconds;
     }
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+    // Where Tessellator::run's time went, per tessellation (ms; the rest of
+    // the iteration is constructing and destroying the Tessellator).
+    const double it = static_cast<double>(state.iterations());
+    state.counters["ms_prepare"] = sum.msPrepare / it;
+    state.counters["ms_bind"] = sum.msBind / it;
+    state.counters["ms_number"] = sum.msNumber / it;
+    state.counters["ms_evaluate"] = sum.msEvaluate / it;
+    state.counters["ms_write"] = sum.msWrite / it;
+    state.counters["ms_run"] = sum.milliseconds / it;
 }
 
 void TessellateDisplace(benchmark::State& state) {
@@ -211,6 +226,51 @@ void OrbitStepIncremental(benchmark::State& state) {
     state.counters["vertices"] = static_cast<double>(nv);
 }
 BENCHMARK(OrbitStepIncremental)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The evaluation kernels alone: evalSurfaceBatch over the fixture's points
+// in their output order (each face's interior in rows), 64 at a time, on
+// evaluators bound beforehand (one per face), with nothing else of a
+// tessellation around them (no Bfr::Tessellation, numbering, output
+// streams): the floor a tessellation's evaluation could reach. Arg: 0 the
+// limit surface, 1 displaced.
+void SurfaceBatchKernel(benchmark::State& state) {
+    Fixture& fx = fixture();
+    const Displacement disp = state.range(0) ? fx.ps.displacement() : Displacement{};
+    std::deque<FaceEvaluator> evs;
+    std::vector<FaceEvaluator*> byFace(fx.sd->numFaces(), nullptr);
+    struct Run {
+        const FaceEvaluator* ev;
+        size_t begin, end;
+    };
+    std::vector<Run> runs;
+    std::vector<double> us, vs;
+    for (size_t i = 0; i < fx.points.size(); ++i) {
+        const int f = fx.points[i].first;
+        if (!byFace[f]) {
+            evs.emplace_back(*fx.sd);
+            if (!evs.back().bind(f)) { state.SkipWithError("face does not bind"); return; }
+            byFace[f] = &evs.back();
+        }
+        if (runs.empty() || runs.back().ev != byFace[f] || runs.back().end - runs.back().begin == SurfaceBatch::kMax)
+            runs.push_back({byFace[f], i, i});
+        ++runs.back().end;
+        us.push_back(fx.points[i].second.x);
+        vs.push_back(fx.points[i].second.y);
+    }
+    SurfaceBatch b;
+    double sink = 0;
+    for (auto _ : state) {
+        for (const Run& r : runs) {
+            const int n = static_cast<int>(r.end - r.begin);
+            evalSurfaceBatch(*r.ev, us.data() + r.begin, vs.data() + r.begin, n, disp, b);
+            sink += b.P[0][0] + b.N[1][n - 1] + b.T[2][n / 2];
+        }
+    }
+    benchmark::DoNotOptimize(sink);
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(fx.points.size()));
+    state.counters["points_per_batch"] = static_cast<double>(fx.points.size()) / static_cast<double>(runs.size());
+}
+BENCHMARK(SurfaceBatchKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The B-spline kernels' row cache: a 17x17 grid on every fast-path face of
 // the fixture, visited row by row (constant v: the v-pass is computed once per

@@ -526,6 +526,13 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         tess.GetCoords(coords.data());
     };
 
+    // Phase timings (TessStats): lap(x) sets x to the time since the last lap.
+    auto lap = [last = t0](double& ms) mutable {
+        const auto now = Clock::now();
+        ms = std::chrono::duration<double, std::milli>(now - last).count();
+        last = now;
+    };
+    lap(st.msPrepare);
     // Every face with work is bound first (in parallel), so that the counts
     // of the faces whose interior changes are known, as the numbering needs
     // them, before anything is evaluated. (A face that fails to bind keeps
@@ -544,6 +551,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             fc.nt = counts[f].nt;
         }
 
+    lap(st.msBind);
     // ---- phase C: output numbering in face order (serial, per face and corner) ----
     // Each output vertex is created by the first face (in face order) that
     // emits it: a corner key, an edge block (owner or seam side) or its own
@@ -658,6 +666,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         }
     };
 
+    lap(st.msNumber);
     // ---- phase A: primary corners, owner edge blocks, interiors ----
     auto phaseA = [&](int f) {
         FaceEvaluator* ev = I.evaluator(f);
@@ -824,6 +833,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         }
     for (int64_t c : evaluated) st.pointsEvaluated += c;
 
+    lap(st.msEvaluate);
     // ---- phase D: each face writes the vertices it created (but a one-shot
     // run's interiors, written in phase A) and its triangles ----
     tbb::enumerable_thread_specific<std::vector<int32_t>> ringBuf;
@@ -865,6 +875,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         for (Impl::FaceCache& fc : I.faces) fc.valid = false;
         I.oneShot = false;
     }
+    lap(st.msWrite);
     lastEvaluated_ = st.pointsEvaluated;
     st.milliseconds = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (stats) *stats = st;

@@ -73,6 +73,12 @@ struct TessStats {
     int facesEvaluated = 0;    // faces whose interior points were (re)evaluated
     int64_t pointsEvaluated = 0;  // surface evaluations done (the rest were cached)
     double milliseconds = 0;
+    // Where run()'s time went (wall clock, milliseconds): change detection
+    // and block placement; binding faces (Bfr surfaces, patch points);
+    // numbering and sizing the output; evaluating (phases A and B: corners,
+    // edges, interiors, a one-shot run's interiors and triangles written);
+    // writing the rest of the output (phase D); tear-down is outside run().
+    double msPrepare = 0, msBind = 0, msNumber = 0, msEvaluate = 0, msWrite = 0;
 };
 
 // Contract: rates.edge.size() == sd.numEdges(), rates.inner.size() is 0 or
