@@ -503,8 +503,12 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             c.nb = tess.GetNumBoundaryCoords();
             c.ni = tess.GetNumCoords() - c.nb;
             c.nt = tess.GetNumFacets();
-            if (!I.oneShot) I.points.place(I.interiorPts[f], c.ni);
-            I.facetPool.place(I.facetBlocks[f], 3 * static_cast<size_t>(c.nt));
+            // A one-shot run caches neither (interiors and triangles go
+            // straight into the output): no fresh pool pages to fault in.
+            if (!I.oneShot) {
+                I.points.place(I.interiorPts[f], c.ni);
+                I.facetPool.place(I.facetBlocks[f], 3 * static_cast<size_t>(c.nt));
+            }
         }
     }
     I.points.commit();
@@ -735,7 +739,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             // output's vertex indices (one-shot: phase D then has nothing
             // to do for this face's triangles). A table lookup per index,
             // not a branch on boundary vs interior.
-            int* facets = I.facetPool.at(I.facetBlocks[f]);
+            // (One-shot: Bfr writes them into the output's index block,
+            // which is remapped in place; int and unsigned int may alias.)
+            uint32_t* const dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
+            int* const facets = I.oneShot ? reinterpret_cast<int*>(dst) : I.facetPool.at(I.facetBlocks[f]);
             tess.GetFacets(facets);
             std::vector<int32_t>& map = slotBuf.local();
             map.resize(static_cast<size_t>(nb) + fc.ni);
@@ -748,12 +755,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             else
                 for (int c = 0; c < fc.ni; ++c) map[nb + c] = base + c;
             const int nidx = 3 * fc.nt;
-            if (I.oneShot) {
-                uint32_t* dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
+            if (I.oneShot)
                 for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[facets[k]]);
-            } else {
+            else
                 for (int k = 0; k < nidx; ++k) facets[k] = map[facets[k]];
-            }
             count += fc.ni;
             fc.valid = true;
         }
