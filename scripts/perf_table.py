@@ -52,6 +52,16 @@ print(f"| one-shot tessellate(): before (cached, copied out) -> after (interiors
 lim1 = get("TessellateLimit/1/real_time", "real_time")
 disp1_ms = get("TessellateDisplace/1/real_time", "real_time")
 print(f"| the same rates without displacement (limit surface, its normals and tangents) vs displaced, 1 thread | {lim1:.1f} ms vs {disp1_ms:.1f} ms (displacement {100 * (1 - lim1 / disp1_ms):.0f}% of the time) | |")
+sk0 = get("SurfaceBatchKernel/0/real_time", "real_time")
+sk1 = get("SurfaceBatchKernel/1/real_time", "real_time")
+print(f"| the evaluation kernels alone (evalSurfaceBatch on pre-bound faces, the same points), limit / displaced, 1 thread | {sk0:.2f} / {sk1:.2f} ms "
+      f"({100 * sk0 / lim1:.0f}% / {100 * sk1 / disp1_ms:.0f}% of the tessellation's time) | |")
+phases = [("prepare", "change detection"), ("bind", "binding faces"), ("number", "numbering, sizing the output"),
+          ("evaluate", "evaluating (phases A, B)"), ("write", "writing the rest (phase D)")]
+for th in (1, 2):
+    name = f"TessellateDisplace/{th}/real_time"
+    parts = " + ".join(f"{get(name, 'ms_' + k):.2f} {w}" for k, w in phases)
+    print(f"| inside `Tessellator::run`, {th} thread{'s' if th > 1 else ''} (ms) | {parts}; run {get(name, 'ms_run'):.2f} of {get(name, 'real_time'):.2f} | |")
 bind0 = get("BindFaces/0/real_time", "real_time")
 bind1 = get("BindFaces/1/real_time", "real_time")
 print(f"| binding every face (Bfr surfaces, patch points, kernel check): one evaluator / one per face | {bind0:.2f} / {bind1:.2f} ms | |")
