@@ -212,6 +212,33 @@ TEST(Tessellator, AFaceOfThreeHundredSidesTessellatesWhole) {
     }
 }
 
+// The phase timings are laps of one clock: each is non-negative, and they
+// add up to the whole run (to within the clock reads between the last lap
+// and the total). A re-run with the same rates evaluates nothing, so its
+// evaluation phase is shorter than the first run's.
+TEST(Tessellator, PhaseTimingsAddUpToTheRun) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_torus.obj");
+    auto sd = test::makeSubdivision(m);
+    Tessellator inc(*sd, Displacement{});
+    const TessRates r = uniformRates(*sd, 24);
+    TessStats first, again;
+    inc.run(r, {}, &first);
+    inc.run(r, {}, &again);
+    for (const TessStats* st : {&first, &again}) {
+        const double parts[] = {st->msPrepare, st->msBind, st->msNumber, st->msEvaluate, st->msWrite};
+        double sum = 0;
+        for (double x : parts) {
+            EXPECT_GE(x, 0.0);
+            sum += x;
+        }
+        EXPECT_LE(sum, st->milliseconds + 1e-9);
+        EXPECT_GE(sum, 0.9 * st->milliseconds - 0.05);
+    }
+    EXPECT_GT(first.pointsEvaluated, 0);
+    EXPECT_EQ(again.pointsEvaluated, 0);
+    EXPECT_LT(again.msEvaluate, first.msEvaluate);
+}
+
 // Rates that grow at every run move every cached block to the end of the
 // pool; the pool is compacted (bounded by a small multiple of what the run
 // needs) and the output stays the bits of a fresh tessellation.
