@@ -2,6 +2,8 @@
 #include <map>
 #include <set>
 
+#include <opensubdiv/bfr/tessellation.h>
+
 #include "core/image.h"
 #include "core/tessellate.h"
 #include "test_support.h"
@@ -209,6 +211,67 @@ TEST(Tessellator, AFaceOfThreeHundredSidesTessellatesWhole) {
         TessStats again;
         inc.run(r, {}, &again);
         EXPECT_EQ(again.pointsEvaluated, 0) << "rate " << rate;
+    }
+}
+
+// Every face's triangles are Bfr's for that face's rates: each corner of
+// each triangle lies on the limit surface at the coordinates Bfr's
+// Tessellation gives for it (built here, per face, independently of the
+// Tessellator, which reuses one per distinct set of rates). Rates vary per
+// edge and face, so there are far more distinct sets than the Tessellator
+// keeps at a time, on quads, triangles and an n-gon.
+TEST(Tessellate, TrianglesAreBfrsForEveryFacesRates) {
+    for (const char* name : {"catmark_torus.obj", "catmark_fvar_bound1.obj", "catmark_nonquads.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS "/opensubdiv/") + name);
+        auto sd = test::makeSubdivision(m);
+        // Edge rates varying per edge, or all equal (sets that differ only in
+        // their inner rates).
+        for (bool equalEdges : {false, true}) {
+            TessRates r;
+            r.edge.resize(sd->numEdges());
+            for (int e = 0; e < sd->numEdges(); ++e) r.edge[e] = equalEdges ? 5 : 1 + (7 * e) % 9;
+            r.inner.resize(2 * static_cast<size_t>(sd->numFaces()));
+            for (int f = 0; f < sd->numFaces(); ++f) {
+                r.inner[2 * f] = 1 + (5 * f) % 7;
+                r.inner[2 * f + 1] = 1 + (3 * f) % 8;
+            }
+            for (int threads : {1, 2}) {
+                TessOptions to;
+                to.threads = threads;
+                const TessMesh tm = tessellate(*sd, r, Displacement{}, to);
+                FaceEvaluator ev(*sd);
+                std::set<std::vector<int>> distinct;
+                Bfr::Tessellation::Options topts;
+                topts.SetFacetSize(3);
+                for (int f = 0; f < sd->numFaces(); ++f) {
+                    if (!sd->faceHasLimit(f)) continue;
+                    ASSERT_TRUE(ev.bind(f));
+                    // Bfr's rate layout: edge rates, then 1 (non-quad) or 2 inner rates.
+                    auto fe = sd->base().GetFaceEdges(f);
+                    std::vector<int> rates;
+                    for (int i = 0; i < fe.size(); ++i) rates.push_back(r.edge[fe[i]]);
+                    const bool quad = ev.parameterization().GetType() == Bfr::Parameterization::QUAD;
+                    rates.push_back(r.inner[2 * f]);
+                    if (quad) rates.push_back(r.inner[2 * f + 1]);
+                    distinct.insert(rates);
+                    Bfr::Tessellation tess(ev.parameterization(), static_cast<int>(rates.size()), rates.data(), topts);
+                    std::vector<double> coords(2 * static_cast<size_t>(tess.GetNumCoords()));
+                    tess.GetCoords(coords.data());
+                    std::vector<int> facets(3 * static_cast<size_t>(tess.GetNumFacets()));
+                    tess.GetFacets(facets.data());
+                    ASSERT_EQ(tm.faceTriStart[f + 1] - tm.faceTriStart[f], static_cast<uint32_t>(tess.GetNumFacets()))
+                        << name << " face " << f;
+                    for (size_t k = 0; k < facets.size(); ++k) {
+                        const uint32_t v = tm.indices[3 * static_cast<size_t>(tm.faceTriStart[f]) + k];
+                        LimitSample ls;
+                        ev.evaluate(coords[2 * facets[k]], coords[2 * facets[k] + 1], ls, false);
+                        ASSERT_LT(glm::length(tm.P[v] - ls.P), 1e-9)
+                            << name << " face " << f << " corner " << k << " threads " << threads;
+                    }
+                }
+                EXPECT_GT(distinct.size(), 8u) << name;  // more than the Tessellator keeps at a time
+            }
+        }
     }
 }
 
