@@ -23,8 +23,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <deque>
 #include <cstring>
+#include <deque>
 
 #include <glm/trigonometric.hpp>
 

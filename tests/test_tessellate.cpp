@@ -217,9 +217,9 @@ TEST(Tessellator, AFaceOfThreeHundredSidesTessellatesWhole) {
 // Every face's triangles are Bfr's for that face's rates: each corner of
 // each triangle lies on the limit surface at the coordinates Bfr's
 // Tessellation gives for it (built here, per face, independently of the
-// Tessellator, which reuses one per distinct set of rates). Rates vary per
-// edge and face, so there are far more distinct sets than the Tessellator
-// keeps at a time, on quads, triangles and an n-gon.
+// Tessellator's numbering, row order and facet remapping). Rates vary per
+// edge and face, so many distinct sets of rates are covered, on quads,
+// triangles and an n-gon.
 TEST(Tessellate, TrianglesAreBfrsForEveryFacesRates) {
     for (const char* name : {"catmark_torus.obj", "catmark_fvar_bound1.obj", "catmark_nonquads.obj"}) {
         ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS "/opensubdiv/") + name);
@@ -269,7 +269,7 @@ TEST(Tessellate, TrianglesAreBfrsForEveryFacesRates) {
                             << name << " face " << f << " corner " << k << " threads " << threads;
                     }
                 }
-                EXPECT_GT(distinct.size(), 8u) << name;  // more than the Tessellator keeps at a time
+                EXPECT_GT(distinct.size(), 8u) << name;  // the rates really do vary from face to face
             }
         }
     }
