@@ -11,6 +11,7 @@
 //   TessellateLimit      - the same rates, limit surface only (no displacement)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   SurfaceBatchKernel   - evalSurfaceBatch alone on bound faces (the floor)
+//   HeightSampleBatch    - the height map's batch sampler alone
 //   RegularKernelRows    - the bicubic kernels with and without row-cache hits
 //   BindFaces            - binding every face (Bfr surfaces, patch points,
 //                          the kernels' check against Bfr)
@@ -271,6 +272,44 @@ void SurfaceBatchKernel(benchmark::State& state) {
     state.counters["points_per_batch"] = static_cast<double>(fx.points.size()) / static_cast<double>(runs.size());
 }
 BENCHMARK(SurfaceBatchKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The height map's batch sampler alone (value and gradient, Catmull-Rom) at
+// the UVs of every vertex of the fixture's tessellation, 64 at a time in the
+// output's order: /0 on the scene's map, /1 on the same map reduced 4x per
+// axis (a quarter of the texels), which shows how much of the fetch is
+// waiting on memory.
+void HeightSampleBatch(benchmark::State& state) {
+    Fixture& fx = fixture();
+    const HeightMap* full = fx.ps.displacement().map;
+    HeightMap small;
+    const HeightMap* map = full;
+    if (state.range(0)) {
+        const int w = full->width() / 4, h = full->height() / 4;
+        std::vector<float> v(static_cast<size_t>(w) * h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) v[static_cast<size_t>(y) * w + x] = full->texel(4 * x, 4 * y);
+        small = HeightMap::fromValues(w, h, std::move(v), full->wrap(), full->filter());
+        map = &small;
+    }
+    const TessMesh& m = fx.adaptive.mesh;
+    std::vector<double> s(m.numVertices()), t(m.numVertices());
+    for (size_t i = 0; i < m.numVertices(); ++i) {
+        s[i] = m.UV[i].x;
+        t[i] = m.UV[i].y;
+    }
+    constexpr int K = HeightMap::kBatch;
+    double h[K], hs[K], ht[K], sink = 0;
+    for (auto _ : state) {
+        for (size_t i0 = 0; i0 < s.size(); i0 += K) {
+            const int n = static_cast<int>(std::min<size_t>(K, s.size() - i0));
+            map->sampleGradBatch(s.data() + i0, t.data() + i0, n, h, hs, ht);
+            sink += h[0] + hs[n - 1] + ht[n / 2];
+        }
+    }
+    benchmark::DoNotOptimize(sink);
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(s.size()));
+}
+BENCHMARK(HeightSampleBatch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The B-spline kernels' row cache: a 17x17 grid on every fast-path face of
 // the fixture, visited row by row (constant v: the v-pass is computed once per

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -39,7 +40,7 @@ inline std::unique_ptr<Subdivision> makeSubdivision(const ControlMesh& m) {
 // Nearest-point lookup in a point set by hashing into a grid of cell `cell`.
 class PointGrid {
 public:
-    PointGrid(const std::vector<glm::dvec3>& pts, double cell) : pts_(pts), cell_(cell) {
+    PointGrid(std::span<const glm::dvec3> pts, double cell) : pts_(pts), cell_(cell) {
         for (size_t i = 0; i < pts.size(); ++i) grid_[key(cellOf(pts[i]))].push_back(static_cast<int>(i));
     }
     // Distance to the nearest point within one cell (infinity if none).
@@ -68,7 +69,7 @@ private:
         return (static_cast<uint64_t>(c.x & 0x1FFFFF) << 42) | (static_cast<uint64_t>(c.y & 0x1FFFFF) << 21) |
                static_cast<uint64_t>(c.z & 0x1FFFFF);
     }
-    const std::vector<glm::dvec3>& pts_;
+    std::span<const glm::dvec3> pts_;
     double cell_;
     std::unordered_map<uint64_t, std::vector<int>> grid_;
 };

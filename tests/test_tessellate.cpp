@@ -1,5 +1,6 @@
 // Uniform tessellation: exact counts, watertightness, seams, thread invariance.
 #include <map>
+#include <malloc.h>
 #include <set>
 
 #include <opensubdiv/bfr/tessellation.h>
@@ -178,6 +179,85 @@ TEST(Tessellate, HolesAndDroppedFacesEmitNothing) {
     TessMesh d = tessellate(*sd, r, Displacement{}, {}, &st);
     EXPECT_EQ(st.facesDropped, 1);
     EXPECT_EQ(d.numTriangles(), tm.numTriangles() - 32);
+}
+
+// The output streams are sized without being zeroed (NoInitVector), so every
+// element must be written by the tessellator. With glibc's malloc filling
+// fresh blocks with 0xfe bytes (and no block taken from mmap, which would be
+// zero), an element left unwritten reads as -1.7e38 (a float), 0xfefefefe
+// (an index) or a negative id, and fails the checks below, which every
+// correct output passes: unit normals and tangents, handedness +-1,
+// parameters in Bfr's domain, offsets within the map's range, ids and indices in
+// range. Meshes with holes, n-gons, UV seams, non-manifold edges, dropped
+// faces; with and without displacement; 1 and 2 threads. (Under
+// AddressSanitizer its own malloc fills the first 4 KiB of a block with
+// 0xbe bytes instead: a weaker check, but still one.)
+TEST(Tessellate, EveryOutputElementIsWritten) {
+#ifdef __GLIBC__
+    struct Perturb {  // for this test only
+        Perturb() {
+            mallopt(M_MMAP_THRESHOLD, 32 << 20);  // the largest: blocks come from the heap
+            mallopt(M_PERTURB, 0x01);             // fills fresh blocks with 0x01 ^ 0xff
+        }
+        ~Perturb() {
+            mallopt(M_PERTURB, 0);
+            mallopt(M_MMAP_THRESHOLD, 128 << 10);  // glibc's default
+        }
+    } perturb;
+#endif
+    auto img = loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
+    ASSERT_TRUE(img.ok());
+    auto hm = HeightMap::fromImage(img.value(), Wrap::Repeat, HeightFilter::CatmullRom);
+    ASSERT_TRUE(hm.ok());
+    const Displacement rock{&hm.value(), 0.05, 0.5};
+    int checked = 0;
+    for (const char* p : {"/opensubdiv/catmark_hole_test1.obj", "/opensubdiv/catmark_nonquads.obj",
+                          "/spot/spot_control_mesh.obj", "/opensubdiv/catmark_nonman_edges.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + p);
+        auto sd = test::makeSubdivision(m);
+        TessRates r = uniformRates(*sd, 1);
+        for (size_t e = 0; e < r.edge.size(); ++e) r.edge[e] = 1 + static_cast<int>((e * 5) % 7);
+        for (size_t i = 0; i < r.inner.size(); ++i) r.inner[i] = 1 + static_cast<int>((i * 3) % 6);
+        r.drop.assign(sd->numFaces(), 0);
+        r.drop[sd->numFaces() / 2] = 1;
+        for (const Displacement& disp : {Displacement{}, rock})
+            for (int threads : {1, 2}) {
+                TessOptions o;
+                o.threads = threads;
+                TessMesh tm = tessellate(*sd, r, disp, o);
+                const size_t nv = tm.numVertices();
+                ASSERT_GT(nv, 0u) << p;
+                ASSERT_EQ(tm.N.size(), nv);
+                ASSERT_EQ(tm.posId.size(), nv);
+                const double maxOff = disp.active() ? disp.maxAbsOffset() : 0.0;
+                int bad = 0;
+                for (size_t i = 0; i < nv; ++i) {
+                    bad += !(std::abs(glm::length(tm.N[i]) - 1.0f) < 1e-4f);
+                    bad += !(std::abs(glm::length(glm::vec3(tm.T[i])) - 1.0f) < 1e-4f);
+                    bad += !(std::abs(tm.T[i].w) == 1.0f);
+                    // Bfr's parameters: [0, 1] for quads, a grid
+                    // of sub-faces (at most N per side) for an N-gon.
+                    const int sides = tm.face[i] >= 0 && tm.face[i] < sd->numFaces()
+                                          ? sd->base().GetFaceVertices(tm.face[i]).size()
+                                          : 4;
+                    const float pmax = sides == 4 ? 1.0f : static_cast<float>(sides);
+                    bad += !(tm.param[i].x >= 0 && tm.param[i].x <= pmax && tm.param[i].y >= 0 && tm.param[i].y <= pmax);
+                    bad += !(std::abs(tm.offset[i]) <= maxOff * (1 + 1e-6));
+                    bad += !(tm.face[i] >= 0 && tm.face[i] < sd->numFaces());
+                    bad += !(tm.posId[i] >= 0 && tm.posId[i] < tm.numPositions);
+                    bad += !(std::isfinite(tm.P[i].x) && std::abs(tm.P[i].x) < 1e6 && std::abs(tm.P[i].y) < 1e6 &&
+                             std::abs(tm.P[i].z) < 1e6);
+                    bad += !(std::isfinite(tm.UV[i].x) && std::abs(tm.UV[i].x) < 1e6 && std::abs(tm.UV[i].y) < 1e6);
+                }
+                EXPECT_EQ(bad, 0) << p << " threads " << threads << " displaced " << disp.active();
+                for (uint32_t idx : tm.indices) bad += idx >= nv;
+                EXPECT_EQ(bad, 0) << p;
+                EXPECT_EQ(tm.faceVertStart.back(), nv);
+                EXPECT_EQ(3 * static_cast<size_t>(tm.faceTriStart.back()), tm.indices.size());
+                ++checked;
+            }
+    }
+    EXPECT_EQ(checked, 16);
 }
 
 // A face of many sides (more than a byte of rates): its rates, their count
@@ -360,6 +440,9 @@ TEST(Tessellator, IncrementalRunsMatchFreshTessellations) {
             EXPECT_EQ(0, std::memcmp(a.UV.data(), b.UV.data(), a.UV.size() * sizeof(a.UV[0])));
             EXPECT_EQ(a.indices, b.indices);
             EXPECT_EQ(a.posId, b.posId);
+            EXPECT_EQ(a.face, b.face);
+            EXPECT_EQ(0, std::memcmp(a.param.data(), b.param.data(), a.param.size() * sizeof(a.param[0])));
+            EXPECT_EQ(a.offset, b.offset);
             EXPECT_EQ(countBoundaryEdges(a), countBoundaryEdges(b));
             if (step == 0) firstEvaluated = si.pointsEvaluated;
             else EXPECT_LT(si.pointsEvaluated, sf.pointsEvaluated) << p << " step " << step;  // reuse happened

@@ -67,7 +67,7 @@ bool pointQueryCallback(RTCPointQueryFunctionArguments* args) {
 
 }  // namespace
 
-ClosestPointQuery::ClosestPointQuery(const std::vector<glm::dvec3>& points, const std::vector<uint32_t>& indices,
+ClosestPointQuery::ClosestPointQuery(std::span<const glm::dvec3> points, std::span<const uint32_t> indices,
                                      glm::dvec3 center)
     : impl_(std::make_unique<Impl>()) {
     impl_->center = center;
@@ -81,7 +81,7 @@ ClosestPointQuery::ClosestPointQuery(const std::vector<glm::dvec3>& points, cons
         impl_->verts[4 * i + 1] = static_cast<float>(q.y);
         impl_->verts[4 * i + 2] = static_cast<float>(q.z);
     }
-    impl_->tris = indices;
+    impl_->tris.assign(indices.begin(), indices.end());
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, impl_->verts.data(), 0,
                                4 * sizeof(float), points.size());
@@ -116,7 +116,7 @@ double ClosestPointQuery::distance(const glm::dvec3& q) const {
     return st.best;
 }
 
-DistanceStats sampleDistance(const std::vector<glm::dvec3>& aP, const std::vector<uint32_t>& aIdx,
+DistanceStats sampleDistance(std::span<const glm::dvec3> aP, std::span<const uint32_t> aIdx,
                              const ClosestPointQuery& b, int64_t randomSamples, uint64_t seed,
                              const std::function<bool(const glm::dvec3&, const glm::dvec3&)>& keep) {
     // Sample points: the vertices (every vertex, or every k-th when there are

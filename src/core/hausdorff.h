@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -17,7 +18,7 @@ namespace subdisp {
 class ClosestPointQuery {
 public:
     // `center` is subtracted from every point (use the scene's bbox centre).
-    ClosestPointQuery(const std::vector<glm::dvec3>& points, const std::vector<uint32_t>& indices, glm::dvec3 center);
+    ClosestPointQuery(std::span<const glm::dvec3> points, std::span<const uint32_t> indices, glm::dvec3 center);
     ~ClosestPointQuery();
     ClosestPointQuery(const ClosestPointQuery&) = delete;
     ClosestPointQuery& operator=(const ClosestPointQuery&) = delete;
@@ -40,7 +41,7 @@ struct DistanceStats {
 // sample points by position and unit normal of A there (the triangle's for
 // random samples, the area-weighted average of the incident triangles' at
 // vertices), e.g. "in view and facing the camera".
-DistanceStats sampleDistance(const std::vector<glm::dvec3>& aP, const std::vector<uint32_t>& aIdx,
+DistanceStats sampleDistance(std::span<const glm::dvec3> aP, std::span<const uint32_t> aIdx,
                              const ClosestPointQuery& b, int64_t randomSamples, uint64_t seed,
                              const std::function<bool(const glm::dvec3& p, const glm::dvec3& n)>& keep = {});
 

@@ -11,7 +11,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
@@ -59,27 +58,6 @@ struct VertexData {
     int32_t face;
 };
 
-// An allocator that default-initialises: a pool grown by resize() is not
-// zeroed first (every slot is written before it is read).
-template <class T>
-struct NoInitAllocator : std::allocator<T> {
-    template <class U>
-    struct rebind {
-        using other = NoInitAllocator<U>;
-    };
-    NoInitAllocator() = default;
-    template <class U>
-    NoInitAllocator(const NoInitAllocator<U>&) noexcept {}
-    template <class U>
-    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
-        ::new (static_cast<void*>(p)) U;
-    }
-    template <class U, class... A>
-    void construct(U* p, A&&... a) {
-        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
-    }
-};
-
 // Blocks of one array: the cached points (or facets) of every face and edge
 // in one allocation instead of one vector each, so that a run allocates
 // almost nothing and a Tessellator frees a handful of arrays. A block that
@@ -91,7 +69,7 @@ struct Pool {
     struct Block {
         uint32_t off = 0, cap = 0;
     };
-    std::vector<T, NoInitAllocator<T>> data;
+    NoInitVector<T> data;
     size_t used = 0;
 
     T* at(const Block& b) { return data.data() + b.off; }
@@ -116,7 +94,7 @@ struct Pool {
         for (const std::vector<Block>* v : lists)
             for (const Block& b : *v) live += b.cap;
         if (2 * used <= 3 * live + 8192) return;
-        std::vector<T, NoInitAllocator<T>> fresh(live);
+        NoInitVector<T> fresh(live);
         size_t off = 0;
         for (std::vector<Block>* v : lists)
             for (Block& b : *v) {
@@ -617,15 +595,11 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     out.faceVertStart[nF] = static_cast<uint32_t>(nextVert);
 
     const size_t nv = static_cast<size_t>(nextVert);
-    // The streams are zeroed by resize() (std::vector value-initialises), a
-    // serial pass over 104 bytes per vertex: the nine run side by side.
-    const size_t ni3 = 3 * static_cast<size_t>(out.faceTriStart[nF]);
-    arena.execute([&] {
-        tbb::parallel_invoke([&] { out.P.resize(nv); }, [&] { out.N.resize(nv); }, [&] { out.T.resize(nv); },
-                             [&] { out.UV.resize(nv); }, [&] { out.face.resize(nv); }, [&] { out.param.resize(nv); },
-                             [&] { out.offset.resize(nv); }, [&] { out.posId.resize(nv); },
-                             [&] { out.indices.resize(ni3); });
-    });
+    // Sized, not zeroed (NoInitVector): phases A and D write every vertex
+    // and index exactly once (each is created by one face, above).
+    out.P.resize(nv); out.N.resize(nv); out.T.resize(nv); out.UV.resize(nv); out.face.resize(nv);
+    out.param.resize(nv); out.offset.resize(nv); out.posId.resize(nv);
+    out.indices.resize(3 * static_cast<size_t>(out.faceTriStart[nF]));
     out.numPositions = nextPos;
     // The streams' pointers held in locals: through out.X[i] every store
     // could move the other vectors' data pointers, so each would be reloaded.

@@ -24,6 +24,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/displace.h"
+#include "core/no_init.h"
 #include "core/subdivision.h"
 
 namespace subdisp {
@@ -40,17 +41,19 @@ struct TessRates {
 TessRates uniformRates(const Subdivision& sd, int rate);
 
 struct TessMesh {
-    // Per output vertex.
-    std::vector<glm::dvec3> P;    // object space (double: far-from-origin meshes)
-    std::vector<glm::vec3> N;     // unit shading normal
-    std::vector<glm::vec4> T;     // unit tangent + handedness sign in w
-    std::vector<glm::vec2> UV;    // texture coordinates (0 without UVs)
-    std::vector<int32_t> face;    // base face the vertex was evaluated in
-    std::vector<glm::vec2> param; // Bfr (u, v) in that face
-    std::vector<int32_t> posId;   // welded position id (seam duplicates share it)
-    std::vector<float> offset;    // displacement s*(h-m) applied (0 undisplaced)
+    // Per output vertex. (NoInitVector: the tessellator sizes the streams
+    // without zeroing them, then writes every element; otherwise these are
+    // std::vectors.)
+    NoInitVector<glm::dvec3> P;    // object space (double: far-from-origin meshes)
+    NoInitVector<glm::vec3> N;     // unit shading normal
+    NoInitVector<glm::vec4> T;     // unit tangent + handedness sign in w
+    NoInitVector<glm::vec2> UV;    // texture coordinates (0 without UVs)
+    NoInitVector<int32_t> face;    // base face the vertex was evaluated in
+    NoInitVector<glm::vec2> param; // Bfr (u, v) in that face
+    NoInitVector<int32_t> posId;   // welded position id (seam duplicates share it)
+    NoInitVector<float> offset;    // displacement s*(h-m) applied (0 undisplaced)
     // Triangles, counter-clockwise seen from outside.
-    std::vector<uint32_t> indices;
+    NoInitVector<uint32_t> indices;
     // Triangles of base face f are [faceTriStart[f], faceTriStart[f+1]);
     // vertices it created are [faceVertStart[f], faceVertStart[f+1]).
     std::vector<uint32_t> faceTriStart, faceVertStart;

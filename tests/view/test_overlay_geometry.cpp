@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 
 #include <glm/geometric.hpp>
 
@@ -25,7 +26,7 @@ std::unique_ptr<Subdivision> cube() {
     return std::move(sd.value());
 }
 
-double nearestDistance(const glm::dvec3& p, const std::vector<glm::dvec3>& pts) {
+double nearestDistance(const glm::dvec3& p, std::span<const glm::dvec3> pts) {
     double best = 1e300;
     for (const auto& q : pts) best = std::min(best, glm::length(p - q));
     return best;

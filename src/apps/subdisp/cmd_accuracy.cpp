@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <span>
 
 #include <nlohmann/json.hpp>
 
@@ -269,7 +270,7 @@ Runner addAccuracy(CLI::App& app) {
                                  totalViews, spec.name.c_str(), vs.name.c_str(), what.c_str());
                     std::fflush(stderr);
                 };
-                auto finish = [&](Row r, const std::vector<glm::dvec3>& P, const std::vector<uint32_t>& idx) {
+                auto finish = [&](Row r, std::span<const glm::dvec3> P, std::span<const uint32_t> idx) {
                     r.scene = spec.name;
                     r.view = vs.name;
                     // Against a reference at least twice as dense as the run
