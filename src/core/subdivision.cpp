@@ -629,7 +629,7 @@ inline void evalBSpline(const double* cp, double u, double v, double* P, double*
 
 
 template <int DIM>
-bool affineGrid(const std::vector<double>& cp, double tol) {
+bool affineGrid(const PatchPoints& cp, double tol) {
     for (int c = 0; c < DIM; ++c) {
         const double a = cp[5 * DIM + c], bu = cp[6 * DIM + c] - a, bv = cp[9 * DIM + c] - a;
         for (int i = 0; i < 4; ++i)
@@ -647,7 +647,7 @@ bool affineGrid(const std::vector<double>& cp, double tol) {
 // at one generic point does not happen by chance (tests compare every kernel
 // with Bfr on whole grids: Subdivision.FastKernelsAgreeWithBfr).
 template <int DIM>
-bool agreesWithBfr(const Bfr::Surface<double>& s, const std::vector<double>& patch, const double* fast, int kind,
+bool agreesWithBfr(const Bfr::Surface<double>& s, const PatchPoints& patch, const double* fast, int kind,
                    double tol) {
     static const double kTest[2] = {0.2, 0.7};
     double P[DIM], Du[DIM], Dv[DIM], q[DIM], qu[DIM], qv[DIM];
@@ -699,7 +699,7 @@ const std::array<std::array<double, 4>, 4>& bsplineSampleInverse() {
 // bicubic polynomial over the face, so its values S at the 4 x 4 samples
 // (i/3, j/3) determine it: S = M Q M^T, Q = M^-1 S M^-T.
 template <int DIM>
-void fitBSpline(const Bfr::Surface<double>& s, const std::vector<double>& patch, double* q) {
+void fitBSpline(const Bfr::Surface<double>& s, const PatchPoints& patch, double* q) {
     const auto& inv = bsplineSampleInverse();
     double S[4][4][DIM];  // [v sample][u sample]
     for (int j = 0; j < 4; ++j)
@@ -728,7 +728,7 @@ void fitBSpline(const Bfr::Surface<double>& s, const std::vector<double>& patch,
 // (`fitted` set) when they pass it. The B-spline's convex-hull property keeps
 // the bounds of the new points valid for the surface.
 template <int DIM>
-int chooseKind(const Bfr::Surface<double>& s, std::vector<double>& patch, bool fit, bool& fitted) {
+int chooseKind(const Bfr::Surface<double>& s, PatchPoints& patch, bool fit, bool& fitted) {
     fitted = false;
     if (s.GetParameterization().GetType() != Bfr::Parameterization::QUAD) return 0;
     int kind = 0;

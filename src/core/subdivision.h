@@ -140,6 +140,33 @@ struct LimitBatch {
 // Evaluates one face at a time. Holds the face's Surfaces and patch points;
 // bind() reuses its buffers, so evaluating many faces allocates only when a
 // face needs more patch points than any before. One per thread.
+// A face's patch points (DIM values per point): inline for up to 16 points
+// of 3 values (a regular patch), on the heap beyond, so that binding a
+// regular face allocates nothing and a Tessellator's tear-down frees nothing
+// per face.
+class PatchPoints {
+public:
+    void resize(size_t n) {
+        n_ = n;
+        if (n > kInline) heap_.resize(n);
+    }
+    size_t size() const { return n_; }
+    double* data() { return n_ > kInline ? heap_.data() : inline_; }
+    const double* data() const { return n_ > kInline ? heap_.data() : inline_; }
+    double* begin() { return data(); }
+    double* end() { return data() + n_; }
+    const double* begin() const { return data(); }
+    const double* end() const { return data() + n_; }
+    double& operator[](size_t i) { return data()[i]; }
+    double operator[](size_t i) const { return data()[i]; }
+
+private:
+    static constexpr size_t kInline = 16 * 3;
+    double inline_[kInline];
+    std::vector<double> heap_;
+    size_t n_ = 0;
+};
+
 class FaceEvaluator {
 public:
     explicit FaceEvaluator(const Subdivision& sd) : sd_(&sd) {}
@@ -184,7 +211,7 @@ private:
     const Subdivision* sd_;
     int face_ = -1;
     Bfr::Surface<double> pos_, uv_;
-    std::vector<double> posPatch_, uvPatch_;
+    PatchPoints posPatch_, uvPatch_;
     bool haveUV_ = false;
     // Fast paths: 0 = Bfr, 1 = bicubic B-spline on 16 points (Far's
     // row-major order, face corners at points 5, 6, 10, 9), 2 = bilinear on 4,
