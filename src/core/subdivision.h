@@ -137,9 +137,6 @@ struct LimitBatch {
     double uv[2][kMax], uvDu[2][kMax], uvDv[2][kMax];
 };
 
-// Evaluates one face at a time. Holds the face's Surfaces and patch points;
-// bind() reuses its buffers, so evaluating many faces allocates only when a
-// face needs more patch points than any before. One per thread.
 // A face's patch points (DIM values per point): inline for up to 16 points
 // of 3 values (a regular patch), on the heap beyond, so that binding a
 // regular face allocates nothing and a Tessellator's tear-down frees nothing
@@ -167,6 +164,9 @@ private:
     size_t n_ = 0;
 };
 
+// Evaluates one face at a time. Holds the face's Surfaces and patch points;
+// bind() reuses its buffers, so evaluating many faces allocates only when a
+// face needs more patch points than any before. One per thread.
 class FaceEvaluator {
 public:
     explicit FaceEvaluator(const Subdivision& sd) : sd_(&sd) {}
