@@ -323,20 +323,30 @@ TEST(Batch, EvaluationIsBitIdenticalToThePerPointFunctions) {
 TEST(Batch, HeightSamplesAreBitIdenticalForEveryFilterAndWrap) {
     std::vector<float> vals(37 * 23);
     for (size_t i = 0; i < vals.size(); ++i) vals[i] = static_cast<float>(std::sin(0.37 * i) * 0.5 + 0.5);
-    std::vector<double> s, t;
-    for (int k = 0; k < HeightMap::kBatch; ++k) {  // inside, on borders, far outside (wrapped or clamped)
+    // Mixed: inside, on borders, far outside (wrapped or clamped). Inside:
+    // every point's 4x4 block within the map (the batch's 4-point fetch),
+    // but for every 5th.
+    std::vector<double> s, t, si, ti;
+    for (int k = 0; k < HeightMap::kBatch; ++k) {
         s.push_back(-2.3 + 0.077 * k);
         t.push_back(k % 7 == 0 ? 0.0 : k % 11 == 0 ? 1.0 : std::fmod(0.313 * k, 1.7) - 0.3);
+        si.push_back(k % 5 == 4 ? 0.01 : 0.15 + std::fmod(0.137 * k, 0.7));
+        ti.push_back(0.2 + std::fmod(0.291 * k, 0.6));
     }
     for (Wrap w : {Wrap::Repeat, Wrap::Clamp})
-        for (HeightFilter flt : {HeightFilter::Bilinear, HeightFilter::CatmullRom}) {
-            HeightMap m = HeightMap::fromValues(37, 23, vals, w, flt);
-            double h[HeightMap::kBatch], hs[HeightMap::kBatch], ht[HeightMap::kBatch];
-            m.sampleGradBatch(s.data(), t.data(), HeightMap::kBatch, h, hs, ht);
-            for (int k = 0; k < HeightMap::kBatch; ++k) {
-                HeightSample r = m.sampleGrad(s[k], t[k]);
-                const double got[] = {h[k], hs[k], ht[k]}, want[] = {r.h, r.dhds, r.dhdt};
-                ASSERT_EQ(0, std::memcmp(got, want, sizeof got)) << "point " << k << " (" << s[k] << ", " << t[k] << ")";
-            }
-        }
+        for (HeightFilter flt : {HeightFilter::Bilinear, HeightFilter::CatmullRom})
+            for (bool inside : {false, true})
+                for (int n : {HeightMap::kBatch, HeightMap::kBatch - 1, 6, 3}) {
+                    HeightMap m = HeightMap::fromValues(37, 23, vals, w, flt);
+                    const double* ss = inside ? si.data() : s.data();
+                    const double* tt = inside ? ti.data() : t.data();
+                    double h[HeightMap::kBatch], hs[HeightMap::kBatch], ht[HeightMap::kBatch];
+                    m.sampleGradBatch(ss, tt, n, h, hs, ht);
+                    for (int k = 0; k < n; ++k) {
+                        HeightSample r = m.sampleGrad(ss[k], tt[k]);
+                        const double got[] = {h[k], hs[k], ht[k]}, want[] = {r.h, r.dhds, r.dhdt};
+                        ASSERT_EQ(0, std::memcmp(got, want, sizeof got))
+                            << "point " << k << " of " << n << " (" << ss[k] << ", " << tt[k] << ")";
+                    }
+                }
 }

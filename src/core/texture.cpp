@@ -5,6 +5,10 @@
 
 #include "core/simd_dispatch.h"
 
+#ifdef __SSE2__
+#include <xmmintrin.h>
+#endif
+
 namespace subdisp {
 
 HeightMap HeightMap::fromValues(int width, int height, std::vector<float> values, Wrap wrap, HeightFilter filter) {
@@ -164,14 +168,21 @@ SUBDISP_ALWAYS_INLINE void crFilter(double fx, double fy, Texel&& texel, double&
 }
 }  // namespace
 
-SUBDISP_ALWAYS_INLINE void HeightMap::catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const {
+SUBDISP_ALWAYS_INLINE bool HeightMap::catmullRomInside(double cx, double cy, int& x0, int& y0) const {
     const Level& L = levels_[0];
-    int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
+    x0 = static_cast<int>(cx);
+    y0 = static_cast<int>(cy);
     if (wrap_ == Wrap::Repeat) {  // as in bilinear(): one period over, same texels (no division where in range)
         if (x0 < 0 || x0 >= L.w) x0 = wrapIndex(x0, L.w);
         if (y0 < 0 || y0 >= L.h) y0 = wrapIndex(y0, L.h);
     }
-    if (x0 >= 1 && x0 + 2 < L.w && y0 >= 1 && y0 + 2 < L.h) {  // inside: no wrapping (no divisions)
+    return x0 >= 1 && x0 + 2 < L.w && y0 >= 1 && y0 + 2 < L.h;
+}
+
+SUBDISP_ALWAYS_INLINE void HeightMap::catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const {
+    const Level& L = levels_[0];
+    int x0, y0;
+    if (catmullRomInside(cx, cy, x0, y0)) {  // inside: no wrapping (no divisions)
         for (int i = 0; i < 4; ++i) { xs[i] = x0 - 1 + i; ys[i] = y0 - 1 + i; }
     } else {
         for (int i = 0; i < 4; ++i) { xs[i] = wrapIndex(x0 - 1 + i, L.w); ys[i] = wrapIndex(y0 - 1 + i, L.h); }
@@ -235,16 +246,46 @@ void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double*
     // catmullRom() in three passes: cells, texel fetch, filter.
     const Level& L = levels_[0];
     double fxs[kBatch], fys[kBatch], cx[kBatch], cy[kBatch];
-    float tex[16][kBatch];
+    alignas(16) float tex[16][kBatch];
     catmullRomCells(s, t, n, L.w, L.h, fxs, fys, cx, cy);
-    for (int k = 0; k < n; ++k) {
+    auto fetch = [&](int k) {
         int xs[4], ys[4];
         catmullRomTexels(cx[k], cy[k], xs, ys);
         for (int j = 0; j < 4; ++j) {
             const float* row = L.v.data() + static_cast<size_t>(ys[j]) * L.w;
             for (int i = 0; i < 4; ++i) tex[4 * j + i][k] = row[xs[i]];
         }
+    };
+    int k = 0;
+#ifdef __SSE2__
+    // Four points at a time where all four blocks lie inside the map (no
+    // wrapping): each row of a block is 4 consecutive texels, one load; the
+    // 4 x 4 transpose puts texel i of the four points side by side, one
+    // store per texel index (instead of 16 scalar loads and stores per point).
+    for (; k + 4 <= n; k += 4) {
+        int x0[4], y0[4];
+        bool inside = true;
+        for (int q = 0; q < 4; ++q) inside = catmullRomInside(cx[k + q], cy[k + q], x0[q], y0[q]) && inside;
+        if (!inside) {
+            for (int q = 0; q < 4; ++q) fetch(k + q);
+            continue;
+        }
+        const float* rows[4];  // each block's top-left texel
+        for (int q = 0; q < 4; ++q) rows[q] = L.v.data() + static_cast<size_t>(y0[q] - 1) * L.w + (x0[q] - 1);
+        for (int j = 0; j < 4; ++j) {
+            __m128 a = _mm_loadu_ps(rows[0] + static_cast<size_t>(j) * L.w);
+            __m128 b = _mm_loadu_ps(rows[1] + static_cast<size_t>(j) * L.w);
+            __m128 c = _mm_loadu_ps(rows[2] + static_cast<size_t>(j) * L.w);
+            __m128 d = _mm_loadu_ps(rows[3] + static_cast<size_t>(j) * L.w);
+            _MM_TRANSPOSE4_PS(a, b, c, d);
+            _mm_store_ps(&tex[4 * j][k], a);
+            _mm_store_ps(&tex[4 * j + 1][k], b);
+            _mm_store_ps(&tex[4 * j + 2][k], c);
+            _mm_store_ps(&tex[4 * j + 3][k], d);
+        }
     }
+#endif
+    for (; k < n; ++k) fetch(k);
     catmullRomFilter(fxs, fys, tex, n, L.w, L.h, h, dhds, dhdt);
 }
 

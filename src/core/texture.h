@@ -87,6 +87,9 @@ private:
     HeightSample catmullRom(double s, double t) const;
     // The 4x4 texel indices around cell (cx, cy), wrapped or clamped.
     void catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const;
+    // Cell (cx, cy) as texel (x0, y0), one period over for Repeat; true when
+    // its 4x4 block [x0 - 1, x0 + 2] x [y0 - 1, y0 + 2] needs no wrapping.
+    bool catmullRomInside(double cx, double cy, int& x0, int& y0) const;
 
     std::vector<Level> levels_;
     Wrap wrap_ = Wrap::Repeat;
