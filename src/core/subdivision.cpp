@@ -464,7 +464,8 @@ SUBDISP_ALWAYS_INLINE void bsplineBasis(double t, double b[4], double d[4], doub
     dd[3] = t;
 }
 
-// The v-pass of the bicubic evaluation: rows[0..2][j] = sum_i {B, B', B''}(v)_i cp[i][j].
+// The v-pass of the bicubic evaluation: rows[0..2][j] = sum_i {B, B', B''}(v)_i cp[i][j]
+// (cp: B-spline points, or their power coefficients in u, powerInU()).
 template <int DIM>
 SUBDISP_ALWAYS_INLINE void bsplineRows(const double* cp, double v, double rows[3][4][DIM]) {
     double bv[4], dv[4], ddv[4];
@@ -488,35 +489,50 @@ SUBDISP_ALWAYS_INLINE void bsplineRows(const double* cp, double v, double rows[3
     }
 }
 
-// The u-pass of one point, component c: value, d/du, d/dv and (SECOND)
-// d2/du2, d2/dudv, d2/dv2 from the rows and the u basis. The scalar and the
-// batch kernels both use it, so they round alike.
-template <int DIM, bool SECOND>
-SUBDISP_ALWAYS_INLINE void uPass(const double rows[3][4][DIM], const double bu[4], const double du[4],
-                                 const double ddu[4], int c, double s[6]) {
-    double p = 0, pu = 0, pv = 0, puu = 0, puv = 0, pvv = 0;
-    for (int j = 0; j < 4; ++j) {
-        p += bu[j] * rows[0][j][c];
-        pu += du[j] * rows[0][j][c];
-        pv += bu[j] * rows[1][j][c];
-        if (SECOND) {
-            puu += ddu[j] * rows[0][j][c];
-            puv += du[j] * rows[1][j][c];
-            pvv += bu[j] * rows[2][j][c];
+// A bicubic patch's 16 B-spline points (row-major, row = v index) as
+// power coefficients in u, row by row: row i is sum_k a[i][k] u^k. The
+// v-pass (linear) then gives the rows' power coefficients, and the u-pass is
+// Horner's rule: about half the operations of the B-spline basis in u and
+// no basis to compute per point.
+template <int DIM>
+void powerInU(const double* cp, double* a) {
+    constexpr double k6 = 1.0 / 6.0;
+    for (int i = 0; i < 4; ++i)
+        for (int c = 0; c < DIM; ++c) {
+            const double c0 = cp[(4 * i) * DIM + c], c1 = cp[(4 * i + 1) * DIM + c];
+            const double c2 = cp[(4 * i + 2) * DIM + c], c3 = cp[(4 * i + 3) * DIM + c];
+            a[(4 * i) * DIM + c] = (c0 + 4.0 * c1 + c2) * k6;
+            a[(4 * i + 1) * DIM + c] = (c2 - c0) * 0.5;
+            a[(4 * i + 2) * DIM + c] = (c0 - 2.0 * c1 + c2) * 0.5;
+            a[(4 * i + 3) * DIM + c] = (3.0 * (c1 - c2) + c3 - c0) * k6;
         }
+}
+
+// The u-pass of one point, component c, on rows in power form: value, d/du,
+// d/dv and (SECOND) d2/du2, d2/dudv, d2/dv2. The scalar and the batch
+// kernels both use it, so they round alike.
+template <int DIM, bool SECOND>
+SUBDISP_ALWAYS_INLINE void uPass(const double rows[3][4][DIM], double u, int c, double s[6]) {
+    const double a0 = rows[0][0][c], a1 = rows[0][1][c], a2 = rows[0][2][c], a3 = rows[0][3][c];
+    const double b0 = rows[1][0][c], b1 = rows[1][1][c], b2 = rows[1][2][c], b3 = rows[1][3][c];
+    s[0] = ((a3 * u + a2) * u + a1) * u + a0;
+    s[1] = ((3.0 * a3) * u + 2.0 * a2) * u + a1;
+    s[2] = ((b3 * u + b2) * u + b1) * u + b0;
+    if (SECOND) {
+        const double c0 = rows[2][0][c], c1 = rows[2][1][c], c2 = rows[2][2][c], c3 = rows[2][3][c];
+        s[3] = (6.0 * a3) * u + 2.0 * a2;
+        s[4] = ((3.0 * b3) * u + 2.0 * b2) * u + b1;
+        s[5] = ((c3 * u + c2) * u + c1) * u + c0;
     }
-    s[0] = p, s[1] = pu, s[2] = pv, s[3] = puu, s[4] = puv, s[5] = pvv;
 }
 
 // The u-pass, from those rows.
 template <int DIM>
 inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, double* Du, double* Dv, double* Duu,
                            double* Duv, double* Dvv) {
-    double bu[4], du[4], ddu[4];
-    bsplineBasis(u, bu, du, ddu);
     for (int c = 0; c < DIM; ++c) {
         double q[6];
-        uPass<DIM, true>(rows, bu, du, ddu, c, q);
+        uPass<DIM, true>(rows, u, c, q);
         P[c] = q[0];
         Du[c] = q[1];
         Dv[c] = q[2];
@@ -540,11 +556,9 @@ SUBDISP_ALWAYS_INLINE void bsplineColumnsBatch(const double rowsIn[3][4][DIM], c
         for (int j = 0; j < 4; ++j)
             for (int c = 0; c < DIM; ++c) rows[a][j][c] = rowsIn[a][j][c];
     for (int k = i0; k < i1; ++k) {
-        double bu[4], du[4], ddu[4];
-        bsplineBasis(u[k], bu, du, ddu);
         for (int c = 0; c < DIM; ++c) {
             double q[6];
-            uPass<DIM, SECOND>(rows, bu, du, ddu, c, q);
+            uPass<DIM, SECOND>(rows, u[k], c, q);
             P[c][k] = q[0];
             Du[c][k] = q[1];
             Dv[c][k] = q[2];
@@ -617,14 +631,23 @@ SUBDISP_BATCH_KERNEL void uvBilinear(const double* cp, const double* __restrict 
                v, n, o);
 }
 
-// Tensor-product evaluation of a bicubic B-spline patch of DIM-vectors:
-// rows in v first (4 curves and their v-derivatives), then across u.
+// Tensor-product evaluation of a bicubic patch of DIM-vectors given as
+// powerInU() of its B-spline points: rows in v first (4 curves and their
+// v-derivatives), then across u.
+template <int DIM>
+inline void evalPower(const double* a, double u, double v, double* P, double* Du, double* Dv, double* Duu,
+                      double* Duv, double* Dvv) {
+    double rows[3][4][DIM];
+    bsplineRows<DIM>(a, v, rows);
+    bsplineColumns<DIM>(rows, u, P, Du, Dv, Duu, Duv, Dvv);
+}
+// The same from the 16 B-spline points.
 template <int DIM>
 inline void evalBSpline(const double* cp, double u, double v, double* P, double* Du, double* Dv, double* Duu,
                         double* Duv, double* Dvv) {
-    double rows[3][4][DIM];
-    bsplineRows<DIM>(cp, v, rows);
-    bsplineColumns<DIM>(rows, u, P, Du, Dv, Duu, Duv, Dvv);
+    double a[16 * DIM];
+    powerInU<DIM>(cp, a);
+    evalPower<DIM>(a, u, v, P, Du, Dv, Duu, Duv, Dvv);
 }
 
 
@@ -772,6 +795,8 @@ bool FaceEvaluator::bind(int face) {
     const bool fit = sd_->fitRegularPatches();
     posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_, fit, posFitted_) : 0;
     uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_, fit, uvFitted_) : 0;
+    if (posKind_ == 1) powerInU<3>(posPatch_.data(), posPow_);
+    if (uvKind_ == 1) powerInU<2>(uvPatch_.data(), uvPow_);
     return true;
 }
 
@@ -779,7 +804,7 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
     const double uv[2] = {u, v};
     if (posKind_ == 1) {
         if (v != rowV_) {
-            bsplineRows<3>(posPatch_.data(), v, rowP_);
+            bsplineRows<3>(posPow_, v, rowP_);
             rowV_ = v;
         }
         if (second) bsplineColumns<3>(rowP_, u, &s.P.x, &s.Du.x, &s.Dv.x, &s.Duu.x, &s.Duv.x, &s.Dvv.x);
@@ -795,7 +820,7 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
     }
     if (uvKind_ == 1) {
         if (v != rowUV_) {
-            bsplineRows<2>(uvPatch_.data(), v, rowT_);
+            bsplineRows<2>(uvPow_, v, rowT_);
             rowUV_ = v;
         }
         bsplineColumns<2>(rowT_, u, &s.uv.x, &s.uvDu.x, &s.uvDv.x, nullptr, nullptr, nullptr);
@@ -827,7 +852,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     };
     if (posKind_ == 1) {
-        bspline(posPatch_.data(), rowV_, rowP_, positionRows, positionColumns);
+        bspline(posPow_, rowV_, rowP_, positionRows, positionColumns);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -840,7 +865,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     }
     if (uvKind_ == 1) {
-        bspline(uvPatch_.data(), rowUV_, rowT_, uvRows, uvColumns);
+        bspline(uvPow_, rowUV_, rowT_, uvRows, uvColumns);
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {
@@ -860,23 +885,11 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
 void FaceEvaluator::evaluatePositionUV(double u, double v, glm::dvec3& P, glm::dvec3& Du, glm::dvec3& Dv,
                                        glm::dvec2& uv) const {
     const double c[2] = {u, v};
-    if (posKind_ == 1) evalBSpline<3>(posPatch_.data(), u, v, &P.x, &Du.x, &Dv.x, nullptr, nullptr, nullptr);
+    if (posKind_ == 1) evalPower<3>(posPow_, u, v, &P.x, &Du.x, &Dv.x, nullptr, nullptr, nullptr);
     else pos_.Evaluate(c, posPatch_.data(), 3, &P.x, &Du.x, &Dv.x);
     if (uvKind_ == 1) {
-        double b[4], d[4], dd[4], bv[4];
-        bsplineBasis(u, b, d, dd);
-        bsplineBasis(v, bv, d, dd);
-        double x = 0, y = 0;
-        for (int i = 0; i < 4; ++i) {
-            double rx = 0, ry = 0;
-            for (int j = 0; j < 4; ++j) {
-                rx += b[j] * uvPatch_[2 * (4 * i + j)];
-                ry += b[j] * uvPatch_[2 * (4 * i + j) + 1];
-            }
-            x += bv[i] * rx;
-            y += bv[i] * ry;
-        }
-        uv = {x, y};
+        glm::dvec2 du, dv;
+        evalPower<2>(uvPow_, u, v, &uv.x, &du.x, &dv.x, nullptr, nullptr, nullptr);
     } else if (uvKind_ == 2) {
         glm::dvec2 du, dv;
         evalBilinear<2>(uvPatch_.data(), u, v, &uv.x, &du.x, &dv.x);

@@ -224,6 +224,9 @@ private:
     // share v); the tessellator reorders a grid interior into rows first.
     mutable double rowV_ = -1.0, rowUV_ = -1.0;
     mutable double rowP_[3][4][3], rowT_[3][4][2];
+    // The B-spline kernels' points in power form in u (powerInU), set by
+    // bind() for kind 1.
+    double posPow_[16 * 3], uvPow_[16 * 2];
 };
 
 // Unit normal of the limit surface at a sample. Regular when
