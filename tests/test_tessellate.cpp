@@ -250,8 +250,9 @@ TEST(Tessellate, EveryOutputElementIsWritten) {
                     bad += !(std::isfinite(tm.UV[i].x) && std::abs(tm.UV[i].x) < 1e6 && std::abs(tm.UV[i].y) < 1e6);
                 }
                 EXPECT_EQ(bad, 0) << p << " threads " << threads << " displaced " << disp.active();
-                for (uint32_t idx : tm.indices) bad += idx >= nv;
-                EXPECT_EQ(bad, 0) << p;
+                int badIndices = 0;
+                for (uint32_t idx : tm.indices) badIndices += idx >= nv;
+                EXPECT_EQ(badIndices, 0) << p;
                 EXPECT_EQ(tm.faceVertStart.back(), nv);
                 EXPECT_EQ(3 * static_cast<size_t>(tm.faceTriStart.back()), tm.indices.size());
                 ++checked;
