@@ -5,7 +5,6 @@
 #include <cmath>
 #include <deque>
 #include <memory>
-#include <type_traits>
 
 #include <opensubdiv/bfr/tessellation.h>
 #include <tbb/blocked_range.h>
