@@ -1,5 +1,6 @@
 // Height maps, displacement, analytic normals and tangent frames.
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -252,12 +253,15 @@ TEST(Displacement, ClosedMeshesStayWatertightAndZeroScaleIsTheLimit) {
 }
 
 // The batch paths (FaceEvaluator::evaluateBatch, HeightMap::sampleGradBatch,
-// evalSurfaceBatch) are the tessellator's hot loop; they must give exactly
-// what the per-point functions give, fallbacks (poles, degenerate UVs,
-// meshes without UVs, Bfr's general path) included. Points come in rows of
-// equal v (the kernels' run case), in Bfr's ring order and on the face
-// borders (where the degenerate cases are).
-TEST(Batch, EvaluationIsBitIdenticalToThePerPointFunctions) {
+// evalSurfaceBatch) are the tessellator's hot loop; they must give what the
+// per-point functions give, fallbacks (poles, degenerate UVs, meshes without
+// UVs, Bfr's general path) included. Points come in rows of equal v (the
+// kernels' run case), in Bfr's ring order and on the face borders (where the
+// degenerate cases are). Not bit for bit: the batch kernels' AVX2 and
+// AVX-512 copies fuse multiply-adds (the scalar code rounds each product),
+// so the two agree to rounding: positions, UVs and offsets within 1e-12 of
+// their size, unit vectors within 1e-9, the handedness exactly.
+TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
     HeightMap rock = rockMap();
     auto rockCR = HeightMap::fromImage(loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg").value(),
                                        Wrap::Clamp, HeightFilter::CatmullRom);
@@ -272,7 +276,8 @@ TEST(Batch, EvaluationIsBitIdenticalToThePerPointFunctions) {
         us.push_back(std::fmod(0.618034 * k, 1.0));
         vs.push_back(std::fmod(0.414214 * k + 0.1, 1.0));
     }
-    int64_t fast = 0, general = 0, points = 0;
+    int64_t fast = 0, general = 0, points = 0, identical = 0;
+    double worst[3] = {0, 0, 0};  // positions, unit vectors, the rest
     for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj", "/opensubdiv/catmark_pole64.obj",
                              "/opensubdiv/catmark_cube.obj", "/opensubdiv/catmark_nonquads.obj", "/opensubdiv/catmark_fvar_bound1.obj"}) {
         ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
@@ -307,8 +312,15 @@ TEST(Batch, EvaluationIsBitIdenticalToThePerPointFunctions) {
                                               batch.uv[0][k], batch.uv[1][k], batch.offset[k]};
                         const double want[] = {sp.P.x, sp.P.y, sp.P.z, sp.N.x, sp.N.y, sp.N.z, sp.T.x,
                                                sp.T.y, sp.T.z, sp.T.w, sp.uv.x, sp.uv.y, sp.offset};
-                        ASSERT_EQ(0, std::memcmp(got, want, sizeof got))
-                            << path << " face " << f << " (u,v) = (" << fu[k0 + k] << ", " << fv[k0 + k] << ") map " << which;
+                        for (int c = 0; c < 13; ++c) {
+                            // P, N, T.xyz, T.w, uv, offset
+                            const double tol = c < 3 ? 1e-12 * (1 + std::abs(want[c])) : c < 9 ? 1e-9 : c == 9 ? 0.0 : 1e-12;
+                            const double dev = std::abs(got[c] - want[c]);
+                            ASSERT_LE(dev, tol) << path << " face " << f << " (u,v) = (" << fu[k0 + k] << ", "
+                                                << fv[k0 + k] << ") map " << which << " component " << c;
+                            worst[c < 3 ? 0 : c < 9 ? 1 : 2] = std::max(worst[c < 3 ? 0 : c < 9 ? 1 : 2], dev);
+                        }
+                        identical += std::memcmp(got, want, sizeof got) == 0;
                         ++points;
                     }
                 }
@@ -318,9 +330,62 @@ TEST(Batch, EvaluationIsBitIdenticalToThePerPointFunctions) {
     EXPECT_GT(fast, 1000);    // both kernels were exercised
     EXPECT_GT(general, 100);
     EXPECT_GT(points, 100000);
+    std::printf("batch vs per point: %lld of %lld points bit-identical; largest differences: position %.2g, unit "
+                "vectors %.2g, uv/offset %.2g\n",
+                static_cast<long long>(identical), static_cast<long long>(points), worst[0], worst[1], worst[2]);
 }
 
-TEST(Batch, HeightSamplesAreBitIdenticalForEveryFilterAndWrap) {
+// A FaceEvaluator's row cache (the v-pass of the last v) serves its scalar
+// and its batch code, whose rows differ in their last bits where the batch
+// copies fuse multiply-adds. Each must get its own rows whatever ran before
+// at the same v, or a batch's output would depend on the history of the
+// evaluator (an incremental tessellation would then differ from a fresh one).
+TEST(Batch, RowCacheNeverServesTheOtherPathsRows) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_torus.obj");
+    auto base = test::makeSubdivision(m);
+    auto sd = Subdivision::refined(*base, 1);
+    ASSERT_TRUE(sd.ok());
+    const int n = 9;
+    double us[n], vs[n];
+    for (int k = 0; k < n; ++k) {
+        us[k] = (k + 0.5) / n;
+        vs[k] = 0.375;  // one row
+    }
+    auto same = [n](const LimitBatch& a, const LimitBatch& b) {
+        for (int c = 0; c < 3; ++c)
+            for (int k = 0; k < n; ++k) {
+                const double x[] = {a.P[c][k], a.Du[c][k], a.Dv[c][k], a.Duu[c][k], a.Duv[c][k], a.Dvv[c][k]};
+                const double y[] = {b.P[c][k], b.Du[c][k], b.Dv[c][k], b.Duu[c][k], b.Duv[c][k], b.Dvv[c][k]};
+                if (std::memcmp(x, y, sizeof x) != 0) return false;
+            }
+        return true;
+    };
+    int faces = 0;
+    for (int f = 0; f < sd.value()->numFaces(); ++f) {
+        FaceEvaluator fresh(*sd.value()), used(*sd.value());
+        ASSERT_TRUE(fresh.bind(f) && used.bind(f));
+        if (!fresh.fastPositions()) continue;
+        ++faces;
+        LimitBatch want, got;
+        fresh.evaluateBatch(us, vs, n, want);
+        LimitSample s0, s1;
+        used.evaluate(0.1, vs[0], s0, true);  // scalar rows at the batch's v
+        used.evaluateBatch(us, vs, n, got);
+        ASSERT_TRUE(same(want, got)) << "face " << f << ": batch after a scalar evaluation";
+        // And the reverse: the scalar code after a batch at its v.
+        FaceEvaluator scalar(*sd.value());
+        ASSERT_TRUE(scalar.bind(f));
+        scalar.evaluate(0.1, vs[0], s1, true);
+        used.evaluate(0.1, vs[0], s0, true);
+        ASSERT_EQ(0, std::memcmp(&s0, &s1, sizeof s0)) << "face " << f << ": scalar after a batch";
+    }
+    EXPECT_GT(faces, 100);
+}
+
+// The same for the height sampler: the Catmull-Rom filter's batch copy
+// fuses multiply-adds, so h and its gradient agree to within 1e-12 of their
+// size; the bilinear one is plain code on both sides, bit for bit.
+TEST(Batch, HeightSamplesAgreeForEveryFilterAndWrap) {
     std::vector<float> vals(37 * 23);
     for (size_t i = 0; i < vals.size(); ++i) vals[i] = static_cast<float>(std::sin(0.37 * i) * 0.5 + 0.5);
     // Mixed: inside, on borders, far outside (wrapped or clamped). Inside:
@@ -345,8 +410,10 @@ TEST(Batch, HeightSamplesAreBitIdenticalForEveryFilterAndWrap) {
                     for (int k = 0; k < n; ++k) {
                         HeightSample r = m.sampleGrad(ss[k], tt[k]);
                         const double got[] = {h[k], hs[k], ht[k]}, want[] = {r.h, r.dhds, r.dhdt};
-                        ASSERT_EQ(0, std::memcmp(got, want, sizeof got))
-                            << "point " << k << " of " << n << " (" << ss[k] << ", " << tt[k] << ")";
+                        for (int c = 0; c < 3; ++c)
+                            ASSERT_LE(std::abs(got[c] - want[c]),
+                                      flt == HeightFilter::Bilinear ? 0.0 : 1e-12 * (1 + std::abs(want[c])))
+                                << "point " << k << " of " << n << " (" << ss[k] << ", " << tt[k] << ") value " << c;
                     }
                 }
 }

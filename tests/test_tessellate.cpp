@@ -134,8 +134,12 @@ TEST(Tessellate, SameBitsForOneAndManyThreads) {
 // evalSurface call per point, on the default scene's mesh and map at the
 // patch level the pipeline uses, with non-uniform rates (so interiors are
 // rectangular grids and edges differ from their faces' inner rates), and on
-// Spot (UV seams, extraordinary vertices, no fast kernels at level 0).
-TEST(Tessellate, BatchAndPerPointEvaluationGiveTheSameBits) {
+// Spot (UV seams, extraordinary vertices, no fast kernels at level 0). The
+// same mesh, and the same values to rounding: the batch kernels fuse
+// multiply-adds where the CPU has them (AVX2, AVX-512), the scalar code does
+// not, so positions agree within 1e-12 of their size and the float
+// attributes within a few of their ulps, the handedness exactly.
+TEST(Tessellate, BatchAndPerPointEvaluationAgreeToRounding) {
     auto img = loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
     ASSERT_TRUE(img.ok());
     auto hm = HeightMap::fromImage(img.value(), Wrap::Repeat, HeightFilter::CatmullRom);
@@ -155,11 +159,19 @@ TEST(Tessellate, BatchAndPerPointEvaluationGiveTheSameBits) {
             TessMesh a = tessellate(*sd, r, disp), b = tessellate(*sd, r, disp, perPoint);
             ASSERT_EQ(a.numVertices(), b.numVertices()) << path;
             EXPECT_GT(a.numVertices(), 1000u);
-            EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0]))) << path;
-            EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0]))) << path;
-            EXPECT_EQ(0, std::memcmp(a.T.data(), b.T.data(), a.T.size() * sizeof(a.T[0]))) << path;
-            EXPECT_EQ(0, std::memcmp(a.UV.data(), b.UV.data(), a.UV.size() * sizeof(a.UV[0]))) << path;
-            EXPECT_EQ(a.offset, b.offset) << path;
+            size_t bad = 0;
+            for (size_t i = 0; i < a.numVertices(); ++i) {
+                const double dp = glm::length(a.P[i] - b.P[i]), size = 1 + glm::length(b.P[i]);
+                const float dn = glm::length(a.N[i] - b.N[i]), dt = glm::length(glm::vec3(a.T[i] - b.T[i]));
+                const float duv = glm::length(a.UV[i] - b.UV[i]), doff = std::abs(a.offset[i] - b.offset[i]);
+                const bool ok = dp <= 1e-12 * size && dn <= 1e-6f && dt <= 1e-6f && a.T[i].w == b.T[i].w &&
+                                duv <= 1e-6f * (1 + glm::length(b.UV[i])) && doff <= 1e-6f * (1 + std::abs(b.offset[i]));
+                if (!ok && bad++ < 3)
+                    ADD_FAILURE() << path << " vertex " << i << ": |dP| " << dp << " |dN| " << dn << " |dT| " << dt
+                                  << " w " << a.T[i].w << "/" << b.T[i].w << " |dUV| " << duv << " |doffset| " << doff;
+            }
+            EXPECT_EQ(bad, 0u) << path;
+            EXPECT_EQ(a.posId, b.posId) << path;
             EXPECT_EQ(a.indices, b.indices) << path;
         }
     }

@@ -29,11 +29,14 @@ target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)
 # The evaluation hot paths are compiled with -O3 (loop unrolling and
 # vectorisation of the patch kernels) in optimised builds, without errno
 # from sqrt and without FP-trap semantics, so that the batch kernels'
-# loops (sqrt, selects over divisions) vectorise, and without contraction
-# into fused multiply-adds, so that the AVX2 copies of those kernels
-# (simd_dispatch.h) round like the baseline. No flag changes a value:
-# results stay bit-identical to the scalar code (tested).
+# loops (sqrt, selects over divisions) vectorise, and with contraction into
+# fused multiply-adds. The files are built for the x86-64 baseline, which has
+# no FMA, so only the batch kernels' AVX2 and AVX-512 copies
+# (simd_dispatch.h) fuse: they agree with the scalar code to rounding
+# (1e-12 of a value's size, tested), and a run's output depends only on the
+# rates and the CPU's instruction set (1 vs 2 threads, cached vs fresh:
+# bit-identical, tested).
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(subdivision.cpp tessellate.cpp displace.cpp accuracy.cpp texture.cpp lod.cpp
-                              PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+                              PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math;-ffp-contract=fast")
 endif()

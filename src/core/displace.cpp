@@ -116,7 +116,8 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
 
 namespace {
 // glm's cross, dot and length on structure-of-arrays lanes, the same
-// operations in the same order (so results are bit-identical to glm's).
+// operations in the same order (so results equal glm's, up to the fused
+// multiply-adds of the AVX2 and AVX-512 copies).
 struct V3 {
     double x, y, z;
 };

@@ -61,8 +61,9 @@ struct SurfaceDerivs {
 void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement& disp, SurfacePoint& out,
                  bool frame = true, SurfaceDerivs* derivs = nullptr);
 
-// evalSurface(ev, u[k], v[k], disp, ., true) for k < n <= kMax, bit for bit,
-// in structure-of-arrays form: the common case (regular normal, regular
+// evalSurface(ev, u[k], v[k], disp, ., true) for k < n <= kMax, to rounding
+// (the AVX2 and AVX-512 copies fuse multiply-adds; simd_dispatch.h), in
+// structure-of-arrays form: the common case (regular normal, regular
 // tangent frame) runs in loops over points that vectorise; a point that
 // needs one of the fallbacks is recomputed by evalSurface itself.
 struct SurfaceBatch {

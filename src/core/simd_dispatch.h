@@ -5,10 +5,13 @@
 // x86-64-v4 (AVX-512: twice the lanes, and 32 vector registers, which the
 // frame kernel's ~18 live derivatives per lane need), and pick one at load
 // time by the CPU (an ifunc). Helpers marked SUBDISP_ALWAYS_INLINE are
-// compiled into each. The hot files are built with -ffp-contract=off, so
-// the AVX2 and AVX-512 copies make no fused multiply-adds: all copies give
-// bit-identical results (tests compare the batch paths with the scalar code
-// exactly).
+// compiled into each. The hot files are built with -ffp-contract=fast, so
+// the AVX2 and AVX-512 copies fuse multiply-adds (the baseline copy and the
+// scalar code cannot: the baseline has no FMA): the copies agree to
+// rounding, not bit for bit (tests compare the batch paths with the scalar
+// code within 1e-12 of each value's size). Code that caches a kernel's
+// intermediate results must not hand them to the scalar code, or the
+// reverse (FaceEvaluator's row cache keeps them apart).
 // Elsewhere (clang, other architectures) it is a plain function.
 #pragma once
 

@@ -509,8 +509,9 @@ void powerInU(const double* cp, double* a) {
 }
 
 // The u-pass of one point, component c, on rows in power form: value, d/du,
-// d/dv and (SECOND) d2/du2, d2/dudv, d2/dv2. The scalar and the batch
-// kernels both use it, so they round alike.
+// d/dv and (SECOND) d2/du2, d2/dudv, d2/dv2, by Horner's rule. The scalar
+// and the batch kernels both use it; in the batch kernels' AVX2 and AVX-512
+// copies each step is one fused multiply-add.
 template <int DIM, bool SECOND>
 SUBDISP_ALWAYS_INLINE void uPass(const double rows[3][4][DIM], double u, int c, double s[6]) {
     const double a0 = rows[0][0][c], a1 = rows[0][1][c], a2 = rows[0][2][c], a3 = rows[0][3][c];
@@ -803,9 +804,10 @@ bool FaceEvaluator::bind(int face) {
 void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) const {
     const double uv[2] = {u, v};
     if (posKind_ == 1) {
-        if (v != rowV_) {
+        if (v != rowV_ || rowFused_) {
             bsplineRows<3>(posPow_, v, rowP_);
             rowV_ = v;
+            rowFused_ = false;
         }
         if (second) bsplineColumns<3>(rowP_, u, &s.P.x, &s.Du.x, &s.Dv.x, &s.Duu.x, &s.Duv.x, &s.Dvv.x);
         else {
@@ -819,9 +821,10 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
         s.Duu = s.Duv = s.Dvv = glm::dvec3(0);
     }
     if (uvKind_ == 1) {
-        if (v != rowUV_) {
+        if (v != rowUV_ || uvRowFused_) {
             bsplineRows<2>(uvPow_, v, rowT_);
             rowUV_ = v;
+            uvRowFused_ = false;
         }
         bsplineColumns<2>(rowT_, u, &s.uv.x, &s.uvDu.x, &s.uvDv.x, nullptr, nullptr, nullptr);
     } else if (uvKind_ == 2) {
@@ -839,20 +842,24 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
     assert(n <= LimitBatch::kMax);
     // The B-spline kernels over runs [i, j) of equal v: one v-pass per run
     // (none when the row cache holds it), then the u-pass over the run.
-    auto bspline = [&](const double* patch, double& rowKey, auto& rows, auto rowsFn, auto columnsFn) {
+    // (The cache holds the batch kernels' rows or the scalar code's, never
+    // one for the other: they differ in their last bits where the kernels
+    // fuse multiply-adds.)
+    auto bspline = [&](const double* patch, double& rowKey, bool& fused, auto& rows, auto rowsFn, auto columnsFn) {
         for (int i = 0; i < n;) {
             int j = i + 1;
             while (j < n && v[j] == v[i]) ++j;
-            if (v[i] != rowKey) {
+            if (v[i] != rowKey || !fused) {
                 rowsFn(patch, v[i], rows);
                 rowKey = v[i];
+                fused = true;
             }
             columnsFn(rows, u, i, j, o);
             i = j;
         }
     };
     if (posKind_ == 1) {
-        bspline(posPow_, rowV_, rowP_, positionRows, positionColumns);
+        bspline(posPow_, rowV_, rowFused_, rowP_, positionRows, positionColumns);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -865,7 +872,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     }
     if (uvKind_ == 1) {
-        bspline(uvPow_, rowUV_, rowT_, uvRows, uvColumns);
+        bspline(uvPow_, rowUV_, uvRowFused_, rowT_, uvRows, uvColumns);
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {

@@ -182,8 +182,9 @@ public:
     Bfr::Parameterization parameterization() const { return pos_.GetParameterization(); }
     // (u, v) must lie in the face's parameter domain.
     void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
-    // evaluate(u[k], v[k], ., true) for k < n <= LimitBatch::kMax, bit for
-    // bit, into out[.][k]. The regular-patch kernels run over runs of points
+    // evaluate(u[k], v[k], ., true) for k < n <= LimitBatch::kMax, to
+    // rounding (fused multiply-adds in the AVX2 and AVX-512 copies), into
+    // out[.][k]. The regular-patch kernels run over runs of points
     // with equal v (a tessellation's rows) in loops the compiler vectorises.
     void evaluateBatch(const double* u, const double* v, int n, LimitBatch& out) const;
     // Position, first derivatives and the UV value only (no UV derivatives,
@@ -222,7 +223,11 @@ private:
     // d2/dv2) of the last v evaluated, so points of equal v pay the v-pass
     // once. Bfr lists a face's interior points ring by ring (few neighbours
     // share v); the tessellator reorders a grid interior into rows first.
+    // The batch kernels' rows (fused multiply-adds in their AVX2 and AVX-512
+    // copies) and the scalar code's differ in their last bits: rowFused_
+    // says which the cache holds.
     mutable double rowV_ = -1.0, rowUV_ = -1.0;
+    mutable bool rowFused_ = false, uvRowFused_ = false;
     mutable double rowP_[3][4][3], rowT_[3][4][2];
     // The B-spline kernels' points in power form in u (powerInU), set by
     // bind() for kind 1.

@@ -67,7 +67,8 @@ struct TessOptions {
     int threads = 0;  // 0 = all hardware threads
     // Evaluate edge and interior points in batches (evalSurfaceBatch, rows
     // of equal v first); false: one evalSurface call per point, the "before"
-    // of the benchmarks. The output is bit-identical either way.
+    // of the benchmarks. The same mesh either way, its values equal to
+    // rounding (the batch kernels fuse multiply-adds where the CPU can).
     bool batch = true;
 };
 

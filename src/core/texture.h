@@ -59,7 +59,8 @@ public:
     // Value and its analytic gradient (bilinear: piecewise constant across
     // texel cells, one-sided at cell borders, consistently toward +s/+t).
     HeightSample sampleGrad(double s, double t) const;
-    // sampleGrad(s[k], t[k]) for k < n <= kBatch, bit for bit, into h, dhds,
+    // sampleGrad(s[k], t[k]) for k < n <= kBatch, to rounding (the filter's
+    // AVX2 and AVX-512 copies fuse multiply-adds), into h, dhds,
     // dhdt: the texel fetches first, then the filter arithmetic in a loop
     // over points that vectorises.
     static constexpr int kBatch = 64;
