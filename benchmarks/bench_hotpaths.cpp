@@ -26,6 +26,8 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <fstream>
+#include <string>
 
 #include <glm/trigonometric.hpp>
 
@@ -438,6 +440,36 @@ void Memcpy(benchmark::State& state) {
 }
 BENCHMARK(Memcpy)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The CPU's model name (/proc/cpuinfo), for the run's context: these
+// machines change from session to session, and a ratio is only comparable
+// with one measured on the same CPU.
+std::string cpuModel() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0) {
+            const size_t c = line.find(':');
+            return c == std::string::npos ? line : line.substr(line.find_first_not_of(' ', c + 1));
+        }
+    return "unknown";
+}
+
+// Which copy of the batch kernels the loader picks (simd_dispatch.h).
+const char* kernelCopy() {
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+    if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4 (AVX-512, fused multiply-adds)";
+    if (__builtin_cpu_supports("x86-64-v3")) return "x86-64-v3 (AVX2, fused multiply-adds)";
+#endif
+    return "baseline (no FMA)";
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::AddCustomContext("cpu_model", cpuModel());
+    benchmark::AddCustomContext("batch_kernels", kernelCopy());
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

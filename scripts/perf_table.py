@@ -35,7 +35,10 @@ orbit_v = get("OrbitStepIncremental/2/real_time", "vertices")
 ctx = d.get("context", {})
 # (context.library_build_type is Google Benchmark's own library: Debian ships
 # it as "debug"; subdisp itself is built RelWithDebInfo, -O2.)
-print(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, {ctx.get('date', '')}.")
+model = ctx.get("cpu_model")
+print(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz"
+      + (f" ({model}; batch kernels: {ctx.get('batch_kernels')})" if model else "")
+      + f", {ctx.get('date', '')}.")
 print()
 print("| quantity | value | target |")
 print("|---|---:|---:|")
