@@ -9,7 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 B="${SUBDISP_BUILD:-build}"
 mkdir -p out/bench
-"$B/benchmarks/subdisp_bench" --benchmark_out=out/bench/hotpaths.json --benchmark_out_format=json --benchmark_repetitions=3
+"$B/benchmarks/subdisp_bench" --benchmark_out=out/bench/hotpaths.json --benchmark_out_format=json \
+  --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
 /usr/bin/python3 scripts/perf_table.py out/bench/hotpaths.json | tee out/bench/perf_table.md
 "$B/src/apps/subdisp/subdisp" accuracy --suite benchmarks/accuracy_suite.json --out out/bench/accuracy720 --plots \
   --max-vertices 13e6 --far-max-vertices 2e6 --reference-vertices 1.4e7 --hausdorff-samples 100000 "$@"
