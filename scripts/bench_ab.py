@@ -14,7 +14,7 @@ with single-threaded benchmarks only.
 
 Builds to compare: e.g. a `git worktree add /tmp/wt-base <commit>` built with
 -DSUBDISP_BUILD_RENDER=OFF -DSUBDISP_BUILD_VIEWER=OFF -DSUBDISP_BUILD_TESTS=OFF,
-and the working tree's build-core/benchmarks/subdisp_bench."""
+and the working tree's build/benchmarks/subdisp_bench."""
 import argparse
 import collections
 import json
