@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <vector>
+
+#include <sys/resource.h>
 
 #define SUBDISP_FUZZ_IN_GTEST 1
 #include "fuzz/fuzz_targets.h"
@@ -170,4 +173,60 @@ TEST(FuzzRegressions, AValence2FanInANonManifoldVertexIsRefused) {
     TessMesh tm = tessellate(*ok.value(), uniformRates(*ok.value(), 3), Displacement{});
     EXPECT_TRUE(allFinite(tm));
     EXPECT_GT(tm.numTriangles(), 0u);
+}
+
+// Found by fuzz_image (libFuzzer: out-of-memory, 2.2 GB): 631 bytes of
+// OpenEXR whose header declares a string attribute of 1.9 GB. OpenEXR 3.1
+// allocates a string attribute's declared size before reading it, inside
+// OpenImageIO's open(). checkImageHeader(), which loadImage() runs first,
+// refuses the header: one error line, and nothing near the claim allocated.
+TEST(FuzzRegressions, AnExrHeaderCannotClaimMoreThanTheFileHolds) {
+    std::vector<uint8_t> b = bytes(kFuzzDir + "/regressions/image/exr_string_attribute_claims_1.9gb.bin");
+    ASSERT_GT(b.size(), 9u);
+    ASSERT_EQ(b[0] % 10, 3);  // the fuzz target's extension byte: .exr
+    const std::string path = (fs::temp_directory_path() / "subdisp_exr_claims.exr").string();
+    {
+        std::ofstream out(path, std::ios::binary);
+        out.write(reinterpret_cast<const char*>(b.data()) + 1, static_cast<std::streamsize>(b.size() - 1));
+    }
+    rusage before{}, after{};
+    getrusage(RUSAGE_SELF, &before);
+    auto img = loadImage(path);
+    getrusage(RUSAGE_SELF, &after);
+    std::remove(path.c_str());
+    ASSERT_FALSE(img.ok());
+    const std::string& msg = img.error().message;
+    EXPECT_NE(msg.find("subdisp_exr_claims.exr: malformed OpenEXR header: attribute '"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("bytes, the file has "), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos);
+    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "KiB more peak memory";  // the claim: 1.9 GB
+}
+
+// A well-formed OpenEXR file passes the header check and reads back.
+TEST(FuzzRegressions, AWellFormedExrPassesTheHeaderCheck) {
+    Image img;
+    img.width = 8;
+    img.height = 4;
+    img.channels = 3;
+    img.texels.resize(8 * 4 * 3);
+    for (size_t i = 0; i < img.texels.size(); ++i) img.texels[i] = 0.25f * static_cast<float>(i % 7);
+    const std::string path = (fs::temp_directory_path() / "subdisp_exr_ok.exr").string();
+    ASSERT_TRUE(saveImage(img, path).ok());
+    EXPECT_TRUE(checkImageHeader(path).ok());
+    auto back = loadImage(path);
+    std::remove(path.c_str());
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->texels, img.texels);
+    // Cut inside its header, it is refused by the check, not by the decoder.
+    std::vector<uint8_t> whole;
+    {
+        ASSERT_TRUE(saveImage(img, path).ok());
+        whole = bytes(path);
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char*>(whole.data()), 40);
+    }
+    auto cut = checkImageHeader(path);
+    std::remove(path.c_str());
+    ASSERT_FALSE(cut.ok());
+    EXPECT_NE(cut.error().message.find("malformed OpenEXR header"), std::string::npos) << cut.error().message;
 }

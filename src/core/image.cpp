@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 
 #include <unistd.h>
@@ -66,8 +67,63 @@ private:
 
 }  // namespace
 
+Status checkImageHeader(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return makeError(path, "cannot open file");
+    std::error_code ec;
+    const uint64_t fileSize = std::filesystem::file_size(path, ec);
+    if (ec) return makeError(path, "cannot read file size");
+    unsigned char head[8];
+    if (!in.read(reinterpret_cast<char*>(head), 8)) return okStatus();  // too short to be OpenEXR
+    if (!(head[0] == 0x76 && head[1] == 0x2f && head[2] == 0x31 && head[3] == 0x01)) return okStatus();
+    const bool multipart = (head[5] & 0x10) != 0;  // version flags, bit 12
+    // Headers: attributes (name\0 type\0 int32 size, size bytes), each header
+    // ended by an empty name; a multi-part file ends with an empty header.
+    uint64_t pos = 8;
+    auto readString = [&](std::string& s) {
+        s.clear();
+        for (char c; in.get(c);) {
+            ++pos;
+            if (c == '\0') return true;
+            if (s.size() >= 255) return false;
+            s += c;
+        }
+        return false;
+    };
+    std::string name, type;
+    int attrs = 0;
+    for (int header = 0;; ++header) {
+        if (!readString(name)) return makeError(path, "malformed OpenEXR header: it ends inside an attribute name");
+        if (name.empty()) {
+            if (header == 0) return makeError(path, "malformed OpenEXR header: the first header is empty");
+            break;  // a multi-part file's list of headers ends here
+        }
+        do {
+            if (++attrs > 100000) return makeError(path, "malformed OpenEXR header: more than 100000 attributes");
+            unsigned char sz[4];
+            if (!readString(type) || !in.read(reinterpret_cast<char*>(sz), 4))
+                return makeError(path, "malformed OpenEXR header: it ends inside attribute '" + name + "'");
+            pos += 4;
+            const int32_t size = static_cast<int32_t>(static_cast<uint32_t>(sz[0]) | (static_cast<uint32_t>(sz[1]) << 8) |
+                                                      (static_cast<uint32_t>(sz[2]) << 16) |
+                                                      (static_cast<uint32_t>(sz[3]) << 24));
+            if (size < 0 || static_cast<uint64_t>(size) > fileSize - pos)
+                return makeError(path, "malformed OpenEXR header: attribute '" + name + "' declares " +
+                                           std::to_string(size) + " bytes, the file has " +
+                                           std::to_string(fileSize - pos) + " left");
+            in.seekg(size, std::ios::cur);
+            pos += static_cast<uint64_t>(size);
+            if (!readString(name))
+                return makeError(path, "malformed OpenEXR header: it ends inside an attribute name");
+        } while (!name.empty());  // an empty name ends the header
+        if (!multipart) break;
+    }
+    return okStatus();
+}
+
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (!std::filesystem::exists(path)) return makeError(path, "no such file");
+    if (Status s = checkImageHeader(path); !s) return s.error();
     LibpngErrorFilter quiet(opts.quietDecoders);
     // Values as stored: without this OIIO premultiplies colour by alpha when
     // a file (PNG with alpha) says its alpha is unassociated.

@@ -41,7 +41,16 @@ struct ImageLoadOptions {
 };
 
 // PNG (8/16-bit), JPEG, TIFF, EXR, HDR, PFM, ... whatever OpenImageIO reads.
+// Runs checkImageHeader() first.
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts = {});
+
+// What a decoder would trust before reading: for an OpenEXR file (by its
+// magic number, whatever the extension), every header attribute's declared
+// size must fit in the file. OpenEXR 3.1 allocates a string attribute's
+// declared size before reading it, so 631 bytes can claim 1.9 GB (found by
+// fuzz_image). Other formats pass. The error names the file and the
+// attribute.
+Status checkImageHeader(const std::string& path);
 
 // Writes 8-bit PNG (or any format OIIO picks from the extension; .exr keeps
 // floats). Row 0 of `img` is the bottom row (flipped back on write).

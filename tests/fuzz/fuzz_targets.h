@@ -87,7 +87,9 @@ inline void image(const uint8_t* data, size_t size) {
     if (size == 0) return;
     const std::string path = scratch(ext[data[0] % 10]);
     writeFile(path, data + 1, size - 1);
-    {
+    // OpenImageIO's own open() below would let OpenEXR allocate what a
+    // header claims; loadImage() checks the header first, and so must this.
+    if (checkImageHeader(path)) {
         // A few bytes can declare a 30000 x 30000 image; loadImage() would
         // then honestly allocate and decode gigabytes (it accepts up to 1e9
         // values), which only slows the search down. Skip those.
