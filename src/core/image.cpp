@@ -90,10 +90,12 @@ Status checkImageHeader(const std::string& path) {
         }
         return false;
     };
+    // (readString fails at the end of the file and past 255 bytes alike.)
+    const char* const kBadName = "malformed OpenEXR header: an attribute name is cut off or longer than 255 bytes";
     std::string name, type;
     int attrs = 0;
     for (int header = 0;; ++header) {
-        if (!readString(name)) return makeError(path, "malformed OpenEXR header: it ends inside an attribute name");
+        if (!readString(name)) return makeError(path, kBadName);
         if (name.empty()) {
             if (header == 0) return makeError(path, "malformed OpenEXR header: the first header is empty");
             break;  // a multi-part file's list of headers ends here
@@ -102,7 +104,8 @@ Status checkImageHeader(const std::string& path) {
             if (++attrs > 100000) return makeError(path, "malformed OpenEXR header: more than 100000 attributes");
             unsigned char sz[4];
             if (!readString(type) || !in.read(reinterpret_cast<char*>(sz), 4))
-                return makeError(path, "malformed OpenEXR header: it ends inside attribute '" + name + "'");
+                return makeError(path, "malformed OpenEXR header: attribute '" + name +
+                                           "': its type is cut off or longer than 255 bytes, or its size is cut off");
             pos += 4;
             const int32_t size = static_cast<int32_t>(static_cast<uint32_t>(sz[0]) | (static_cast<uint32_t>(sz[1]) << 8) |
                                                       (static_cast<uint32_t>(sz[2]) << 16) |
@@ -113,8 +116,7 @@ Status checkImageHeader(const std::string& path) {
                                            std::to_string(fileSize - pos) + " left");
             in.seekg(size, std::ios::cur);
             pos += static_cast<uint64_t>(size);
-            if (!readString(name))
-                return makeError(path, "malformed OpenEXR header: it ends inside an attribute name");
+            if (!readString(name)) return makeError(path, kBadName);
         } while (!name.empty());  // an empty name ends the header
         if (!multipart) break;
     }
