@@ -318,7 +318,8 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
                             const double dev = std::abs(got[c] - want[c]);
                             ASSERT_LE(dev, tol) << path << " face " << f << " (u,v) = (" << fu[k0 + k] << ", "
                                                 << fv[k0 + k] << ") map " << which << " component " << c;
-                            worst[c < 3 ? 0 : c < 9 ? 1 : 2] = std::max(worst[c < 3 ? 0 : c < 9 ? 1 : 2], dev);
+                            double& w = worst[c < 3 ? 0 : c < 9 ? 1 : 2];
+                            w = std::max(w, dev);
                         }
                         identical += std::memcmp(got, want, sizeof got) == 0;
                         ++points;
