@@ -18,6 +18,8 @@
 //   RateSelection        - the adaptive rule's initial estimate (no loop)
 //   AdaptiveRule         - the whole rule (estimate + verify loops)
 //   MeasureError         - the independent error measurement
+//   RendererVertices     - the renderer's packed vertices from a finished mesh
+//                          (UV scale estimated from triangles, or analytic)
 //   Memcpy               - write bandwidth of this machine, for the ratio
 // Items processed are output vertices (or evaluated points); bytes are the
 // bytes written per output vertex.
@@ -34,6 +36,7 @@
 #include <opensubdiv/bfr/tessellation.h>
 
 #include "core/accuracy.h"
+#include "core/gpu_vertex.h"
 #include "core/lod.h"
 #include "core/pipeline.h"
 
@@ -71,7 +74,7 @@ Fixture& fixture() {
 }
 
 constexpr double kBytesPerVertex = sizeof(glm::dvec3) + sizeof(glm::vec3) + sizeof(glm::vec4) + sizeof(glm::vec2) +
-                                   4 /*face*/ + 8 /*param*/ + 4 /*posId*/ + 4 /*offset*/;
+                                   8 /*uvScale*/ + 4 /*face*/ + 8 /*param*/ + 4 /*posId*/ + 4 /*offset*/;
 
 void BfrEvaluateNaive(benchmark::State& state) {
     Fixture& fx = fixture();
@@ -428,6 +431,29 @@ void TessellatorRerun(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
 }
 BENCHMARK(TessellatorRerun)->Args({0, 1})->Args({0, 2})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The renderer's vertices from a finished tessellation (what the viewer's
+// worker and `subdisp render` do after tessellating, before the GL copy).
+// /0: as before this session's change -- the UV scale estimated from each
+// vertex's triangles, then the packing on one thread (the old
+// GpuMesh::upload); /1/T: the tessellator's analytic UV scale, packed on T
+// threads (packVertices).
+void RendererVertices(benchmark::State& state) {
+    Fixture& fx = fixture();
+    TessOptions to;
+    to.threads = 1;
+    const TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, fx.ps.displacement(), to);
+    TessMesh noScale = m;
+    noScale.uvScale.clear();  // packVertices then estimates it, as the old upload did
+    const bool analytic = state.range(0) != 0;
+    const int threads = analytic ? static_cast<int>(state.range(1)) : 1;
+    for (auto _ : state) {
+        PackedVertices pv = packVertices(analytic ? m : noScale, threads);
+        benchmark::DoNotOptimize(pv.vertices.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(m.numVertices()));
+}
+BENCHMARK(RendererVertices)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void Memcpy(benchmark::State& state) {
     const size_t n = 256u << 20;  // 256 MiB, well beyond the caches

@@ -1,8 +1,10 @@
 // Height maps, displacement, analytic normals and tangent frames.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <tuple>
 
 #include "core/displace.h"
 #include "core/image.h"
@@ -219,6 +221,111 @@ TEST(TangentFrame, PlaneMirroredAndDegenerateUVs) {
     EXPECT_NEAR(glm::length(glm::dvec3(d)), 1.0, 1e-12);
 }
 
+// The UV scale is |dS/ds|, |dS/dt|: the object-space length of one unit of
+// texture coordinate, from the same 2x2 solve as the tangent frame.
+TEST(TangentFrame, UVScaleIsTheLengthOfOneUnitOfTextureCoordinate) {
+    const glm::dvec3 N(0, 0, 1);
+    glm::dvec2 sc(0);
+    // S = (2u, 3v, 0), (s, t) = (u, v): 2 and 3 object units per unit.
+    tangentFrame({2, 0, 0}, {0, 3, 0}, {1, 0}, {0, 1}, N, &sc);
+    EXPECT_NEAR(sc.x, 2.0, 1e-14);
+    EXPECT_NEAR(sc.y, 3.0, 1e-14);
+    // Texture coordinates twice as fast (s = 2u): half the length per unit;
+    // mirrored (s = -2u): the same lengths.
+    for (double sign : {1.0, -1.0}) {
+        tangentFrame({2, 0, 0}, {0, 3, 0}, {2 * sign, 0}, {0, 0.5}, N, &sc);
+        EXPECT_NEAR(sc.x, 1.0, 1e-14) << sign;
+        EXPECT_NEAR(sc.y, 6.0, 1e-14) << sign;
+    }
+    // Sheared UVs: (s, t) = M (u, v) with M = [0.5 0.1; 0 0.25] on a unit
+    // square: dS/ds = column 0 of M^-1 = (2, 0), dS/dt = (-0.8, 4).
+    tangentFrame({1, 0, 0}, {0, 1, 0}, {0.5, 0}, {0.1, 0.25}, N, &sc);
+    EXPECT_NEAR(sc.x, 2.0, 1e-13);
+    EXPECT_NEAR(sc.y, std::sqrt(0.64 + 16.0), 1e-13);
+    // Degenerate UVs, and zero or non-finite derivatives: 1, never 0 or NaN.
+    for (auto [du, dv, a, b] : {std::tuple{glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec2(0), glm::dvec2(0)},
+                                std::tuple{glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec2(1, 1), glm::dvec2(2, 2)},
+                                std::tuple{glm::dvec3(0), glm::dvec3(0), glm::dvec2(1, 0), glm::dvec2(0, 1)},
+                                std::tuple{glm::dvec3(1e300, 0, 0), glm::dvec3(0, 1, 0), glm::dvec2(1e-200, 0),
+                                           glm::dvec2(0, 1)}}) {
+        sc = glm::dvec2(-7);
+        tangentFrame(du, dv, a, b, N, &sc);
+        EXPECT_EQ(sc.x, 1.0);
+        EXPECT_EQ(sc.y, 1.0);
+    }
+}
+
+// On a plane whose UVs are an affine function of the position (and
+// face-varying interpolation the same as the vertices'), the limit UVs are
+// that function of the limit positions, so the UV scale is the same
+// constant at every tessellated vertex, boundaries and corners included.
+TEST(Displacement, UVScaleIsExactForAffineUVsOnAPlane) {
+    // Sharp corners for both (a smooth valence-2 corner has a degenerate
+    // parameterisation, where the UV scale falls back to 1).
+    ControlMesh m;
+    m.boundary = BoundaryInterp::EdgeAndCorner;
+    m.fvarInterp = FVarInterp::CornersOnly;
+    const int n = 4;
+    const glm::dvec3 a = glm::normalize(glm::dvec3(1, 2, 2)), b = glm::normalize(glm::cross(glm::dvec3(0, 0, 1), a));
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            m.positions.push_back(glm::dvec3(5, -3, 1) + double(i) * a + double(j) * b);
+            m.uvs.push_back({0.5 * i + 0.1 * j, 0.25 * j});  // M = [0.5 0.1; 0 0.25]
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            m.faceSizes.push_back(4);
+            for (int c : {j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i}) {
+                m.faceVerts.push_back(c);
+                m.faceUVs.push_back(c);
+            }
+        }
+    auto sd = test::makeSubdivision(m);
+    ASSERT_TRUE(sd);
+    const double wantS = 2.0, wantT = std::sqrt(0.64 + 16.0);
+    for (int threads : {1, 2}) {
+        TessOptions to;
+        to.threads = threads;
+        TessMesh tm = tessellate(*sd, uniformRates(*sd, 7), Displacement{}, to);
+        ASSERT_EQ(tm.uvScale.size(), tm.numVertices());
+        ASSERT_GT(tm.numVertices(), 700u);
+        double worst = 0;
+        for (const glm::vec2& s : tm.uvScale)
+            worst = std::max({worst, std::abs(s.x - wantS) / wantS, std::abs(s.y - wantT) / wantT});
+        EXPECT_LT(worst, 1e-6) << threads;  // float rounding of the stream
+        EXPECT_TRUE(allFinite(tm));
+    }
+}
+
+// Analytic against the renderer's old estimate from each vertex's triangles
+// (an independent computation that converges to it as triangles shrink), on
+// displaced and undisplaced surfaces with real UV layouts (seams, both
+// handednesses).
+TEST(Displacement, UVScaleAgreesWithTheTrianglesAroundEachVertex) {
+    HeightMap hm = sineMap(64, 64);
+    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        auto sd = test::makeSubdivision(m);
+        ASSERT_TRUE(sd) << path;
+        for (bool displaced : {false, true}) {
+            Displacement d = displaced ? Displacement{&hm, 0.01, 0.5} : Displacement{};
+            TessMesh tm = tessellate(*sd, uniformRates(*sd, 32), d);
+            ASSERT_EQ(tm.uvScale.size(), tm.numVertices());
+            std::vector<glm::vec2> fd = uvScalesFromTriangles(tm);
+            std::vector<double> rel;
+            for (size_t i = 0; i < fd.size(); ++i)
+                for (int c = 0; c < 2; ++c) rel.push_back(std::abs(tm.uvScale[i][c] - fd[i][c]) / fd[i][c]);
+            std::sort(rel.begin(), rel.end());
+            const double median = rel[rel.size() / 2], p99 = rel[rel.size() * 99 / 100];
+            std::printf("%s %s: uv scale vs triangles, median %.2g, p99 %.2g, max %.2g\n", path,
+                        displaced ? "displaced" : "limit", median, p99, rel.back());
+            EXPECT_LT(median, 2e-3) << path << displaced;
+            EXPECT_LT(p99, 3e-2) << path << displaced;
+            EXPECT_TRUE(allFinite(tm)) << path;
+        }
+    }
+}
+
 TEST(TangentFrame, SpotFramesAreOrthonormalWithBothHandedness) {
     // catmark_lefthanded.obj and Spot have real UV layouts; frames must be
     // unit, orthogonal to N, finite.
@@ -277,7 +384,7 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
         vs.push_back(std::fmod(0.414214 * k + 0.1, 1.0));
     }
     int64_t fast = 0, general = 0, points = 0, identical = 0;
-    double worst[3] = {0, 0, 0};  // positions, unit vectors, the rest
+    double worst[4] = {0, 0, 0, 0};  // positions, unit vectors, uv and offset, uv scale
     for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj", "/opensubdiv/catmark_pole64.obj",
                              "/opensubdiv/catmark_cube.obj", "/opensubdiv/catmark_nonquads.obj", "/opensubdiv/catmark_fvar_bound1.obj"}) {
         ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
@@ -309,16 +416,21 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
                         evalSurface(b, fu[k0 + k], fv[k0 + k], d, sp, true);
                         const double got[] = {batch.P[0][k], batch.P[1][k], batch.P[2][k], batch.N[0][k], batch.N[1][k],
                                               batch.N[2][k], batch.T[0][k], batch.T[1][k], batch.T[2][k], batch.T[3][k],
-                                              batch.uv[0][k], batch.uv[1][k], batch.offset[k]};
-                        const double want[] = {sp.P.x, sp.P.y, sp.P.z, sp.N.x, sp.N.y, sp.N.z, sp.T.x,
-                                               sp.T.y, sp.T.z, sp.T.w, sp.uv.x, sp.uv.y, sp.offset};
-                        for (int c = 0; c < 13; ++c) {
-                            // P, N, T.xyz, T.w, uv, offset
-                            const double tol = c < 3 ? 1e-12 * (1 + std::abs(want[c])) : c < 9 ? 1e-9 : c == 9 ? 0.0 : 1e-12;
+                                              batch.uv[0][k], batch.uv[1][k], batch.offset[k],
+                                              batch.uvScale[0][k], batch.uvScale[1][k]};
+                        const double want[] = {sp.P.x, sp.P.y, sp.P.z, sp.N.x, sp.N.y, sp.N.z, sp.T.x, sp.T.y,
+                                               sp.T.z, sp.T.w, sp.uv.x, sp.uv.y, sp.offset, sp.uvScale.x, sp.uvScale.y};
+                        for (int c = 0; c < 15; ++c) {
+                            // P, N, T.xyz, T.w, uv, offset, uv scale (relative)
+                            const double tol = c < 3    ? 1e-12 * (1 + std::abs(want[c]))
+                                               : c < 9  ? 1e-9
+                                               : c == 9 ? 0.0
+                                               : c < 13 ? 1e-12
+                                                        : 1e-9 * std::abs(want[c]);
                             const double dev = std::abs(got[c] - want[c]);
                             ASSERT_LE(dev, tol) << path << " face " << f << " (u,v) = (" << fu[k0 + k] << ", "
                                                 << fv[k0 + k] << ") map " << which << " component " << c;
-                            double& w = worst[c < 3 ? 0 : c < 9 ? 1 : 2];
+                            double& w = worst[c < 3 ? 0 : c < 9 ? 1 : c < 13 ? 2 : 3];
                             w = std::max(w, dev);
                         }
                         identical += std::memcmp(got, want, sizeof got) == 0;
@@ -332,8 +444,9 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
     EXPECT_GT(general, 100);
     EXPECT_GT(points, 100000);
     std::printf("batch vs per point: %lld of %lld points bit-identical; largest differences: position %.2g, unit "
-                "vectors %.2g, uv/offset %.2g\n",
-                static_cast<long long>(identical), static_cast<long long>(points), worst[0], worst[1], worst[2]);
+                "vectors %.2g, uv/offset %.2g, uv scale %.2g\n",
+                static_cast<long long>(identical), static_cast<long long>(points), worst[0], worst[1], worst[2],
+                worst[3]);
 }
 
 // A FaceEvaluator's row cache (the v-pass of the last v) serves its scalar

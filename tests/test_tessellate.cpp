@@ -1,11 +1,14 @@
 // Uniform tessellation: exact counts, watertightness, seams, thread invariance.
+#include <cstring>
 #include <map>
 #include <malloc.h>
 #include <set>
 
 #include <opensubdiv/bfr/tessellation.h>
 
+#include "core/gpu_vertex.h"
 #include "core/image.h"
+#include "core/texture.h"
 #include "core/tessellate.h"
 #include "test_support.h"
 
@@ -466,4 +469,52 @@ TEST(Tessellator, IncrementalRunsMatchFreshTessellations) {
         EXPECT_EQ(again.pointsEvaluated, 0) << p;
         EXPECT_GT(firstEvaluated, 0);
     }
+}
+
+// The renderer's packed vertices are the streams, converted: positions
+// relative to the centre of their bounds (to float rounding), every other
+// attribute bit for bit, the analytic UV scale where the mesh has it and the
+// estimate from the triangles where it does not; the same bytes on 1 or 2
+// threads.
+TEST(PackVertices, AreTheStreamsRelativeToTheirCentre) {
+    ControlMesh cm = test::loadMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    auto sd = test::makeSubdivision(cm);
+    ASSERT_TRUE(sd);
+    auto img = loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
+    ASSERT_TRUE(img.ok());
+    auto hm = HeightMap::fromImage(img.value());
+    ASSERT_TRUE(hm.ok());
+    TessMesh m = tessellate(*sd, uniformRates(*sd, 24), Displacement{&hm.value(), 0.03, 0.5});
+    const size_t nv = m.numVertices();
+    ASSERT_GT(nv, 100000u);  // several chunks of the parallel loops
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const glm::dvec3& p : m.P) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const double extent = glm::length(hi - lo);
+    PackedVertices one = packVertices(m, 1), two = packVertices(m, 2);
+    ASSERT_EQ(one.vertices.size(), nv);
+    ASSERT_EQ(two.vertices.size(), nv);
+    EXPECT_EQ(0, std::memcmp(one.vertices.data(), two.vertices.data(), nv * sizeof(GpuVertex)));
+    EXPECT_EQ(one.origin, 0.5 * (lo + hi));
+    double worstP = 0;
+    size_t mismatched = 0;
+    for (size_t i = 0; i < nv; ++i) {
+        const GpuVertex& v = one.vertices[i];
+        worstP = std::max(worstP, glm::length(glm::dvec3(v.p[0], v.p[1], v.p[2]) + one.origin - m.P[i]));
+        const float want[] = {m.N[i].x, m.N[i].y, m.N[i].z, m.T[i].x, m.T[i].y, m.T[i].z, m.T[i].w,
+                              m.UV[i].x, m.UV[i].y, m.uvScale[i].x, m.uvScale[i].y, m.offset[i]};
+        mismatched += std::memcmp(v.n, want, sizeof want) != 0;
+    }
+    EXPECT_LT(worstP, 1e-6 * extent);
+    EXPECT_EQ(mismatched, 0u);
+    // Without the stream: the triangles' estimate.
+    TessMesh bare = m;
+    bare.uvScale.clear();
+    PackedVertices est = packVertices(bare, 2);
+    std::vector<glm::vec2> fromTriangles = uvScalesFromTriangles(bare);
+    ASSERT_EQ(est.vertices.size(), nv);
+    size_t differ = 0;
+    for (size_t i = 0; i < nv; ++i)
+        differ += est.vertices[i].uvScale[0] != fromTriangles[i].x || est.vertices[i].uvScale[1] != fromTriangles[i].y;
+    EXPECT_EQ(differ, 0u);
+    EXPECT_TRUE(packVertices(TessMesh{}).vertices.empty());
 }

@@ -19,6 +19,7 @@ add_library(subdisp_core STATIC
   subdivision.cpp
   displace.cpp
   tessellate.cpp
+  gpu_vertex.cpp
 )
 target_include_directories(subdisp_core PUBLIC ${SUBDISP_SOURCE_DIR}/src)
 target_link_libraries(subdisp_core

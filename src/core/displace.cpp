@@ -23,16 +23,22 @@ double Displacement::maxOffset() const {
 double Displacement::maxAbsOffset() const { return std::max(std::abs(minOffset()), std::abs(maxOffset())); }
 
 glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const glm::dvec2& stDu,
-                        const glm::dvec2& stDv, const glm::dvec3& N) {
+                        const glm::dvec2& stDv, const glm::dvec3& N, glm::dvec2* uvScale) {
     double det = stDu.x * stDv.y - stDv.x * stDu.y;
     double scaleJ = std::max({std::abs(stDu.x), std::abs(stDu.y), std::abs(stDv.x), std::abs(stDv.y)});
     glm::dvec3 T, B;
     double w = 1.0;
     bool ok = std::abs(det) > 1e-12 * scaleJ * scaleJ && scaleJ > 0;
+    if (uvScale) *uvScale = {1.0, 1.0};
     if (ok) {
         const double invDet = 1.0 / det;  // one division, not six (the batch kernel does the same)
         T = (dSdu * stDv.y - dSdv * stDu.y) * invDet;
         B = (-dSdu * stDv.x + dSdv * stDu.x) * invDet;
+        if (uvScale) {
+            // A zero or overflowing length keeps 1 (as the batch kernel).
+            const double sx = std::sqrt(glm::dot(T, T)), sy = std::sqrt(glm::dot(B, B));
+            *uvScale = {sx > 0 && std::isfinite(sx) ? sx : 1.0, sy > 0 && std::isfinite(sy) ? sy : 1.0};
+        }
         glm::dvec3 Tp = T - N * glm::dot(N, T);
         // Squared lengths (|Tp| <= 1e-12 |T|): the batch kernel's tests.
         const double lp2 = glm::dot(Tp, Tp);
@@ -98,6 +104,7 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
     }
     if (!frame) {
         out.N = n;
+        out.uvScale = {1.0, 1.0};
         return;
     }
     glm::dvec3 Ns = glm::cross(dSdu, dSdv);
@@ -107,7 +114,7 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
     // Degenerate displaced frame: keep the limit normal (which has its own
     // fallback), so the result is always a unit vector.
     out.N = (ln2 > 1e-24 * sc2 * sc2 && std::isfinite(ln2)) ? Ns * (1.0 / std::sqrt(ln2)) : n;
-    out.T = tangentFrame(dSdu, dSdv, s.uvDu, s.uvDv, out.N);
+    out.T = tangentFrame(dSdu, dSdv, s.uvDu, s.uvDv, out.N, &out.uvScale);
     if (derivs) {
         derivs->dSdu = dSdu;
         derivs->dSdv = dSdv;
@@ -147,6 +154,7 @@ template <bool ACTIVE>
 SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, const double* __restrict h,
                                          const double* __restrict hs, const double* __restrict ht, double scale,
                                          double mid, SurfaceBatch& __restrict out, double* __restrict slow) {
+    double dS[7][LimitBatch::kMax];  // dS/du, dS/dv and 1 / det J of each point
     for (int k = 0; k < n; ++k) {
         const V3 Du = load(s.Du, k), Dv = load(s.Dv, k), P = load(s.P, k);
         // limitNormal(), regular case.
@@ -224,6 +232,31 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
         out.uv[0][k] = s.uv[0][k];
         out.uv[1][k] = s.uv[1][k];
         out.offset[k] = off;
+        for (int c = 0; c < 3; ++c) {
+            dS[c][k] = (&dSdu.x)[c];
+            dS[3 + c][k] = (&dSdv.x)[c];
+        }
+        dS[6][k] = invDet;
+    }
+    // The UV scale (|T0|, |B0| above) where the Jacobian is regular, else 1,
+    // in a loop of its own: in the one above, GCC turns the shared
+    // comparisons into a chain of booleans it does not vectorise.
+    for (int k = 0; k < n; ++k) {
+        const V3 dSdu = load(dS, k), dSdv = {dS[3][k], dS[4][k], dS[5][k]};
+        const double ax = s.uvDu[0][k], ay = s.uvDu[1][k], bx = s.uvDv[0][k], by = s.uvDv[1][k];
+        const double det = ax * by - bx * ay;
+        const double scaleJ = maxOf(maxOf(maxOf(std::abs(ax), std::abs(ay)), std::abs(bx)), std::abs(by));
+        const double invDet = dS[6][k];
+        double sx = length((dSdu * by - dSdv * ay) * invDet), sy = length((-dSdu * bx + dSdv * ax) * invDet);
+        sx = sx > 0 ? sx : 1.0;  // false for NaN too
+        sy = sy > 0 ? sy : 1.0;
+        sx = finite(sx) ? sx : 1.0;
+        sy = finite(sy) ? sy : 1.0;
+        const bool regular = std::abs(det) > 1e-12 * scaleJ * scaleJ;
+        sx = regular ? sx : 1.0;
+        sy = regular ? sy : 1.0;
+        out.uvScale[0][k] = scaleJ > 0 ? sx : 1.0;
+        out.uvScale[1][k] = scaleJ > 0 ? sy : 1.0;
     }
 }
 SUBDISP_BATCH_KERNEL void surfaceKernelDisplaced(const LimitBatch& __restrict s, int n, const double* __restrict h,
@@ -262,6 +295,8 @@ void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v,
         for (int c = 0; c < 4; ++c) out.T[c][k] = sp.T[c];
         out.uv[0][k] = sp.uv.x;
         out.uv[1][k] = sp.uv.y;
+        out.uvScale[0][k] = sp.uvScale.x;
+        out.uvScale[1][k] = sp.uvScale.y;
         out.offset[k] = sp.offset;
     }
 }

@@ -20,6 +20,12 @@
 // then T is made orthogonal to the shading normal N_S and normalised, and the
 // handedness w = sign((N_S x T) . B). |det J| ~ 0 (zero-area UVs, or no UVs):
 // T = normalize(dS/du) projected, w = +1. Mirrored UVs give w = -1. Never NaN.
+//
+// UV scale: (|dS/ds|, |dS/dt|) = (|T|, |B|) before the projection, the
+// object-space length of one unit of texture coordinate along s and t (what
+// turns a parallax offset in object units into a UV offset; the GPU
+// backend's evaluation shader computes the same). (1, 1) where det J ~ 0 or
+// a length is zero or not finite.
 #pragma once
 
 #include <glm/vec2.hpp>
@@ -47,6 +53,7 @@ struct SurfacePoint {
     glm::dvec3 N{0, 0, 1};  // unit shading normal of the displaced surface
     glm::dvec4 T{1, 0, 0, 1};  // unit tangent (xyz) + handedness (w = +-1)
     glm::dvec2 uv{0};
+    glm::dvec2 uvScale{1, 1};  // (|dS/ds|, |dS/dt|), see above ((1, 1) when frame = false)
     glm::dvec3 baseP{0}, baseN{0, 0, 1};  // undisplaced limit position/normal
     double offset = 0;   // s * (h - m)
 };
@@ -68,7 +75,7 @@ void evalSurface(const FaceEvaluator& ev, double u, double v, const Displacement
 // needs one of the fallbacks is recomputed by evalSurface itself.
 struct SurfaceBatch {
     static constexpr int kMax = LimitBatch::kMax;
-    double P[3][kMax], N[3][kMax], T[4][kMax], uv[2][kMax], offset[kMax];
+    double P[3][kMax], N[3][kMax], T[4][kMax], uv[2][kMax], uvScale[2][kMax], offset[kMax];
     LimitBatch limit;  // scratch: the limit samples of the points
 };
 static_assert(SurfaceBatch::kMax <= HeightMap::kBatch);
@@ -80,8 +87,9 @@ void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v,
 glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp,
                                glm::dvec3* baseNormal = nullptr);
 
-// Tangent frame from surface derivatives and the UV Jacobian (see above).
+// Tangent frame from surface derivatives and the UV Jacobian (see above);
+// `uvScale` (may be null) receives the UV scale.
 glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const glm::dvec2& stDu,
-                        const glm::dvec2& stDv, const glm::dvec3& N);
+                        const glm::dvec2& stDv, const glm::dvec3& N, glm::dvec2* uvScale = nullptr);
 
 }  // namespace subdisp

@@ -6,6 +6,7 @@
 #include <deque>
 #include <memory>
 
+#include <glm/geometric.hpp>
 #include <opensubdiv/bfr/tessellation.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -52,6 +53,7 @@ struct VertexData {
     glm::vec3 N;
     glm::vec4 T;
     glm::vec2 UV;
+    glm::vec2 uvScale;
     glm::vec2 param;
     float offset;
     int32_t face;
@@ -286,7 +288,8 @@ struct Tessellator::Impl {
         forEachBatch(ev, coords, count, disp, [&](const SurfaceBatch& b, const double* u, const double* v, int n, int i0) {
             for (int k = 0; k < n; ++k)
                 store(dst(i0 + k), f, u[k], v[k], {b.P[0][k], b.P[1][k], b.P[2][k]}, {b.N[0][k], b.N[1][k], b.N[2][k]},
-                      {b.T[0][k], b.T[1][k], b.T[2][k], b.T[3][k]}, {b.uv[0][k], b.uv[1][k]}, b.offset[k]);
+                      {b.T[0][k], b.T[1][k], b.T[2][k], b.T[3][k]}, {b.uv[0][k], b.uv[1][k]},
+                      {b.uvScale[0][k], b.uvScale[1][k]}, b.offset[k]);
         });
     }
 
@@ -314,7 +317,7 @@ struct Tessellator::Impl {
     static void evalPoint(const FaceEvaluator& ev, int f, double u, double v, const Displacement& disp, Out&& out) {
         SurfacePoint sp;
         evalSurface(ev, u, v, disp, sp, true);
-        store(out, f, u, v, sp.P, sp.N, sp.T, sp.uv, sp.offset);
+        store(out, f, u, v, sp.P, sp.N, sp.T, sp.uv, sp.uvScale, sp.offset);
     }
 
     // The output streams, and one vertex of them with its position id: where
@@ -325,6 +328,7 @@ struct Tessellator::Impl {
         glm::vec3* N;
         glm::vec4* T;
         glm::vec2* UV;
+        glm::vec2* uvScale;
         int32_t* face;
         glm::vec2* param;
         float* offset;
@@ -335,13 +339,14 @@ struct Tessellator::Impl {
         int32_t idx, pos;
     };
     static void store(const OutVertex& o, int f, double u, double v, const glm::dvec3& P, const glm::dvec3& N,
-                      const glm::dvec4& T, const glm::dvec2& uv, double offset) {
+                      const glm::dvec4& T, const glm::dvec2& uv, const glm::dvec2& uvScale, double offset) {
         VertexData d;
-        store(d, f, u, v, P, N, T, uv, offset);
+        store(d, f, u, v, P, N, T, uv, uvScale, offset);
         o.s->P[o.idx] = d.P;
         o.s->N[o.idx] = d.N;
         o.s->T[o.idx] = d.T;
         o.s->UV[o.idx] = d.UV;
+        o.s->uvScale[o.idx] = d.uvScale;
         o.s->face[o.idx] = d.face;
         o.s->param[o.idx] = d.param;
         o.s->offset[o.idx] = d.offset;
@@ -356,6 +361,7 @@ struct Tessellator::Impl {
         glm::vec3* __restrict N = s.N + first;
         glm::vec4* __restrict T = s.T + first;
         glm::vec2* __restrict UV = s.UV + first;
+        glm::vec2* __restrict uvScale = s.uvScale + first;
         int32_t* __restrict face = s.face + first;
         glm::vec2* __restrict param = s.param + first;
         float* __restrict offset = s.offset + first;
@@ -367,6 +373,8 @@ struct Tessellator::Impl {
             T[k] = {static_cast<float>(b.T[0][k]), static_cast<float>(b.T[1][k]), static_cast<float>(b.T[2][k]),
                     static_cast<float>(b.T[3][k])};
         for (int k = 0; k < n; ++k) UV[k] = {static_cast<float>(b.uv[0][k]), static_cast<float>(b.uv[1][k])};
+        for (int k = 0; k < n; ++k)
+            uvScale[k] = {static_cast<float>(b.uvScale[0][k]), static_cast<float>(b.uvScale[1][k])};
         for (int k = 0; k < n; ++k) param[k] = {static_cast<float>(u[k]), static_cast<float>(v[k])};
         for (int k = 0; k < n; ++k) offset[k] = static_cast<float>(b.offset[k]);
         for (int k = 0; k < n; ++k) face[k] = f;
@@ -392,11 +400,12 @@ struct Tessellator::Impl {
 
     // A surface point as the output keeps it (attributes in float).
     static void store(VertexData& out, int f, double u, double v, const glm::dvec3& P, const glm::dvec3& N,
-                      const glm::dvec4& T, const glm::dvec2& uv, double offset) {
+                      const glm::dvec4& T, const glm::dvec2& uv, const glm::dvec2& uvScale, double offset) {
         out.P = P;
         out.N = glm::vec3(N);
         out.T = glm::vec4(T);
         out.UV = glm::vec2(uv);
+        out.uvScale = glm::vec2(uvScale);
         out.face = f;
         out.param = glm::vec2(static_cast<float>(u), static_cast<float>(v));
         out.offset = static_cast<float>(offset);
@@ -596,7 +605,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     const size_t nv = static_cast<size_t>(nextVert);
     // Sized, not zeroed (NoInitVector): phases A and D write every vertex
     // and index exactly once (each is created by one face, above).
-    out.P.resize(nv); out.N.resize(nv); out.T.resize(nv); out.UV.resize(nv); out.face.resize(nv);
+    out.P.resize(nv); out.N.resize(nv); out.T.resize(nv); out.UV.resize(nv); out.uvScale.resize(nv); out.face.resize(nv);
     out.param.resize(nv); out.offset.resize(nv); out.posId.resize(nv);
     out.indices.resize(3 * static_cast<size_t>(out.faceTriStart[nF]));
     out.numPositions = nextPos;
@@ -606,6 +615,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     glm::vec3* const oN = out.N.data();
     glm::vec4* const oT = out.T.data();
     glm::vec2* const oUV = out.UV.data();
+    glm::vec2* const oUVScale = out.uvScale.data();
     int32_t* const oFace = out.face.data();
     glm::vec2* const oParam = out.param.data();
     float* const oOffset = out.offset.data();
@@ -615,12 +625,13 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         oN[i] = d.N;
         oT[i] = d.T;
         oUV[i] = d.UV;
+        oUVScale[i] = d.uvScale;
         oFace[i] = d.face;
         oParam[i] = d.param;
         oOffset[i] = d.offset;
         oPos[i] = pos;
     };
-    const Impl::Streams streams{oP, oN, oT, oUV, oFace, oParam, oOffset, oPos};
+    const Impl::Streams streams{oP, oN, oT, oUV, oUVScale, oFace, oParam, oOffset, oPos};
 
     // Output vertex of each point of face f's boundary ring (Bfr's order:
     // corner i, then edge i's points from corner i on), into map[0, nb).
@@ -897,9 +908,43 @@ bool allFinite(const TessMesh& m) {
     };
     for (size_t i = 0; i < m.P.size(); ++i)
         if (!fin(m.P[i]) || !fin(m.N[i]) || !fin(m.T[i]) || !fin(m.UV[i]) || !fin(m.param[i])) return false;
+    // The UV scale, where the mesh has one (a hand-built mesh may not).
+    if (m.uvScale.size() == m.P.size())
+        for (const glm::vec2& s : m.uvScale)
+            if (!fin(s) || !(s.x > 0 && s.y > 0)) return false;
     for (uint32_t i : m.indices)
         if (i >= m.P.size()) return false;
     return true;
+}
+
+std::vector<glm::vec2> uvScalesFromTriangles(const TessMesh& m) {
+    size_t nv = m.numVertices();
+    std::vector<glm::dvec2> sum(nv, glm::dvec2(0));
+    std::vector<double> weight(nv, 0);
+    glm::dvec2 total(0);
+    double totalW = 0;
+    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+        uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
+        glm::dvec3 e1 = m.P[i1] - m.P[i0], e2 = m.P[i2] - m.P[i0];
+        glm::dvec2 d1 = glm::dvec2(m.UV[i1] - m.UV[i0]), d2 = glm::dvec2(m.UV[i2] - m.UV[i0]);
+        double det = d1.x * d2.y - d2.x * d1.y;
+        double area = 0.5 * glm::length(glm::cross(e1, e2));
+        if (!(std::abs(det) > 1e-14) || !(area > 0)) continue;
+        glm::dvec3 dPds = (e1 * d2.y - e2 * d1.y) / det;
+        glm::dvec3 dPdt = (e2 * d1.x - e1 * d2.x) / det;
+        glm::dvec2 s(glm::length(dPds), glm::length(dPdt));
+        if (!std::isfinite(s.x) || !std::isfinite(s.y)) continue;
+        for (uint32_t i : {i0, i1, i2}) {
+            sum[i] += area * s;
+            weight[i] += area;
+        }
+        total += area * s;
+        totalW += area;
+    }
+    glm::dvec2 fallback = totalW > 0 ? total / totalW : glm::dvec2(1);
+    std::vector<glm::vec2> out(nv);
+    for (size_t i = 0; i < nv; ++i) out[i] = glm::vec2(weight[i] > 0 ? sum[i] / weight[i] : fallback);
+    return out;
 }
 
 }  // namespace subdisp

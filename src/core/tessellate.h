@@ -48,6 +48,10 @@ struct TessMesh {
     NoInitVector<glm::vec3> N;     // unit shading normal
     NoInitVector<glm::vec4> T;     // unit tangent + handedness sign in w
     NoInitVector<glm::vec2> UV;    // texture coordinates (0 without UVs)
+    // Object units per unit of s and of t, (|dS/ds|, |dS/dt|) of the
+    // tessellated surface, analytic (displace.h; (1, 1) without UVs): what
+    // the renderer's parallax turns offsets into UV offsets with.
+    NoInitVector<glm::vec2> uvScale;
     NoInitVector<int32_t> face;    // base face the vertex was evaluated in
     NoInitVector<glm::vec2> param; // Bfr (u, v) in that face
     NoInitVector<int32_t> posId;   // welded position id (seam duplicates share it)
@@ -125,7 +129,14 @@ private:
 
 // Undirected edges (on welded positions) used by exactly one triangle.
 int64_t countBoundaryEdges(const TessMesh& mesh);
-// Triangles with an index out of range or repeated, or a non-finite attribute.
+// Per vertex, |dP/ds| and |dP/dt| estimated from the triangles around it
+// (area-weighted; triangles with degenerate UVs are skipped; vertices
+// without any valid triangle get the mesh average, or 1): what
+// TessMesh::uvScale holds analytically. For meshes without that stream, and
+// as the tests' independent estimate of it.
+std::vector<glm::vec2> uvScalesFromTriangles(const TessMesh& mesh);
+// Triangles with an index out of range, or a non-finite attribute (or a UV
+// scale that is not positive).
 bool allFinite(const TessMesh& mesh);
 
 }  // namespace subdisp

@@ -4,12 +4,8 @@
 //
 // Positions are stored as floats RELATIVE TO origin() (the centre of the
 // mesh's bounds, kept in double), so meshes far from the world origin keep
-// their precision; the renderer folds origin into the view matrix.
-//
-// Vertex layout (locations in shaders/surface.vert):
-//   0 position vec3, 1 normal vec3, 2 tangent vec4 (xyz + handedness w),
-//   3 uv vec2, 4 uvScale vec2 (object units per unit of s and of t, see
-//   uvScales), 5 offset float (displacement applied).
+// their precision; the renderer folds origin into the view matrix. The
+// vertex layout is core/gpu_vertex.h's.
 #pragma once
 
 #include <span>
@@ -19,23 +15,20 @@
 #include <glm/vec3.hpp>
 
 #include "core/result.h"
+#include "core/gpu_vertex.h"
 #include "core/tessellate.h"
 #include "render/gl_objects.h"
 
 namespace subdisp {
-
-// Per vertex, |dP/ds| and |dP/dt|: object-space length per unit of texture
-// coordinate along the tangent and bitangent, from the triangles around the
-// vertex (area-weighted; triangles with degenerate UVs are skipped; vertices
-// without any valid triangle get the mesh average, or 1). This is what turns
-// a parallax offset in object units into a UV offset.
-std::vector<glm::vec2> uvScales(const TessMesh& mesh);
 
 class GpuMesh {
 public:
     GpuMesh() = default;
     // Fails on a GL allocation error. An empty mesh uploads and draws nothing.
     static Result<GpuMesh> upload(const TessMesh& mesh);
+    // The same, with its vertices packed already (packVertices(mesh), e.g.
+    // on a worker thread, so the GL thread only copies them).
+    static Result<GpuMesh> upload(const TessMesh& mesh, const PackedVertices& packed);
 
     // Values per triangle (size numTriangles(); empty clears). Shaders read
     // them by gl_PrimitiveID.

@@ -37,6 +37,7 @@ SurfaceBuild buildSurface(const Subdivision& sd, const Displacement& disp, const
     b.faceErrorPx = std::move(r.faceErrorPx);
     b.faceCulled = std::move(r.faceCulled);
     fillTriangleValues(sd, lod.maxRate, b);
+    b.packed = packVertices(b.mesh, lod.threads);
     b.ms = msSince(t0);
     return b;
 }
@@ -56,6 +57,7 @@ SurfaceBuild buildFromRates(Tessellator& base, const Subdivision& sd, const Tess
     b.faceErrorPx.assign(sd.numFaces(), 0.0f);
     b.faceCulled.assign(sd.numFaces(), 0);
     fillTriangleValues(sd, lod.maxRate, b);
+    b.packed = packVertices(b.mesh, lod.threads);
     b.ms = msSince(t0);
     return b;
 }

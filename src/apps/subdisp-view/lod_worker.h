@@ -31,6 +31,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/gpu_vertex.h"
 #include "core/lod.h"
 #include "core/pipeline.h"
 #include "core/scene.h"
@@ -59,6 +60,7 @@ struct LodRequest {
 struct SurfaceBuild {
     bool displaced = true;
     TessMesh mesh;
+    PackedVertices packed;                 // mesh's vertices as the GPU takes them (freed once uploaded)
     TessRates rates;
     LodStats lod;
     ErrorStats error;

@@ -556,6 +556,8 @@ void Viewer::maybeSubmit(bool interacting) {
 // ---- results -> GPU -------------------------------------------------------------
 
 void Viewer::uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const LodResult& res, JobRecord& rec) {
+    // The worker packed the vertices; the GL thread only copies them.
+    PackedVertices packed = std::move(b->packed);
     auto build = std::make_shared<const SurfaceBuild>(std::move(*b));
     // The mesh depends only on the surface and the rates: the same rates on
     // the same surface give the same mesh, and the GPU copy stays.
@@ -564,7 +566,8 @@ void Viewer::uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const 
                  (g.heightScale == res.request.heightScale && g.midlevel == res.request.midlevel)) &&
                 sameRates(g.build->rates, build->rates);
     if (!same) {
-        auto m = GpuMesh::upload(build->mesh);
+        auto m = packed.vertices.size() == build->mesh.numVertices() ? GpuMesh::upload(build->mesh, packed)
+                                                                      : GpuMesh::upload(build->mesh);
         if (!m) {
             message(m.error().message, true);
             return;

@@ -72,7 +72,7 @@ double median(std::vector<double> v) {
 
 size_t meshBytes(const TessMesh& m) {
     return m.P.size() * sizeof(m.P[0]) + m.N.size() * sizeof(m.N[0]) + m.T.size() * sizeof(m.T[0]) +
-           m.UV.size() * sizeof(m.UV[0]) + m.face.size() * 4 + m.param.size() * 8 + m.posId.size() * 4 +
+           m.UV.size() * sizeof(m.UV[0]) + m.uvScale.size() * sizeof(m.uvScale[0]) + m.face.size() * 4 + m.param.size() * 8 + m.posId.size() * 4 +
            m.offset.size() * 4 + m.indices.size() * 4;
 }
 
