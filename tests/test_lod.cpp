@@ -125,6 +125,61 @@ TEST(Lod, IndependentDenserMeasurementAgrees) {
     EXPECT_GT(e.samples, a.error.samples);
 }
 
+// The measurement evaluates its samples in batches (evalSurfacePositionBatch);
+// one evalSurfacePosition call per sample gives the same errors to rounding:
+// every face's statistics, each model and view (the grazing views have
+// contours; the cube's faces are partly off screen), and measureTriangles
+// too. Sample counts, triangle counts and the contour classification exactly.
+TEST(Lod, BatchedMeasurementAgreesWithPerPointSamples) {
+    for (const Model& m : models())
+        for (const View& v : {m.views[0], m.views[1]}) {
+            LodRun r = prepare(m, v);
+            SCOPED_TRACE(std::string(m.mesh) + " " + v.name);
+            LodOptions o = lod(1.5);
+            o.measure = false;
+            AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, o);
+            const std::vector<uint8_t> seam = seamVertices(a.mesh, r.ps.displacement());
+            const std::vector<uint32_t> off = faceEdgeOffsets(*r.sd);
+            std::vector<FaceError> fb, fs;
+            std::vector<float> eb, es;
+            std::vector<std::vector<float>> sb, ss;
+            MeasureOptions batch, scalar;
+            scalar.batch = false;
+            measureFaces(*r.sd, r.ps.displacement(), r.cam, a.mesh, a.rates, seam, batch, nullptr, fb, off, eb, &sb);
+            measureFaces(*r.sd, r.ps.displacement(), r.cam, a.mesh, a.rates, seam, scalar, nullptr, fs, off, es, &ss);
+            int64_t samples = 0;
+            double worst = 0;
+            for (int f = 0; f < r.sd->numFaces(); ++f) {
+                ASSERT_EQ(fb[f].samples, fs[f].samples) << f;
+                ASSERT_EQ(fb[f].trianglesOver, fs[f].trianglesOver) << f;
+                ASSERT_EQ(fb[f].silhouettePx > 0, fs[f].silhouettePx > 0) << f;
+                ASSERT_EQ(sb[f].size(), ss[f].size()) << f;
+                for (size_t k = 0; k < sb[f].size(); ++k) worst = std::max(worst, double(std::abs(sb[f][k] - ss[f][k])));
+                for (float d : {fb[f].maxPx - fs[f].maxPx, fb[f].interiorPx - fs[f].interiorPx,
+                                fb[f].seamPx - fs[f].seamPx, fb[f].silhouettePx - fs[f].silhouettePx})
+                    worst = std::max(worst, double(std::abs(d)));
+                samples += fb[f].samples;
+            }
+            for (size_t k = 0; k < eb.size(); ++k) worst = std::max(worst, double(std::abs(eb[k] - es[k])));
+            EXPECT_GT(samples, 100000);
+            EXPECT_LT(worst, 1e-4);  // pixels; the samples are floats
+            // measureTriangles on the same triangles (each in its face).
+            std::vector<glm::dvec3> P(a.mesh.P.begin(), a.mesh.P.end());
+            std::vector<uint32_t> idx(a.mesh.indices.begin(), a.mesh.indices.end());
+            std::vector<int32_t> triFace(a.mesh.numTriangles());
+            std::vector<glm::dvec2> corner(idx.size());
+            for (int f = 0; f < r.sd->numFaces(); ++f)
+                for (uint32_t t = a.mesh.faceTriStart[f]; t < a.mesh.faceTriStart[f + 1]; ++t) triFace[t] = f;
+            for (size_t k = 0; k < idx.size(); ++k) corner[k] = glm::dvec2(a.mesh.param[idx[k]]);
+            ErrorStats tb = measureTriangles(*r.sd, r.ps.displacement(), r.cam, P, idx, triFace, corner, {}, batch);
+            ErrorStats tsc = measureTriangles(*r.sd, r.ps.displacement(), r.cam, P, idx, triFace, corner, {}, scalar);
+            EXPECT_EQ(tb.samples, tsc.samples);
+            EXPECT_NEAR(tb.maxPx, tsc.maxPx, 1e-6);
+            EXPECT_NEAR(tb.meanPx, tsc.meanPx, 1e-9);
+            EXPECT_NEAR(tb.p99Px, tsc.p99Px, 1e-4);
+        }
+}
+
 TEST(Lod, SameBitsForOneAndTwoThreads) {
     LodRun r = prepare(models()[1], models()[1].views[0]);
     LodOptions one = lod(1.0), two = lod(1.0);

@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/param_space.h"
+#include "core/simd_dispatch.h"
 
 namespace subdisp {
 
@@ -55,6 +56,107 @@ int faceRatesFor(const Subdivision& sd, const TessRates& rates, int f, int* out)
     return n + 2;
 }
 
+// The screen-space error of samples [0, n): S (the surface point) and L
+// (the triangle's linear interpolant there) projected; valid[k] = 1 where S
+// is in front of the eye and lands in the image, err[k] = |px(S) - px(L)|
+// (the image diagonal when L is behind the eye; at most that), front[k] = 1
+// where the undisplaced surface faces the eye. Branch-free (conditions as
+// 0/1 doubles, selects), so the loop vectorises; Projector::project's
+// arithmetic.
+struct ErrorParams {
+    double eye[3], fwd[3], right[3], upv[3];
+    double focal, cx, cy, width, height, diag;
+};
+SUBDISP_BATCH_KERNEL void sampleErrors(const ErrorParams& p, const PositionSurfaceBatch& __restrict s,
+                                       const double (*__restrict L)[PositionSurfaceBatch::kMax], int n,
+                                       double* __restrict front, double* __restrict valid, double* __restrict err) {
+    for (int k = 0; k < n; ++k) {
+        const double qx = s.P[0][k] - p.eye[0], qy = s.P[1][k] - p.eye[1], qz = s.P[2][k] - p.eye[2];
+        front[k] = s.baseN[0][k] * -qx + s.baseN[1][k] * -qy + s.baseN[2][k] * -qz > 0 ? 1.0 : 0.0;
+        const double z = qx * p.fwd[0] + qy * p.fwd[1] + qz * p.fwd[2];
+        double ok = z > 1e-12 * (std::abs(qx) + std::abs(qy) + std::abs(qz) + 1e-300) ? 1.0 : 0.0;
+        const double iz = p.focal / z;
+        const double sx = p.cx + (qx * p.right[0] + qy * p.right[1] + qz * p.right[2]) * iz;
+        const double sy = p.cy - (qx * p.upv[0] + qy * p.upv[1] + qz * p.upv[2]) * iz;
+        ok = sx >= 0 ? ok : 0.0;
+        ok = sy >= 0 ? ok : 0.0;
+        ok = sx <= p.width ? ok : 0.0;
+        ok = sy <= p.height ? ok : 0.0;
+        valid[k] = ok;
+        const double lx = L[0][k] - p.eye[0], ly = L[1][k] - p.eye[1], lz = L[2][k] - p.eye[2];
+        const double zl = lx * p.fwd[0] + ly * p.fwd[1] + lz * p.fwd[2];
+        const bool inFront = zl > 1e-12 * (std::abs(lx) + std::abs(ly) + std::abs(lz) + 1e-300);
+        const double izl = p.focal / zl;
+        const double px = p.cx + (lx * p.right[0] + ly * p.right[1] + lz * p.right[2]) * izl;
+        const double py = p.cy - (lx * p.upv[0] + ly * p.upv[1] + lz * p.upv[2]) * izl;
+        const double dx = sx - px, dy = sy - py;
+        const double e = inFront ? std::sqrt(dx * dx + dy * dy) : p.diag;
+        err[k] = e < p.diag ? e : p.diag;  // NaN (an S behind the eye) is not valid anyway
+    }
+}
+
+ErrorParams errorParams(const Projector& proj, double diag) {
+    ErrorParams p;
+    for (int c = 0; c < 3; ++c) {
+        p.eye[c] = proj.eye[c];
+        p.fwd[c] = proj.fwd[c];
+        p.right[c] = proj.right[c];
+        p.upv[c] = proj.upv[c];
+    }
+    p.focal = proj.focal, p.cx = proj.cx, p.cy = proj.cy;
+    p.width = proj.width, p.height = proj.height, p.diag = diag;
+    return p;
+}
+
+// Surface samples of one bound face, each with a tag (its triangle) and its
+// point L on the triangle, evaluated and measured kMax at a time;
+// sink(tag, front, valid, err) gets them in the order they were pushed.
+// Unbatched, each surface point is evaluated by evalSurfacePosition when
+// pushed (the errors are computed alike).
+class SampleQueue {
+public:
+    template <class Sink>
+    void push(const FaceEvaluator& ev, const Displacement& disp, bool batch, const ErrorParams& ep,
+              const glm::dvec2& uv, int tag, const glm::dvec3& L, Sink&& sink) {
+        if (batch) {
+            u_[n_] = uv.x, v_[n_] = uv.y;
+        } else {
+            glm::dvec3 bn;
+            const glm::dvec3 S = evalSurfacePosition(ev, uv.x, uv.y, disp, &bn);
+            for (int c = 0; c < 3; ++c) out_.P[c][n_] = S[c], out_.baseN[c][n_] = bn[c];
+        }
+        for (int c = 0; c < 3; ++c) L_[c][n_] = L[c];
+        tag_[n_] = tag;
+        if (++n_ == K) flush(ev, disp, batch, ep, sink);
+    }
+    template <class Sink>
+    void flush(const FaceEvaluator& ev, const Displacement& disp, bool batch, const ErrorParams& ep, Sink&& sink) {
+        if (n_ == 0) return;
+        if (batch) evalSurfacePositionBatch(ev, u_, v_, n_, disp, out_);
+        sampleErrors(ep, out_, L_, n_, front_, valid_, err_);
+        for (int k = 0; k < n_; ++k) sink(tag_[k], front_[k] != 0, valid_[k] != 0, err_[k]);
+        n_ = 0;
+    }
+
+private:
+    static constexpr int K = PositionSurfaceBatch::kMax;
+    double u_[K], v_[K], L_[3][K], front_[K], valid_[K], err_[K];
+    int tag_[K];
+    int n_ = 0;
+    PositionSurfaceBatch out_;
+};
+
+// One triangle of a face as the sampling sees it.
+struct TriSamples {
+    glm::dvec2 X[3];   // corners in the face's ParamSpace plane
+    glm::dvec3 P[3];   // the triangle's vertices
+    int n = 0;         // subdivisions per side
+    bool seam = false, boundary = false;
+    uint32_t edgeMask = 0;
+    float err = 0;     // largest sample error
+    int front = 0, back = 0;  // samples where the undisplaced surface faces the eye, or not
+};
+
 struct Worker {
     explicit Worker(const Subdivision& sd) : ev(sd) {}
     FaceEvaluator ev;
@@ -62,7 +164,25 @@ struct Worker {
     std::vector<double> coords;
     std::vector<int> edgeOfBoundary;  // boundary coord -> edge (corners: -1 - corner index)
     std::vector<float> samples;
+    std::vector<TriSamples> tris;
+    SampleQueue queue;
 };
+
+// Pushes the samples of tris[t] (a barycentric grid of n subdivisions, its
+// vertices left out) onto the queue.
+template <class Sink>
+void sampleTriangle(const TriSamples& tri, int t, const ParamSpace& space, const FaceEvaluator& ev,
+                    const Displacement& disp, bool batch, const ErrorParams& ep, SampleQueue& queue, Sink&& sink) {
+    const int n = tri.n;
+    for (int a = 0; a <= n; ++a)
+        for (int b = 0; a + b <= n; ++b) {
+            const int c3 = n - a - b;
+            if ((a == n) || (b == n) || (c3 == n)) continue;  // the vertices themselves
+            const double wa = static_cast<double>(a) / n, wb = static_cast<double>(b) / n, wc = 1.0 - wa - wb;
+            queue.push(ev, disp, batch, ep, space.fromPlane(wa * tri.X[0] + wb * tri.X[1] + wc * tri.X[2]), t,
+                       wa * tri.P[0] + wb * tri.P[1] + wc * tri.P[2], sink);
+        }
+}
 
 }  // namespace
 
@@ -82,6 +202,7 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
     }
     const Projector proj(cam);
     const double imageDiag = std::hypot(cam.width, cam.height);
+    const ErrorParams ep = errorParams(proj, imageDiag);
     const int texW = disp.active() ? disp.map->width() : 0, texH = disp.active() ? disp.map->height() : 0;
     // Samples per texel crossed: a bilinear height has creases at texel
     // borders (two samples per texel); a Catmull-Rom height is C1 (one).
@@ -122,76 +243,73 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
         std::vector<float>* keep = faceSamples ? &(*faceSamples)[f] : nullptr;
         if (keep) keep->clear();
         const uint32_t* tri = mesh.indices.data() + 3 * static_cast<size_t>(mesh.faceTriStart[f]);
+        w.tris.resize(nt);
         for (int t = 0; t < nt; ++t) {
-            glm::dvec2 X[3];
-            glm::dvec3 P[3];
+            TriSamples& ts = w.tris[t];
+            ts = TriSamples{};
             glm::dvec2 st[3];
-            bool isSeam = false, boundary = false;
-            uint32_t edgeMask = 0;
             for (int j = 0; j < 3; ++j) {
                 int c = w.facets[3 * t + j];
-                X[j] = space.toPlane({w.coords[2 * c], w.coords[2 * c + 1]});
+                ts.X[j] = space.toPlane({w.coords[2 * c], w.coords[2 * c + 1]});
                 uint32_t vtx = tri[3 * t + j];
-                P[j] = mesh.P[vtx];
+                ts.P[j] = mesh.P[vtx];
                 st[j] = glm::dvec2(mesh.UV[vtx]);
-                isSeam |= seam[vtx] != 0;
+                ts.seam |= seam[vtx] != 0;
                 if (c < nb) {
-                    boundary = true;
+                    ts.boundary = true;
                     int e = w.edgeOfBoundary[c];
-                    if (e >= 0) edgeMask |= 1u << std::min(e, 31);
+                    if (e >= 0) ts.edgeMask |= 1u << std::min(e, 31);
                     else {
                         int i = -1 - e;
-                        edgeMask |= 1u << std::min(i, 31);
-                        edgeMask |= 1u << std::min((i + nEdges - 1) % nEdges, 31);
+                        ts.edgeMask |= 1u << std::min(i, 31);
+                        ts.edgeMask |= 1u << std::min((i + nEdges - 1) % nEdges, 31);
                     }
                 }
             }
-            int n = opts.minSubdiv;
+            ts.n = opts.minSubdiv;
             if (texW > 0) {
                 double span = 0;
                 for (int j = 0; j < 3; ++j) {
                     glm::dvec2 d = st[(j + 1) % 3] - st[j];
                     span = std::max(span, std::hypot(d.x * texW, d.y * texH));
                 }
-                n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
+                ts.n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
             }
-            float triErr = 0;
-            // Contour triangle: the UNDISPLACED surface changes facing within
-            // it (the macro silhouette band, where coverage is decided).
-            int front = 0, back = 0;
-            for (int a = 0; a <= n; ++a)
-                for (int b = 0; a + b <= n; ++b) {
-                    int c3 = n - a - b;
-                    if ((a == n) || (b == n) || (c3 == n)) continue;  // the vertices themselves
-                    double wa = static_cast<double>(a) / n, wb = static_cast<double>(b) / n, wc = 1.0 - wa - wb;
-                    glm::dvec2 uv = space.fromPlane(wa * X[0] + wb * X[1] + wc * X[2]);
-                    glm::dvec3 bn;
-                    glm::dvec3 S = evalSurfacePosition(w.ev, uv.x, uv.y, disp, &bn);
-                    (glm::dot(bn, proj.eye - S) > 0 ? front : back)++;
-                    glm::dvec2 ps, pl;
-                    if (!proj.project(S, ps) || !proj.inImage(ps)) continue;
-                    glm::dvec3 L = wa * P[0] + wb * P[1] + wc * P[2];
-                    double e = proj.project(L, pl) ? glm::length(ps - pl) : imageDiag;
-                    float ef = static_cast<float>(std::min(e, imageDiag));
-                    triErr = std::max(triErr, ef);
-                    if (!isSeam) {
-                        fe.sumPx += ef;
-                        ++fe.samples;
-                        if (keep) keep->push_back(ef);
-                    }
-                }
-            if (isSeam) {
+        }
+        // Every sample: the exact displaced surface S against the
+        // triangle's linear interpolant, in pixels; and whether the
+        // UNDISPLACED surface faces the eye there (a triangle where it
+        // changes is on the contour: the macro silhouette band, where
+        // coverage is decided).
+        auto sink = [&](int t, bool front, bool valid, double e) {
+            TriSamples& ts = w.tris[t];
+            (front ? ts.front : ts.back)++;
+            if (!valid) return;
+            const float ef = static_cast<float>(e);
+            ts.err = std::max(ts.err, ef);
+            if (!ts.seam) {
+                fe.sumPx += ef;
+                ++fe.samples;
+                if (keep) keep->push_back(ef);
+            }
+        };
+        for (int t = 0; t < nt; ++t) sampleTriangle(w.tris[t], t, space, w.ev, disp, opts.batch, ep, w.queue, sink);
+        w.queue.flush(w.ev, disp, opts.batch, ep, sink);
+        for (int t = 0; t < nt; ++t) {
+            const TriSamples& ts = w.tris[t];
+            const float triErr = ts.err;
+            if (ts.seam) {
                 fe.seamPx = std::max(fe.seamPx, triErr);
                 continue;
             }
             fe.maxPx = std::max(fe.maxPx, triErr);
-            if (!boundary) fe.interiorPx = std::max(fe.interiorPx, triErr);
-            const bool contour = front > 0 && back > 0;
+            if (!ts.boundary) fe.interiorPx = std::max(fe.interiorPx, triErr);
+            const bool contour = ts.front > 0 && ts.back > 0;
             if (contour) fe.silhouettePx = std::max(fe.silhouettePx, triErr);
             if (triErr > opts.tolerancePx) ++fe.trianglesOver;
             const float edgeValue = contour ? static_cast<float>(triErr * opts.contourWeight) : triErr;
             for (int e = 0; e < std::min(nEdges, 32); ++e)
-                if (edgeMask & (1u << e)) edgeErr[e] = std::max(edgeErr[e], edgeValue);
+                if (ts.edgeMask & (1u << e)) edgeErr[e] = std::max(edgeErr[e], edgeValue);
         }
         faceOut[f] = fe;
     };
@@ -257,6 +375,7 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
     std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return triFace[a] < triFace[b]; });
     const Projector proj(cam);
     const double imageDiag = std::hypot(cam.width, cam.height);
+    const ErrorParams ep = errorParams(proj, imageDiag);
     const int texW = disp.active() ? disp.map->width() : 0, texH = disp.active() ? disp.map->height() : 0;
     const double perTexel = disp.active() && disp.map->filter() == HeightFilter::CatmullRom ? 1.0 : 2.0;
     struct Acc {
@@ -264,32 +383,55 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
         int64_t n = 0;
         std::vector<float> samples;
     };
-    tbb::enumerable_thread_specific<FaceEvaluator> evs([&] { return FaceEvaluator(sd); });
+    struct Local {
+        explicit Local(const Subdivision& sd) : ev(sd) {}
+        FaceEvaluator ev;
+        SampleQueue queue;
+        std::vector<TriSamples> pending;  // the queued samples' triangles
+    };
+    tbb::enumerable_thread_specific<Local> locals([&] { return Local(sd); });
     tbb::enumerable_thread_specific<Acc> accs;
     int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, nt, 256), [&](const tbb::blocked_range<size_t>& r) {
-            FaceEvaluator& ev = evs.local();
+            Local& lc = locals.local();
+            FaceEvaluator& ev = lc.ev;
             Acc& acc = accs.local();
+            auto sink = [&](int tag, bool, bool valid, double e) {
+                if (!valid) return;
+                if (lc.pending[tag].seam) {
+                    acc.seamMax = std::max(acc.seamMax, e);
+                    return;
+                }
+                acc.max = std::max(acc.max, e);
+                acc.sum += e;
+                ++acc.n;
+                acc.samples.push_back(static_cast<float>(e));
+            };
+            // Evaluates what is queued (on the face still bound).
+            auto drain = [&] {
+                lc.queue.flush(ev, disp, opts.batch, ep, sink);
+                lc.pending.clear();
+            };
             int bound = -1;
             bool ok = false;
             for (size_t i = r.begin(); i != r.end(); ++i) {
                 uint32_t t = order[i];
                 if (triFace[t] != bound) {
+                    drain();
                     bound = triFace[t];
                     ok = ev.bind(bound);
                 }
                 if (!ok) continue;
                 const ParamSpace space(ev.parameterization());
-                glm::dvec2 X[3];
-                glm::dvec3 Pv[3];
-                double span = 0;
+                TriSamples ts;
                 for (int j = 0; j < 3; ++j) {
-                    X[j] = space.toPlane(cornerParam[3 * t + j]);
-                    Pv[j] = P[indices[3 * t + j]];
+                    ts.X[j] = space.toPlane(cornerParam[3 * t + j]);
+                    ts.P[j] = P[indices[3 * t + j]];
                 }
-                int n = opts.minSubdiv;
+                ts.seam = !triSeam.empty() && triSeam[t];
+                ts.n = opts.minSubdiv;
                 if (texW > 0) {
                     glm::dvec2 st[3];
                     for (int j = 0; j < 3; ++j) {
@@ -297,34 +439,19 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
                         ev.evaluate(cornerParam[3 * t + j].x, cornerParam[3 * t + j].y, s, false);
                         st[j] = s.uv;
                     }
+                    double span = 0;
                     for (int j = 0; j < 3; ++j) {
                         glm::dvec2 d = st[(j + 1) % 3] - st[j];
                         span = std::max(span, std::hypot(d.x * texW, d.y * texH));
                     }
-                    n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
+                    ts.n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
                 }
-                for (int a = 0; a <= n; ++a)
-                    for (int b = 0; a + b <= n; ++b) {
-                        int c3 = n - a - b;
-                        if (a == n || b == n || c3 == n) continue;
-                        double wa = static_cast<double>(a) / n, wb = static_cast<double>(b) / n, wc = 1.0 - wa - wb;
-                        glm::dvec2 uv = space.fromPlane(wa * X[0] + wb * X[1] + wc * X[2]);
-                        glm::dvec3 S = evalSurfacePosition(ev, uv.x, uv.y, disp);
-                        glm::dvec2 ps, pl;
-                        if (!proj.project(S, ps) || !proj.inImage(ps)) continue;
-                        glm::dvec3 Lp = wa * Pv[0] + wb * Pv[1] + wc * Pv[2];
-                        double e = proj.project(Lp, pl) ? glm::length(ps - pl) : imageDiag;
-                        e = std::min(e, imageDiag);
-                        if (!triSeam.empty() && triSeam[t]) {
-                            acc.seamMax = std::max(acc.seamMax, e);
-                            continue;
-                        }
-                        acc.max = std::max(acc.max, e);
-                        acc.sum += e;
-                        ++acc.n;
-                        acc.samples.push_back(static_cast<float>(e));
-                    }
+                lc.pending.push_back(ts);
+                sampleTriangle(lc.pending.back(), static_cast<int>(lc.pending.size()) - 1, space, ev, disp, opts.batch,
+                               ep, lc.queue, sink);
+                if (lc.pending.size() >= 64) drain();
             }
+            drain();
         });
     });
     ErrorStats s;

@@ -48,6 +48,10 @@ struct MeasureOptions {
     // Contour triangles' errors enter the per-edge maxima multiplied by this
     // (the LOD rule's silhouette tolerance); 1 = plain errors.
     double contourWeight = 1.0;
+    // Evaluate the samples kMax at a time (evalSurfacePositionBatch); false:
+    // one evalSurfacePosition call each (the same errors to rounding; the
+    // "before" of the benchmarks and the tests' reference).
+    bool batch = true;
 };
 
 // Per-vertex flag: the vertex shares its position with a vertex whose UV

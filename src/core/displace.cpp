@@ -301,6 +301,69 @@ void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v,
     }
 }
 
+namespace {
+// regularLimitNormal() and the displaced position for points [0, n);
+// slow[k] = 1 where the normal is not regular.
+template <bool ACTIVE>
+SUBDISP_ALWAYS_INLINE void positionKernel(const PositionBatch& __restrict s, int n, const double* __restrict h,
+                                          double scale, double mid, PositionSurfaceBatch& __restrict out,
+                                          double* __restrict slow) {
+    for (int k = 0; k < n; ++k) {
+        const V3 Du = load(s.Du, k), Dv = load(s.Dv, k), P = load(s.P, k);
+        const V3 Nr = cross(Du, Dv);
+        const double len2 = dot(Nr, Nr);
+        const double s2 = maxOf(dot(Du, Du), dot(Dv, Dv));
+        double bad = 0;
+        bad = unless(bad, finite(len2));
+        bad = unless(bad, len2 > 1e-24 * s2 * s2);
+        bad = unless(bad, len2 > 0);
+        const V3 nrm = Nr * (1.0 / std::sqrt(len2));
+        const V3 Pd = ACTIVE ? P + (scale * (h[k] - mid)) * nrm : P;
+        slow[k] = bad;
+        out.P[0][k] = Pd.x;
+        out.P[1][k] = Pd.y;
+        out.P[2][k] = Pd.z;
+        out.baseN[0][k] = nrm.x;
+        out.baseN[1][k] = nrm.y;
+        out.baseN[2][k] = nrm.z;
+    }
+}
+SUBDISP_BATCH_KERNEL void positionKernelDisplaced(const PositionBatch& __restrict s, int n, const double* __restrict h,
+                                                  double scale, double mid, PositionSurfaceBatch& __restrict out,
+                                                  double* __restrict slow) {
+    positionKernel<true>(s, n, h, scale, mid, out, slow);
+}
+SUBDISP_BATCH_KERNEL void positionKernelLimit(const PositionBatch& __restrict s, int n,
+                                              PositionSurfaceBatch& __restrict out, double* __restrict slow) {
+    positionKernel<false>(s, n, nullptr, 0.0, 0.0, out, slow);
+}
+}  // namespace
+
+void evalSurfacePositionBatch(const FaceEvaluator& ev, const double* u, const double* v, int n,
+                              const Displacement& disp, PositionSurfaceBatch& out) {
+    constexpr int K = PositionSurfaceBatch::kMax;
+    assert(n <= K);
+    PositionBatch& s = out.limit;
+    ev.evaluatePositionBatch(u, v, n, s);
+    double slow[K];
+    if (disp.active()) {
+        double h[K], hs[K], ht[K];
+        disp.map->sampleGradBatch(s.uv[0], s.uv[1], n, h, hs, ht);
+        positionKernelDisplaced(s, n, h, disp.scale, disp.midlevel, out, slow);
+    } else {
+        positionKernelLimit(s, n, out, slow);
+    }
+    for (int k = 0; k < n; ++k) {
+        if (slow[k] == 0) continue;
+        glm::dvec3 bn;
+        const glm::dvec3 P = evalSurfacePosition(ev, u[k], v[k], disp, &bn);
+        for (int c = 0; c < 3; ++c) {
+            out.P[c][k] = P[c];
+            out.baseN[c][k] = bn[c];
+        }
+    }
+}
+
 glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp,
                                glm::dvec3* baseNormal) {
     LimitSample s;

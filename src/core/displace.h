@@ -87,6 +87,19 @@ void evalSurfaceBatch(const FaceEvaluator& ev, const double* u, const double* v,
 glm::dvec3 evalSurfacePosition(const FaceEvaluator& ev, double u, double v, const Displacement& disp,
                                glm::dvec3* baseNormal = nullptr);
 
+// evalSurfacePosition(ev, u[k], v[k], disp, &baseN) for k < n <= kMax, to
+// rounding, for points in any order (the error measurement's samples): the
+// regular normal in a loop that vectorises, a degenerate one (poles,
+// collapsed edges) by evalSurfacePosition itself.
+struct PositionSurfaceBatch {
+    static constexpr int kMax = PositionBatch::kMax;
+    double P[3][kMax], baseN[3][kMax];
+    PositionBatch limit;  // scratch: the limit samples of the points
+};
+static_assert(PositionSurfaceBatch::kMax <= HeightMap::kBatch);
+void evalSurfacePositionBatch(const FaceEvaluator& ev, const double* u, const double* v, int n,
+                              const Displacement& disp, PositionSurfaceBatch& out);
+
 // Tangent frame from surface derivatives and the UV Jacobian (see above);
 // `uvScale` (may be null) receives the UV scale.
 glm::dvec4 tangentFrame(const glm::dvec3& dSdu, const glm::dvec3& dSdv, const glm::dvec2& stDu,

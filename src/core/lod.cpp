@@ -271,6 +271,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         measureFaces(sd, disp, cam, *cur, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
                      full ? &faceSamples : nullptr);
         measureMs += msSince(t0);
+        if (trace) std::fprintf(stderr, "lod:   measured in %.1f ms\n", msSince(t0));
         if (trace) {
             int worst = -1;
             for (int f : dirty)

@@ -43,8 +43,7 @@ ParamSpace::ParamSpace(OpenSubdiv::Bfr::Parameterization p) : p_(p) {
     if (p.GetType() == OpenSubdiv::Bfr::Parameterization::QUAD_SUBFACES) n_ = p.GetFaceSize();
 }
 
-glm::dvec2 ParamSpace::toPlane(glm::dvec2 uv) const {
-    if (!n_) return uv;
+glm::dvec2 ParamSpace::polygonFromTile(glm::dvec2 uv) const {
     double c[2] = {uv.x, uv.y};
     int i = p_.GetSubFace(c);
     double origin[2];
@@ -54,8 +53,7 @@ glm::dvec2 ParamSpace::toPlane(glm::dvec2 uv) const {
     return (1 - a) * (1 - b) * V + a * (1 - b) * M + (1 - a) * b * Mp;  // + a*b*C with C = 0
 }
 
-glm::dvec2 ParamSpace::fromPlane(glm::dvec2 x) const {
-    if (!n_) return x;
+glm::dvec2 ParamSpace::tileFromPolygon(glm::dvec2 x) const {
     double ang = std::atan2(x.y, x.x);
     if (ang < 0) ang += 2.0 * M_PI;
     int i = static_cast<int>(std::floor(ang * n_ / (2.0 * M_PI) + 0.5)) % n_;

@@ -23,11 +23,16 @@ class ParamSpace {
 public:
     explicit ParamSpace(OpenSubdiv::Bfr::Parameterization p);
     // Bfr (u, v) -> plane point, and back. fromPlane clamps to the polygon.
-    glm::dvec2 toPlane(glm::dvec2 uv) const;
-    glm::dvec2 fromPlane(glm::dvec2 x) const;
+    // (Inline for the identity: the error measurement calls fromPlane for
+    // every sample.)
+    glm::dvec2 toPlane(glm::dvec2 uv) const { return n_ ? polygonFromTile(uv) : uv; }
+    glm::dvec2 fromPlane(glm::dvec2 x) const { return n_ ? tileFromPolygon(x) : x; }
     bool identity() const { return n_ == 0; }
 
 private:
+    glm::dvec2 polygonFromTile(glm::dvec2 uv) const;
+    glm::dvec2 tileFromPolygon(glm::dvec2 x) const;
+
     OpenSubdiv::Bfr::Parameterization p_;
     int n_ = 0;  // polygon size for QUAD_SUBFACES, 0 otherwise
 };

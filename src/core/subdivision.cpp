@@ -889,6 +889,101 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
     }
 }
 
+namespace {
+// evalPower<3> (P, Du, Dv) and evalPower<2> (the value), one point per loop
+// iteration: its own v-pass, then the u-pass, the arithmetic of the scalar
+// code.
+// (For positions the v-pass is written out: bsplineRows<3>'s 48-step loop
+// nest is not unrolled inside the loop over points, which then stays scalar.)
+SUBDISP_BATCH_KERNEL void positionsPerPoint(const double* __restrict a, const double* __restrict u,
+                                            const double* __restrict v, int n, PositionBatch& __restrict o) {
+    for (int k = 0; k < n; ++k) {
+        double bv[4], dv[4], ddv[4];
+        bsplineBasis(v[k], bv, dv, ddv);
+        const double t = u[k];
+        for (int c = 0; c < 3; ++c) {
+            double r0[4], r1[4];
+            for (int j = 0; j < 4; ++j) {
+                const double p0 = a[j * 3 + c], p1 = a[(4 + j) * 3 + c], p2 = a[(8 + j) * 3 + c],
+                             p3 = a[(12 + j) * 3 + c];
+                r0[j] = bv[0] * p0 + bv[1] * p1 + bv[2] * p2 + bv[3] * p3;
+                r1[j] = dv[0] * p0 + dv[1] * p1 + dv[2] * p2 + dv[3] * p3;
+            }
+            o.P[c][k] = ((r0[3] * t + r0[2]) * t + r0[1]) * t + r0[0];
+            o.Du[c][k] = ((3.0 * r0[3]) * t + 2.0 * r0[2]) * t + r0[1];
+            o.Dv[c][k] = ((r1[3] * t + r1[2]) * t + r1[1]) * t + r1[0];
+        }
+    }
+}
+SUBDISP_BATCH_KERNEL void uvValuesPerPoint(const double* __restrict a, const double* __restrict u,
+                                           const double* __restrict v, int n, PositionBatch& __restrict o) {
+    for (int k = 0; k < n; ++k) {
+        double rows[3][4][2];
+        bsplineRows<2>(a, v[k], rows);
+        for (int c = 0; c < 2; ++c) {
+            double q[6];
+            uPass<2, false>(rows, u[k], c, q);
+            o.uv[c][k] = q[0];
+        }
+    }
+}
+template <class Eval>
+SUBDISP_ALWAYS_INLINE void uvValues(Eval&& eval, const double* __restrict u, const double* __restrict v, int n,
+                                    PositionBatch& __restrict o) {
+    for (int k = 0; k < n; ++k) {
+        double P[2], Du[2], Dv[2];
+        eval(u[k], v[k], P, Du, Dv);
+        o.uv[0][k] = P[0];
+        o.uv[1][k] = P[1];
+    }
+}
+SUBDISP_BATCH_KERNEL void uvValuesAffine(const double* cp, const double* __restrict u, const double* __restrict v,
+                                         int n, PositionBatch& __restrict o) {
+    uvValues([cp](double a, double b, double* P, double* Du, double* Dv) { evalAffine<2>(cp, a, b, P, Du, Dv); }, u, v,
+             n, o);
+}
+SUBDISP_BATCH_KERNEL void uvValuesBilinear(const double* cp, const double* __restrict u, const double* __restrict v,
+                                           int n, PositionBatch& __restrict o) {
+    uvValues([cp](double a, double b, double* P, double* Du, double* Dv) { evalBilinear<2>(cp, a, b, P, Du, Dv); }, u,
+             v, n, o);
+}
+}  // namespace
+
+void FaceEvaluator::evaluatePositionBatch(const double* u, const double* v, int n, PositionBatch& o) const {
+    assert(n <= PositionBatch::kMax);
+    if (posKind_ == 1) {
+        positionsPerPoint(posPow_, u, v, n, o);
+    } else {
+        for (int k = 0; k < n; ++k) {
+            const double c[2] = {u[k], v[k]};
+            double P[3], Du[3], Dv[3];
+            pos_.Evaluate(c, posPatch_.data(), 3, P, Du, Dv);
+            for (int d = 0; d < 3; ++d) {
+                o.P[d][k] = P[d];
+                o.Du[d][k] = Du[d];
+                o.Dv[d][k] = Dv[d];
+            }
+        }
+    }
+    if (uvKind_ == 1) {
+        uvValuesPerPoint(uvPow_, u, v, n, o);
+    } else if (uvKind_ == 2) {
+        uvValuesBilinear(uvPatch_.data(), u, v, n, o);
+    } else if (uvKind_ == 3) {
+        uvValuesAffine(uvPatch_.data(), u, v, n, o);
+    } else {
+        for (int k = 0; k < n; ++k) {
+            double t[2] = {0, 0};
+            if (haveUV_) {
+                const double c[2] = {u[k], v[k]};
+                uv_.Evaluate(c, uvPatch_.data(), 2, t);
+            }
+            o.uv[0][k] = t[0];
+            o.uv[1][k] = t[1];
+        }
+    }
+}
+
 void FaceEvaluator::evaluatePositionUV(double u, double v, glm::dvec3& P, glm::dvec3& Du, glm::dvec3& Dv,
                                        glm::dvec2& uv) const {
     const double c[2] = {u, v};

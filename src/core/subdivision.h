@@ -137,6 +137,14 @@ struct LimitBatch {
     double uv[2][kMax], uvDu[2][kMax], uvDv[2][kMax];
 };
 
+// The same for positions only (FaceEvaluator::evaluatePositionBatch): what
+// a point of the displaced surface needs, without second derivatives and
+// UV derivatives.
+struct PositionBatch {
+    static constexpr int kMax = LimitBatch::kMax;
+    double P[3][kMax], Du[3][kMax], Dv[3][kMax], uv[2][kMax];
+};
+
 // A face's patch points (DIM values per point): inline for up to 16 points
 // of 3 values (a regular patch), on the heap beyond, so that binding a
 // regular face allocates nothing and a Tessellator's tear-down frees nothing
@@ -190,6 +198,10 @@ public:
     // Position, first derivatives and the UV value only (no UV derivatives,
     // no second derivatives): what a position on the displaced surface needs.
     void evaluatePositionUV(double u, double v, glm::dvec3& P, glm::dvec3& Du, glm::dvec3& Dv, glm::dvec2& uv) const;
+    // evaluatePositionUV(u[k], v[k], ...) for k < n <= PositionBatch::kMax,
+    // to rounding, for points in any order (each point its own v-pass: no
+    // row cache), in loops the compiler vectorises.
+    void evaluatePositionBatch(const double* u, const double* v, int n, PositionBatch& out) const;
     // Control-point bounds of the bound face (the limit surface lies inside).
     void controlBounds(glm::dvec3& lo, glm::dvec3& hi) const;
     // Bounds of the UV patch points (the limit UVs of the face lie inside);
