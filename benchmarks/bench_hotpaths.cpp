@@ -17,7 +17,8 @@
 //                          the kernels' check against Bfr)
 //   RateSelection        - the adaptive rule's initial estimate (no loop)
 //   AdaptiveRule         - the whole rule (estimate + verify loops)
-//   MeasureError         - the independent error measurement
+//   MeasureError         - the independent error measurement (per sample /
+//                          in batches)
 //   RendererVertices     - the renderer's packed vertices from a finished mesh
 //                          (UV scale estimated from triangles, or analytic)
 //   Memcpy               - write bandwidth of this machine, for the ratio
@@ -397,16 +398,20 @@ void AdaptiveRule(benchmark::State& state) {
 }
 BENCHMARK(AdaptiveRule)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
+// /1: samples evaluated and measured 64 at a time (the default); /0: one
+// evalSurfacePosition call per sample, as before the batches.
 void MeasureError(benchmark::State& state) {
     Fixture& fx = fixture();
+    MeasureOptions mo;
+    mo.batch = state.range(0) != 0;
     int64_t samples = 0;
     for (auto _ : state) {
-        ErrorStats e = measureError(*fx.sd, fx.ps.displacement(), fx.cam, fx.adaptive.mesh, fx.adaptive.rates);
+        ErrorStats e = measureError(*fx.sd, fx.ps.displacement(), fx.cam, fx.adaptive.mesh, fx.adaptive.rates, mo);
         samples = e.samples;
     }
     state.SetItemsProcessed(state.iterations() * samples);
 }
-BENCHMARK(MeasureError)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(MeasureError)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 // Where a full tessellation's time goes, on one Tessellator whose faces'
 // Bfr surfaces stay bound: /0/T re-runs the same rates (nothing evaluated:

@@ -78,7 +78,16 @@ print(f"| 1-degree orbit step, incremental vs full tessellation (2 threads) | {o
 k0 = get("RegularKernelRows/0/real_time", "items_per_second")
 k1 = get("RegularKernelRows/1/real_time", "items_per_second")
 print(f"| bicubic kernel (P, Du, Dv, UV) per point: v-pass every point -> row cache, 1 thread | {k0 / 1e6:.1f} -> {k1 / 1e6:.1f} M points/s ({k1 / k0:.2f}x) | |")
-for name in ("RateSelection/real_time", "AdaptiveRule/iterations:2/real_time", "MeasureError/iterations:2/real_time"):
+for name in ("RateSelection/real_time", "AdaptiveRule/iterations:2/real_time", "MeasureError/1/iterations:2/real_time"):
     if name in b:
         extra = f", {b[name]['items_per_second'] / 1e6:.2f} M samples/s" if "items_per_second" in b[name] else ""
         print(f"| {name.split('/')[0]} | {b[name]['real_time']:.0f} ms{extra} | |")
+m0 = get("MeasureError/0/iterations:2/real_time", "real_time")
+m1 = get("MeasureError/1/iterations:2/real_time", "real_time")
+print(f"| error measurement: before (one evalSurfacePosition per sample) -> after (batches of 64) | {m0:.0f} -> {m1:.0f} ms ({m0 / m1:.2f}x) | |")
+rv0 = get("RendererVertices/0/1/real_time", "real_time")
+rv1 = get("RendererVertices/1/1/real_time", "real_time")
+rv2 = get("RendererVertices/1/2/real_time", "real_time")
+print(f"| renderer's vertices from a finished mesh: before (UV scale from the triangles, 1 thread) -> after (analytic, packed on 1 / 2 threads) | "
+      f"{rv0:.1f} -> {rv1:.2f} / {rv2:.2f} ms | |")
+print(f"| tessellation to GPU-ready vertices, 1 thread: before -> after | {disp1_ms + rv0:.1f} -> {disp1_ms + rv1:.1f} ms ({(disp1_ms + rv0) / (disp1_ms + rv1):.2f}x) | |")

@@ -20,12 +20,23 @@ std::vector<uint8_t> seamVertices(const TessMesh& m, const Displacement& disp) {
     // Height range of the vertices sharing each position.
     std::vector<float> lo(m.numPositions, 1e30f), hi(m.numPositions, -1e30f);
     std::vector<uint32_t> count(m.numPositions, 0);
-    for (size_t i = 0; i < m.numVertices(); ++i) {
-        int32_t p = m.posId[i];
-        ++count[p];
-        float h = static_cast<float>(disp.map->sample(m.UV[i].x, m.UV[i].y));
-        lo[p] = std::min(lo[p], h);
-        hi[p] = std::max(hi[p], h);
+    // The heights of the vertices' UVs, 64 at a time (the batch sampler).
+    constexpr int K = HeightMap::kBatch;
+    double s[K], t[K], h[K], hs[K], ht[K];
+    for (size_t i0 = 0; i0 < m.numVertices(); i0 += K) {
+        const int n = static_cast<int>(std::min<size_t>(K, m.numVertices() - i0));
+        for (int k = 0; k < n; ++k) {
+            s[k] = m.UV[i0 + k].x;
+            t[k] = m.UV[i0 + k].y;
+        }
+        disp.map->sampleGradBatch(s, t, n, h, hs, ht);
+        for (int k = 0; k < n; ++k) {
+            int32_t p = m.posId[i0 + k];
+            ++count[p];
+            const float hf = static_cast<float>(h[k]);
+            lo[p] = std::min(lo[p], hf);
+            hi[p] = std::max(hi[p], hf);
+        }
     }
     const float eps = 1e-4f * static_cast<float>(std::max(1e-30, disp.map->maxValue() - disp.map->minValue()));
     for (size_t i = 0; i < m.numVertices(); ++i) {
