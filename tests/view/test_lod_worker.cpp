@@ -5,6 +5,8 @@
 // bit-identical to a fresh tessellation.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "core/pipeline.h"
 #include "lod_worker.h"
 
@@ -82,6 +84,15 @@ TEST(LodWorker, ResultsEqualTheDirectComputation) {
             ASSERT_EQ(b.culledTri[t], static_cast<float>(b.faceCulled[f2]));
         }
     EXPECT_GT(b.edgeLines.numSegments(), 0u);
+    // The renderer's vertices come packed from the worker (the GL thread
+    // only copies them): what packVertices gives for the mesh, bit for bit.
+    for (const SurfaceBuild* sb : {&*res->displaced, &*res->undisplaced}) {
+        PackedVertices want = packVertices(sb->mesh, 1);
+        ASSERT_EQ(sb->packed.vertices.size(), sb->mesh.numVertices());
+        EXPECT_EQ(sb->packed.origin, want.origin);
+        EXPECT_EQ(0, std::memcmp(sb->packed.vertices.data(), want.vertices.data(),
+                                 want.vertices.size() * sizeof(GpuVertex)));
+    }
     EXPECT_FALSE(w.busy());
     EXPECT_FALSE(w.take()) << "a result is taken once";
 }
