@@ -16,7 +16,8 @@
 //   BindFaces            - binding every face (Bfr surfaces, patch points,
 //                          the kernels' check against Bfr)
 //   RateSelection        - the adaptive rule's initial estimate (no loop)
-//   AdaptiveRule         - the whole rule (estimate + verify loops)
+//   AdaptiveRule         - the whole rule (estimate + verify loops), and the
+//                          viewer's preview (estimate loops, packed vertices)
 //   MeasureError         - the independent error measurement (per sample /
 //                          in batches)
 //   RendererVertices     - the renderer's packed vertices from a finished mesh
@@ -390,13 +391,21 @@ void RateSelection(benchmark::State& state) {
 }
 BENCHMARK(RateSelection)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// /1: the whole rule (estimate, refine, verify), as `subdisp tessellate`;
+// /0: the viewer's preview of a camera move (the estimate passes, no
+// verification) and the renderer's vertices packed, as its LOD worker.
 void AdaptiveRule(benchmark::State& state) {
     Fixture& fx = fixture();
     LodOptions lo;
     lo.maxRate = fx.ps.scene.maxRate;
-    for (auto _ : state) benchmark::DoNotOptimize(tessellateAdaptive(*fx.sd, fx.ps.displacement(), fx.cam, lo).rates.edge.data());
+    lo.measure = state.range(0) != 0;
+    for (auto _ : state) {
+        AdaptiveResult r = tessellateAdaptive(*fx.sd, fx.ps.displacement(), fx.cam, lo);
+        if (!lo.measure) benchmark::DoNotOptimize(packVertices(r.mesh).vertices.data());
+        benchmark::DoNotOptimize(r.rates.edge.data());
+    }
 }
-BENCHMARK(AdaptiveRule)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(AdaptiveRule)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 // /1: samples evaluated and measured 64 at a time (the default); /0: one
 // evalSurfacePosition call per sample, as before the batches.

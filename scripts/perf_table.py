@@ -78,10 +78,11 @@ print(f"| 1-degree orbit step, incremental vs full tessellation (2 threads) | {o
 k0 = get("RegularKernelRows/0/real_time", "items_per_second")
 k1 = get("RegularKernelRows/1/real_time", "items_per_second")
 print(f"| bicubic kernel (P, Du, Dv, UV) per point: v-pass every point -> row cache, 1 thread | {k0 / 1e6:.1f} -> {k1 / 1e6:.1f} M points/s ({k1 / k0:.2f}x) | |")
-for name in ("RateSelection/real_time", "AdaptiveRule/iterations:2/real_time", "MeasureError/1/iterations:2/real_time"):
+for name in ("RateSelection/real_time", "AdaptiveRule/1/iterations:2/real_time", "MeasureError/1/iterations:2/real_time"):
     if name in b:
         extra = f", {b[name]['items_per_second'] / 1e6:.2f} M samples/s" if "items_per_second" in b[name] else ""
         print(f"| {name.split('/')[0]} | {b[name]['real_time']:.0f} ms{extra} | |")
+print(f"| the viewer's preview of a camera move (estimate passes, vertices packed) | {get('AdaptiveRule/0/iterations:2/real_time', 'real_time'):.0f} ms | |")
 m0 = get("MeasureError/0/iterations:2/real_time", "real_time")
 m1 = get("MeasureError/1/iterations:2/real_time", "real_time")
 print(f"| error measurement: before (one evalSurfacePosition per sample) -> after (batches of 64) | {m0:.0f} -> {m1:.0f} ms ({m0 / m1:.2f}x) | |")
