@@ -244,6 +244,7 @@ TEST(Tessellate, EveryOutputElementIsWritten) {
                 ASSERT_GT(nv, 0u) << p;
                 ASSERT_EQ(tm.N.size(), nv);
                 ASSERT_EQ(tm.posId.size(), nv);
+                ASSERT_EQ(tm.uvScale.size(), nv);
                 const double maxOff = disp.active() ? disp.maxAbsOffset() : 0.0;
                 int bad = 0;
                 for (size_t i = 0; i < nv; ++i) {
@@ -263,6 +264,9 @@ TEST(Tessellate, EveryOutputElementIsWritten) {
                     bad += !(std::isfinite(tm.P[i].x) && std::abs(tm.P[i].x) < 1e6 && std::abs(tm.P[i].y) < 1e6 &&
                              std::abs(tm.P[i].z) < 1e6);
                     bad += !(std::isfinite(tm.UV[i].x) && std::abs(tm.UV[i].x) < 1e6 && std::abs(tm.UV[i].y) < 1e6);
+                    // A length per unit of texture coordinate: positive, finite.
+                    bad += !(tm.uvScale[i].x > 0 && tm.uvScale[i].y > 0 && tm.uvScale[i].x < 1e30f &&
+                             tm.uvScale[i].y < 1e30f);
                 }
                 EXPECT_EQ(bad, 0) << p << " threads " << threads << " displaced " << disp.active();
                 int badIndices = 0;
