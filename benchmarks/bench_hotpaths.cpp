@@ -284,13 +284,22 @@ BENCHMARK(SurfaceBatchKernel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Us
 // the UVs of every vertex of the fixture's tessellation, 64 at a time in the
 // output's order: /0 on the scene's map, /1 on the same map reduced 4x per
 // axis (a quarter of the texels), which shows how much of the fetch is
-// waiting on memory.
+// waiting on memory; /2 the scene's map with the bilinear filter (the
+// default of a scene that names none), /3 the same one point at a time
+// (sampleGrad: what the batch sampler did for it before it had a bilinear
+// path).
 void HeightSampleBatch(benchmark::State& state) {
     Fixture& fx = fixture();
     const HeightMap* full = fx.ps.displacement().map;
     HeightMap small;
     const HeightMap* map = full;
-    if (state.range(0)) {
+    if (state.range(0) >= 2) {
+        std::vector<float> v(static_cast<size_t>(full->width()) * full->height());
+        for (int y = 0; y < full->height(); ++y)
+            for (int x = 0; x < full->width(); ++x) v[static_cast<size_t>(y) * full->width() + x] = full->texel(x, y);
+        small = HeightMap::fromValues(full->width(), full->height(), std::move(v), full->wrap(), HeightFilter::Bilinear);
+        map = &small;
+    } else if (state.range(0)) {
         const int w = full->width() / 4, h = full->height() / 4;
         std::vector<float> v(static_cast<size_t>(w) * h);
         for (int y = 0; y < h; ++y)
@@ -309,14 +318,20 @@ void HeightSampleBatch(benchmark::State& state) {
     for (auto _ : state) {
         for (size_t i0 = 0; i0 < s.size(); i0 += K) {
             const int n = static_cast<int>(std::min<size_t>(K, s.size() - i0));
-            map->sampleGradBatch(s.data() + i0, t.data() + i0, n, h, hs, ht);
+            if (state.range(0) == 3)
+                for (int k = 0; k < n; ++k) {
+                    const HeightSample r = map->sampleGrad(s[i0 + k], t[i0 + k]);
+                    h[k] = r.h, hs[k] = r.dhds, ht[k] = r.dhdt;
+                }
+            else
+                map->sampleGradBatch(s.data() + i0, t.data() + i0, n, h, hs, ht);
             sink += h[0] + hs[n - 1] + ht[n / 2];
         }
     }
     benchmark::DoNotOptimize(sink);
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(s.size()));
 }
-BENCHMARK(HeightSampleBatch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(HeightSampleBatch)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The B-spline kernels' row cache: a 17x17 grid on every fast-path face of
 // the fixture, visited row by row (constant v: the v-pass is computed once per

@@ -496,9 +496,8 @@ TEST(Batch, RowCacheNeverServesTheOtherPathsRows) {
     EXPECT_GT(faces, 100);
 }
 
-// The same for the height sampler: the Catmull-Rom filter's batch copy
-// fuses multiply-adds, so h and its gradient agree to within 1e-12 of their
-// size; the bilinear one is plain code on both sides, bit for bit.
+// The same for the height sampler: both filters' batch copies fuse
+// multiply-adds, so h and its gradient agree to within 1e-12 of their size.
 TEST(Batch, HeightSamplesAgreeForEveryFilterAndWrap) {
     std::vector<float> vals(37 * 23);
     for (size_t i = 0; i < vals.size(); ++i) vals[i] = static_cast<float>(std::sin(0.37 * i) * 0.5 + 0.5);
@@ -525,8 +524,7 @@ TEST(Batch, HeightSamplesAgreeForEveryFilterAndWrap) {
                         HeightSample r = m.sampleGrad(ss[k], tt[k]);
                         const double got[] = {h[k], hs[k], ht[k]}, want[] = {r.h, r.dhds, r.dhdt};
                         for (int c = 0; c < 3; ++c)
-                            ASSERT_LE(std::abs(got[c] - want[c]),
-                                      flt == HeightFilter::Bilinear ? 0.0 : 1e-12 * (1 + std::abs(want[c])))
+                            ASSERT_LE(std::abs(got[c] - want[c]), 1e-12 * (1 + std::abs(want[c])))
                                 << "point " << k << " of " << n << " (" << ss[k] << ", " << tt[k] << ") value " << c;
                     }
                 }

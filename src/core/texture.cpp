@@ -234,15 +234,11 @@ SUBDISP_BATCH_KERNEL void catmullRomCells(const double* __restrict s, const doub
 
 void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double* __restrict h,
                                 double* __restrict dhds, double* __restrict dhdt) const {
-    if (levels_.empty() || filter_ != HeightFilter::CatmullRom) {
-        for (int k = 0; k < n; ++k) {
-            HeightSample r = sampleGrad(s[k], t[k]);
-            h[k] = r.h;
-            dhds[k] = r.dhds;
-            dhdt[k] = r.dhdt;
-        }
+    if (levels_.empty()) {
+        for (int k = 0; k < n; ++k) h[k] = dhds[k] = dhdt[k] = 0.0;
         return;
     }
+    if (filter_ != HeightFilter::CatmullRom) return bilinearGradBatch(s, t, n, h, dhds, dhdt);
     // catmullRom() in three passes: cells, texel fetch, filter.
     const Level& L = levels_[0];
     double fxs[kBatch], fys[kBatch], cx[kBatch], cy[kBatch];
@@ -296,39 +292,122 @@ double HeightMap::sample(double s, double t) const {
 }
 
 HeightSample HeightMap::sampleGrad(double s, double t) const {
-    HeightSample r;
-    if (levels_.empty()) return r;
-    if (filter_ == HeightFilter::CatmullRom) return catmullRom(s, t);
+    if (levels_.empty()) return HeightSample{};
+    return filter_ == HeightFilter::CatmullRom ? catmullRom(s, t) : bilinearGrad(s, t);
+}
+
+namespace {
+// The bilinear cell along one axis: x = s n - 1/2, the texel below it (as a
+// double, clamped so that its int conversion stays in range) and the
+// fraction past it.
+SUBDISP_ALWAYS_INLINE void bilinearCell(double s, int n, double& x, double& cell, double& frac) {
+    x = s * n - 0.5;
+    cell = std::clamp(std::floor(x), -1e9, 1e9);
+    frac = x - std::floor(x);
+}
+// The bilinear value and its gradient (per unit of s and t) from the cell's
+// 2x2 texels; a clamped map is flat outside its outermost texel centres.
+template <bool CLAMP>
+SUBDISP_ALWAYS_INLINE void bilinearFilter(double h00, double h10, double h01, double h11, double fx, double fy,
+                                          double x, double y, int w, int hh, double& h, double& gx, double& gy) {
+    const double a = h00 + (h10 - h00) * fx, b = h01 + (h11 - h01) * fx;
+    h = a + (b - a) * fy;
+    gx = ((h10 - h00) * (1 - fy) + (h11 - h01) * fy) * w;
+    gy = (b - a) * hh;
+    if (CLAMP) {  // one select per comparison (what GCC vectorises)
+        gx = x < 0 ? 0.0 : gx;
+        gx = x >= w - 1 ? 0.0 : gx;
+        gy = y < 0 ? 0.0 : gy;
+        gy = y >= hh - 1 ? 0.0 : gy;
+    }
+}
+SUBDISP_BATCH_KERNEL void bilinearCells(const double* __restrict s, const double* __restrict t, int n, int w, int h,
+                                        double* __restrict x, double* __restrict y, double* __restrict cx,
+                                        double* __restrict cy, double* __restrict fx, double* __restrict fy) {
+    for (int k = 0; k < n; ++k) {
+        bilinearCell(s[k], w, x[k], cx[k], fx[k]);
+        bilinearCell(t[k], h, y[k], cy[k], fy[k]);
+    }
+}
+template <bool CLAMP>
+SUBDISP_ALWAYS_INLINE void bilinearFiltersOf(const float (*__restrict tex)[HeightMap::kBatch],
+                                             const double* __restrict fx, const double* __restrict fy,
+                                             const double* __restrict x, const double* __restrict y, int n, int w,
+                                             int hh, double* __restrict h, double* __restrict dhds,
+                                             double* __restrict dhdt) {
+    for (int k = 0; k < n; ++k) {
+        double hv, gx, gy;
+        bilinearFilter<CLAMP>(tex[0][k], tex[1][k], tex[2][k], tex[3][k], fx[k], fy[k], x[k], y[k], w, hh, hv, gx,
+                              gy);
+        h[k] = hv;
+        dhds[k] = gx;
+        dhdt[k] = gy;
+    }
+}
+SUBDISP_BATCH_KERNEL void bilinearFiltersRepeat(const float (*__restrict tex)[HeightMap::kBatch],
+                                                const double* __restrict fx, const double* __restrict fy,
+                                                const double* __restrict x, const double* __restrict y, int n, int w,
+                                                int hh, double* __restrict h, double* __restrict dhds,
+                                                double* __restrict dhdt) {
+    bilinearFiltersOf<false>(tex, fx, fy, x, y, n, w, hh, h, dhds, dhdt);
+}
+SUBDISP_BATCH_KERNEL void bilinearFiltersClamp(const float (*__restrict tex)[HeightMap::kBatch],
+                                               const double* __restrict fx, const double* __restrict fy,
+                                               const double* __restrict x, const double* __restrict y, int n, int w,
+                                               int hh, double* __restrict h, double* __restrict dhds,
+                                               double* __restrict dhdt) {
+    bilinearFiltersOf<true>(tex, fx, fy, x, y, n, w, hh, h, dhds, dhdt);
+}
+}  // namespace
+
+SUBDISP_ALWAYS_INLINE void HeightMap::bilinearTexels(int x0, int y0, int& xa, int& xb, int& ya, int& yb) const {
     const Level& L = levels_[0];
-    double x = s * L.w - 0.5, y = t * L.h - 0.5;
-    double fx0 = std::clamp(std::floor(x), -1e9, 1e9), fy0 = std::clamp(std::floor(y), -1e9, 1e9);
-    double fx = x - std::floor(x), fy = y - std::floor(y);
-    int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
     if (wrap_ == Wrap::Repeat) {  // the same texels one period over: tiled UVs take the fast path below
         x0 = wrapIndex(x0, L.w);
         y0 = wrapIndex(y0, L.h);
     }
-    int xa, xb, ya, yb;
     if (x0 >= 0 && x0 + 1 < L.w && y0 >= 0 && y0 + 1 < L.h) {
         xa = x0; xb = x0 + 1; ya = y0; yb = y0 + 1;
     } else {
         xa = wrapIndex(x0, L.w); xb = wrapIndex(x0 + 1, L.w);
         ya = wrapIndex(y0, L.h); yb = wrapIndex(y0 + 1, L.h);
     }
-    double h00 = L.v[static_cast<size_t>(ya) * L.w + xa], h10 = L.v[static_cast<size_t>(ya) * L.w + xb];
-    double h01 = L.v[static_cast<size_t>(yb) * L.w + xa], h11 = L.v[static_cast<size_t>(yb) * L.w + xb];
-    double a = h00 + (h10 - h00) * fx, b = h01 + (h11 - h01) * fx;
-    r.h = a + (b - a) * fy;
-    // Clamped borders are flat outside the outermost texel centres.
-    double gx = ((h10 - h00) * (1 - fy) + (h11 - h01) * fy) * L.w;
-    double gy = (b - a) * L.h;
-    if (wrap_ == Wrap::Clamp) {
-        if (x < 0 || x >= L.w - 1) gx = 0;
-        if (y < 0 || y >= L.h - 1) gy = 0;
-    }
-    r.dhds = gx;
-    r.dhdt = gy;
+}
+
+HeightSample HeightMap::bilinearGrad(double s, double t) const {
+    const Level& L = levels_[0];
+    double x, y, cx, cy, fx, fy;
+    bilinearCell(s, L.w, x, cx, fx);
+    bilinearCell(t, L.h, y, cy, fy);
+    int xa, xb, ya, yb;
+    bilinearTexels(static_cast<int>(cx), static_cast<int>(cy), xa, xb, ya, yb);
+    const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
+    const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
+    HeightSample r;
+    if (wrap_ == Wrap::Clamp) bilinearFilter<true>(r0[xa], r0[xb], r1[xa], r1[xb], fx, fy, x, y, L.w, L.h, r.h, r.dhds, r.dhdt);
+    else bilinearFilter<false>(r0[xa], r0[xb], r1[xa], r1[xb], fx, fy, x, y, L.w, L.h, r.h, r.dhds, r.dhdt);
     return r;
+}
+
+// bilinearGrad() in three passes: cells, texel fetch, filter.
+void HeightMap::bilinearGradBatch(const double* s, const double* t, int n, double* __restrict h,
+                                  double* __restrict dhds, double* __restrict dhdt) const {
+    const Level& L = levels_[0];
+    double x[kBatch], y[kBatch], cx[kBatch], cy[kBatch], fx[kBatch], fy[kBatch];
+    float tex[4][kBatch];
+    bilinearCells(s, t, n, L.w, L.h, x, y, cx, cy, fx, fy);
+    for (int k = 0; k < n; ++k) {
+        int xa, xb, ya, yb;
+        bilinearTexels(static_cast<int>(cx[k]), static_cast<int>(cy[k]), xa, xb, ya, yb);
+        const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
+        const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
+        tex[0][k] = r0[xa];
+        tex[1][k] = r0[xb];
+        tex[2][k] = r1[xa];
+        tex[3][k] = r1[xb];
+    }
+    if (wrap_ == Wrap::Clamp) bilinearFiltersClamp(tex, fx, fy, x, y, n, L.w, L.h, h, dhds, dhdt);
+    else bilinearFiltersRepeat(tex, fx, fy, x, y, n, L.w, L.h, h, dhds, dhdt);
 }
 
 double HeightMap::sampleFiltered(double s, double t, double texels) const {
