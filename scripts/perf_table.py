@@ -91,4 +91,7 @@ rv1 = get("RendererVertices/1/1/real_time", "real_time")
 rv2 = get("RendererVertices/1/2/real_time", "real_time")
 print(f"| renderer's vertices from a finished mesh: before (UV scale from the triangles, 1 thread) -> after (analytic, packed on 1 / 2 threads) | "
       f"{rv0:.1f} -> {rv1:.2f} / {rv2:.2f} ms | |")
-print(f"| tessellation to GPU-ready vertices, 1 thread: before -> after | {disp1_ms + rv0:.1f} -> {disp1_ms + rv1:.1f} ms ({(disp1_ms + rv0) / (disp1_ms + rv1):.2f}x) | |")
+# Both sides take this run's tessellation, which pays for the analytic UV
+# scale (about 1 ms, by A/B): "before" is overstated by that much.
+print(f"| tessellation to GPU-ready vertices, 1 thread: before -> after (this run's tessellation on both sides) | "
+      f"{disp1_ms + rv0:.1f} -> {disp1_ms + rv1:.1f} ms ({(disp1_ms + rv0) / (disp1_ms + rv1):.2f}x) | |")

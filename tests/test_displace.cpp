@@ -246,8 +246,8 @@ TEST(TangentFrame, UVScaleIsTheLengthOfOneUnitOfTextureCoordinate) {
     for (auto [du, dv, a, b] : {std::tuple{glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec2(0), glm::dvec2(0)},
                                 std::tuple{glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec2(1, 1), glm::dvec2(2, 2)},
                                 std::tuple{glm::dvec3(0), glm::dvec3(0), glm::dvec2(1, 0), glm::dvec2(0, 1)},
-                                std::tuple{glm::dvec3(1e300, 0, 0), glm::dvec3(0, 1, 0), glm::dvec2(1e-200, 0),
-                                           glm::dvec2(0, 1)}}) {
+                                std::tuple{glm::dvec3(1e300, 0, 0), glm::dvec3(0, 1, 0), glm::dvec2(0.5, 0),
+                                           glm::dvec2(0, 1)}}) {  // |T| = 2e300: its square overflows
         sc = glm::dvec2(-7);
         tangentFrame(du, dv, a, b, N, &sc);
         EXPECT_EQ(sc.x, 1.0);

@@ -130,6 +130,8 @@ TEST(Tessellate, SameBitsForOneAndManyThreads) {
     ASSERT_EQ(a.numVertices(), b.numVertices());
     EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0])));
     EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0])));
+    ASSERT_EQ(a.uvScale.size(), b.uvScale.size());
+    EXPECT_EQ(0, std::memcmp(a.uvScale.data(), b.uvScale.data(), a.uvScale.size() * sizeof(a.uvScale[0])));
     EXPECT_EQ(a.indices, b.indices);
 }
 
@@ -167,11 +169,14 @@ TEST(Tessellate, BatchAndPerPointEvaluationAgreeToRounding) {
                 const double dp = glm::length(a.P[i] - b.P[i]), size = 1 + glm::length(b.P[i]);
                 const float dn = glm::length(a.N[i] - b.N[i]), dt = glm::length(glm::vec3(a.T[i] - b.T[i]));
                 const float duv = glm::length(a.UV[i] - b.UV[i]), doff = std::abs(a.offset[i] - b.offset[i]);
+                const float dsc = glm::length(a.uvScale[i] - b.uvScale[i]);
                 const bool ok = dp <= 1e-12 * size && dn <= 1e-6f && dt <= 1e-6f && a.T[i].w == b.T[i].w &&
-                                duv <= 1e-6f * (1 + glm::length(b.UV[i])) && doff <= 1e-6f * (1 + std::abs(b.offset[i]));
+                                duv <= 1e-6f * (1 + glm::length(b.UV[i])) && doff <= 1e-6f * (1 + std::abs(b.offset[i])) &&
+                                dsc <= 1e-6f * glm::length(b.uvScale[i]);
                 if (!ok && bad++ < 3)
                     ADD_FAILURE() << path << " vertex " << i << ": |dP| " << dp << " |dN| " << dn << " |dT| " << dt
-                                  << " w " << a.T[i].w << "/" << b.T[i].w << " |dUV| " << duv << " |doffset| " << doff;
+                                  << " w " << a.T[i].w << "/" << b.T[i].w << " |dUV| " << duv << " |doffset| " << doff
+                                  << " |duvScale| " << dsc;
             }
             EXPECT_EQ(bad, 0u) << path;
             EXPECT_EQ(a.posId, b.posId) << path;
@@ -417,6 +422,8 @@ TEST(Tessellator, GrowingRatesCompactTheCacheAndMatchFresh) {
         ASSERT_EQ(a.numVertices(), b.numVertices()) << "rate " << rate;
         EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0]))) << "rate " << rate;
         EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0]))) << "rate " << rate;
+        EXPECT_EQ(0, std::memcmp(a.uvScale.data(), b.uvScale.data(), a.uvScale.size() * sizeof(a.uvScale[0])))
+            << "rate " << rate;
         EXPECT_EQ(a.indices, b.indices) << "rate " << rate;
         // Without compaction the pool would hold the sum of every rate's
         // blocks so far (about rate/3 times what this run needs).
@@ -458,6 +465,7 @@ TEST(Tessellator, IncrementalRunsMatchFreshTessellations) {
             EXPECT_EQ(0, std::memcmp(a.N.data(), b.N.data(), a.N.size() * sizeof(a.N[0])));
             EXPECT_EQ(0, std::memcmp(a.T.data(), b.T.data(), a.T.size() * sizeof(a.T[0])));
             EXPECT_EQ(0, std::memcmp(a.UV.data(), b.UV.data(), a.UV.size() * sizeof(a.UV[0])));
+            EXPECT_EQ(0, std::memcmp(a.uvScale.data(), b.uvScale.data(), a.uvScale.size() * sizeof(a.uvScale[0])));
             EXPECT_EQ(a.indices, b.indices);
             EXPECT_EQ(a.posId, b.posId);
             EXPECT_EQ(a.face, b.face);

@@ -122,29 +122,44 @@ ErrorParams errorParams(const Projector& proj, double diag) {
 // Surface samples of one bound face, each with a tag (its triangle) and its
 // point L on the triangle, evaluated and measured kMax at a time;
 // sink(tag, front, valid, err) gets them in the order they were pushed.
-// Unbatched, each surface point is evaluated by evalSurfacePosition when
-// pushed (the errors are computed alike).
+// Unbatched (the reference), each surface point is evaluated by
+// evalSurfacePosition when pushed and its error computed by Projector, one
+// sample at a time: the batched evaluation and error kernel are checked
+// against code that shares neither.
 class SampleQueue {
 public:
+    struct Context {
+        const FaceEvaluator& ev;
+        const Displacement& disp;
+        bool batch;
+        const ErrorParams& ep;
+        const Projector& proj;
+    };
     template <class Sink>
-    void push(const FaceEvaluator& ev, const Displacement& disp, bool batch, const ErrorParams& ep,
-              const glm::dvec2& uv, int tag, const glm::dvec3& L, Sink&& sink) {
-        if (batch) {
-            u_[n_] = uv.x, v_[n_] = uv.y;
-        } else {
+    void push(const Context& c, const glm::dvec2& uv, int tag, const glm::dvec3& L, Sink&& sink) {
+        if (!c.batch) {
             glm::dvec3 bn;
-            const glm::dvec3 S = evalSurfacePosition(ev, uv.x, uv.y, disp, &bn);
-            for (int c = 0; c < 3; ++c) out_.P[c][n_] = S[c], out_.baseN[c][n_] = bn[c];
+            const glm::dvec3 S = evalSurfacePosition(c.ev, uv.x, uv.y, c.disp, &bn);
+            const bool front = glm::dot(bn, c.proj.eye - S) > 0;
+            glm::dvec2 ps, pl;
+            if (!c.proj.project(S, ps) || !c.proj.inImage(ps)) {
+                sink(tag, front, false, 0.0);
+                return;
+            }
+            const double e = c.proj.project(L, pl) ? glm::length(ps - pl) : c.ep.diag;
+            sink(tag, front, true, std::min(e, c.ep.diag));
+            return;
         }
-        for (int c = 0; c < 3; ++c) L_[c][n_] = L[c];
+        u_[n_] = uv.x, v_[n_] = uv.y;
+        for (int d = 0; d < 3; ++d) L_[d][n_] = L[d];
         tag_[n_] = tag;
-        if (++n_ == K) flush(ev, disp, batch, ep, sink);
+        if (++n_ == K) flush(c, sink);
     }
     template <class Sink>
-    void flush(const FaceEvaluator& ev, const Displacement& disp, bool batch, const ErrorParams& ep, Sink&& sink) {
+    void flush(const Context& c, Sink&& sink) {
         if (n_ == 0) return;
-        if (batch) evalSurfacePositionBatch(ev, u_, v_, n_, disp, out_);
-        sampleErrors(ep, out_, L_, n_, front_, valid_, err_);
+        evalSurfacePositionBatch(c.ev, u_, v_, n_, c.disp, out_);
+        sampleErrors(c.ep, out_, L_, n_, front_, valid_, err_);
         for (int k = 0; k < n_; ++k) sink(tag_[k], front_[k] != 0, valid_[k] != 0, err_[k]);
         n_ = 0;
     }
@@ -182,15 +197,15 @@ struct Worker {
 // Pushes the samples of tris[t] (a barycentric grid of n subdivisions, its
 // vertices left out) onto the queue.
 template <class Sink>
-void sampleTriangle(const TriSamples& tri, int t, const ParamSpace& space, const FaceEvaluator& ev,
-                    const Displacement& disp, bool batch, const ErrorParams& ep, SampleQueue& queue, Sink&& sink) {
+void sampleTriangle(const TriSamples& tri, int t, const ParamSpace& space, const SampleQueue::Context& ctx,
+                    SampleQueue& queue, Sink&& sink) {
     const int n = tri.n;
     for (int a = 0; a <= n; ++a)
         for (int b = 0; a + b <= n; ++b) {
             const int c3 = n - a - b;
             if ((a == n) || (b == n) || (c3 == n)) continue;  // the vertices themselves
             const double wa = static_cast<double>(a) / n, wb = static_cast<double>(b) / n, wc = 1.0 - wa - wb;
-            queue.push(ev, disp, batch, ep, space.fromPlane(wa * tri.X[0] + wb * tri.X[1] + wc * tri.X[2]), t,
+            queue.push(ctx, space.fromPlane(wa * tri.X[0] + wb * tri.X[1] + wc * tri.X[2]), t,
                        wa * tri.P[0] + wb * tri.P[1] + wc * tri.P[2], sink);
         }
 }
@@ -304,8 +319,9 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
                 if (keep) keep->push_back(ef);
             }
         };
-        for (int t = 0; t < nt; ++t) sampleTriangle(w.tris[t], t, space, w.ev, disp, opts.batch, ep, w.queue, sink);
-        w.queue.flush(w.ev, disp, opts.batch, ep, sink);
+        const SampleQueue::Context ctx{w.ev, disp, opts.batch, ep, proj};
+        for (int t = 0; t < nt; ++t) sampleTriangle(w.tris[t], t, space, ctx, w.queue, sink);
+        w.queue.flush(ctx, sink);
         for (int t = 0; t < nt; ++t) {
             const TriSamples& ts = w.tris[t];
             const float triErr = ts.err;
@@ -421,8 +437,9 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
                 acc.samples.push_back(static_cast<float>(e));
             };
             // Evaluates what is queued (on the face still bound).
+            const SampleQueue::Context ctx{ev, disp, opts.batch, ep, proj};
             auto drain = [&] {
-                lc.queue.flush(ev, disp, opts.batch, ep, sink);
+                lc.queue.flush(ctx, sink);
                 lc.pending.clear();
             };
             int bound = -1;
@@ -458,8 +475,7 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
                     ts.n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
                 }
                 lc.pending.push_back(ts);
-                sampleTriangle(lc.pending.back(), static_cast<int>(lc.pending.size()) - 1, space, ev, disp, opts.batch,
-                               ep, lc.queue, sink);
+                sampleTriangle(lc.pending.back(), static_cast<int>(lc.pending.size()) - 1, space, ctx, lc.queue, sink);
                 if (lc.pending.size() >= 64) drain();
             }
             drain();

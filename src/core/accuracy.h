@@ -48,9 +48,10 @@ struct MeasureOptions {
     // Contour triangles' errors enter the per-edge maxima multiplied by this
     // (the LOD rule's silhouette tolerance); 1 = plain errors.
     double contourWeight = 1.0;
-    // Evaluate the samples kMax at a time (evalSurfacePositionBatch); false:
-    // one evalSurfacePosition call each (the same errors to rounding; the
-    // "before" of the benchmarks and the tests' reference).
+    // Evaluate and measure the samples 64 at a time (evalSurfacePositionBatch
+    // and a vectorised error kernel); false: one evalSurfacePosition call and
+    // one projection each (the same errors to rounding; the "before" of the
+    // benchmarks and the tests' reference).
     bool batch = true;
 };
 

@@ -24,8 +24,9 @@
 // UV scale: (|dS/ds|, |dS/dt|) = (|T|, |B|) before the projection, the
 // object-space length of one unit of texture coordinate along s and t (what
 // turns a parallax offset in object units into a UV offset; the GPU
-// backend's evaluation shader computes the same). (1, 1) where det J ~ 0 or
-// a length is zero or not finite.
+// backend's evaluation shader uses the same formula, with the fallback for
+// a degenerate Jacobian only). (1, 1) where det J ~ 0 or a length is zero
+// or not finite.
 #pragma once
 
 #include <glm/vec2.hpp>

@@ -270,9 +270,10 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         std::vector<uint8_t> seam = seamVertices(*cur, disp);
         measureFaces(sd, disp, cam, *cur, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
                      full ? &faceSamples : nullptr);
-        measureMs += msSince(t0);
-        if (trace) std::fprintf(stderr, "lod:   measured in %.1f ms\n", msSince(t0));
+        const double ms = msSince(t0);
+        measureMs += ms;
         if (trace) {
+            std::fprintf(stderr, "lod:   measured in %.1f ms\n", ms);
             int worst = -1;
             for (int f : dirty)
                 if (worst < 0 || faceErr[f].silhouettePx > faceErr[worst].silhouettePx) worst = f;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <memory>
 
 #include <glm/geometric.hpp>
@@ -45,6 +46,13 @@ Bfr::Tessellation::Options tessOptions() {
     Bfr::Tessellation::Options o;
     o.SetFacetSize(3);
     return o;
+}
+
+// A UV scale (positive, finite in double) as a positive, finite float: an
+// absurdly small or large mesh keeps a usable scale instead of 0 or inf.
+inline float toScale(double s) {
+    return static_cast<float>(std::clamp(s, double(std::numeric_limits<float>::min()),
+                                         double(std::numeric_limits<float>::max())));
 }
 
 // Everything the output needs of one evaluated point.
@@ -373,8 +381,7 @@ struct Tessellator::Impl {
             T[k] = {static_cast<float>(b.T[0][k]), static_cast<float>(b.T[1][k]), static_cast<float>(b.T[2][k]),
                     static_cast<float>(b.T[3][k])};
         for (int k = 0; k < n; ++k) UV[k] = {static_cast<float>(b.uv[0][k]), static_cast<float>(b.uv[1][k])};
-        for (int k = 0; k < n; ++k)
-            uvScale[k] = {static_cast<float>(b.uvScale[0][k]), static_cast<float>(b.uvScale[1][k])};
+        for (int k = 0; k < n; ++k) uvScale[k] = {toScale(b.uvScale[0][k]), toScale(b.uvScale[1][k])};
         for (int k = 0; k < n; ++k) param[k] = {static_cast<float>(u[k]), static_cast<float>(v[k])};
         for (int k = 0; k < n; ++k) offset[k] = static_cast<float>(b.offset[k]);
         for (int k = 0; k < n; ++k) face[k] = f;
@@ -405,7 +412,7 @@ struct Tessellator::Impl {
         out.N = glm::vec3(N);
         out.T = glm::vec4(T);
         out.UV = glm::vec2(uv);
-        out.uvScale = glm::vec2(uvScale);
+        out.uvScale = glm::vec2(toScale(uvScale.x), toScale(uvScale.y));
         out.face = f;
         out.param = glm::vec2(static_cast<float>(u), static_cast<float>(v));
         out.offset = static_cast<float>(offset);
@@ -552,7 +559,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     TessMesh& out = mesh_;
     // Cleared, not replaced: a run after the first reuses the capacity
     // (no fresh pages to fault in for a camera move).
-    out.P.clear(); out.N.clear(); out.T.clear(); out.UV.clear(); out.face.clear(); out.param.clear();
+    out.P.clear(); out.N.clear(); out.T.clear(); out.UV.clear(); out.uvScale.clear(); out.face.clear(); out.param.clear();
     out.posId.clear(); out.offset.clear(); out.indices.clear();
     out.faceTriStart.assign(nF + 1, 0);
     out.faceVertStart.assign(nF + 1, 0);

@@ -556,7 +556,9 @@ void Viewer::maybeSubmit(bool interacting) {
 // ---- results -> GPU -------------------------------------------------------------
 
 void Viewer::uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const LodResult& res, JobRecord& rec) {
-    // The worker packed the vertices; the GL thread only copies them.
+    // The worker packed the vertices; the GL thread only copies them. (When
+    // the GPU copy stays, below, they were packed for nothing: about 1.5 ms
+    // of the worker's time and 60 B a vertex until this returns.)
     PackedVertices packed = std::move(b->packed);
     auto build = std::make_shared<const SurfaceBuild>(std::move(*b));
     // The mesh depends only on the surface and the rates: the same rates on

@@ -194,7 +194,7 @@ Runner addRender(CLI::App& app) {
             geo.mesh = tessellate(sd, geo.rates, Displacement{}, to);
         }
         double tessMs = msSince(tess0);
-        if (!allFinite(geo.mesh)) return fail(scene.mesh + ": tessellation produced non-finite values");
+        if (!allFinite(geo.mesh)) return fail(scene.mesh + ": tessellation produced non-finite values or a non-positive UV scale");
 
         // ---- draw ----------------------------------------------------------
         auto mesh = GpuMesh::upload(geo.mesh);

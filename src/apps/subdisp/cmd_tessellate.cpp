@@ -84,7 +84,7 @@ Runner addTessellate(CLI::App& app) {
         const TessMesh& tm = res.mesh;
         int64_t boundary = countBoundaryEdges(tm);
         bool finite = allFinite(tm);
-        if (!finite) return fail(ps->scene.mesh + ": tessellation produced non-finite values (please report this input)");
+        if (!finite) return fail(ps->scene.mesh + ": tessellation produced non-finite values or a non-positive UV scale (please report this input)");
         if (!a->out.empty()) {
             Status s = writeMesh(tm, a->out, &sd);
             if (!s) return fail(s.error().message);
