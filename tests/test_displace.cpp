@@ -367,7 +367,9 @@ TEST(Displacement, ClosedMeshesStayWatertightAndZeroScaleIsTheLimit) {
 // degenerate cases are). Not bit for bit: the batch kernels' AVX2 and
 // AVX-512 copies fuse multiply-adds (the scalar code rounds each product),
 // so the two agree to rounding: positions, UVs and offsets within 1e-12 of
-// their size, unit vectors within 1e-9, the handedness exactly.
+// their size, unit vectors within 1e-9, the handedness exactly -- but for the
+// frame of a point on a bilinear height map's cell border, where the
+// gradient has two one-sided values (14 of the 652,000 points).
 TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
     HeightMap rock = rockMap();
     auto rockCR = HeightMap::fromImage(loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg").value(),
@@ -383,7 +385,7 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
         us.push_back(std::fmod(0.618034 * k, 1.0));
         vs.push_back(std::fmod(0.414214 * k + 0.1, 1.0));
     }
-    int64_t fast = 0, general = 0, points = 0, identical = 0;
+    int64_t fast = 0, general = 0, points = 0, identical = 0, borderPoints = 0;
     double worst[4] = {0, 0, 0, 0};  // positions, unit vectors, uv and offset, uv scale
     for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj", "/opensubdiv/catmark_pole64.obj",
                              "/opensubdiv/catmark_cube.obj", "/opensubdiv/catmark_nonquads.obj", "/opensubdiv/catmark_fvar_bound1.obj"}) {
@@ -420,7 +422,21 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
                                               batch.uvScale[0][k], batch.uvScale[1][k]};
                         const double want[] = {sp.P.x, sp.P.y, sp.P.z, sp.N.x, sp.N.y, sp.N.z, sp.T.x, sp.T.y,
                                                sp.T.z, sp.T.w, sp.uv.x, sp.uv.y, sp.offset, sp.uvScale.x, sp.uvScale.y};
+                        // On a bilinear map's cell border (a line of texel
+                        // centres) the height's gradient jumps, and which
+                        // side a point falls on may differ between the two
+                        // paths in the last bit of its UV: there the
+                        // normal, tangent and UV scale may differ (each is
+                        // a one-sided value), the rest may not.
+                        bool border = false;
+                        if (hm && hm->filter() == HeightFilter::Bilinear)
+                            for (double x : {sp.uv.x * hm->width() - 0.5, sp.uv.y * hm->height() - 0.5}) {
+                                const double frac = x - std::floor(x);
+                                border = border || frac < 1e-9 || frac > 1 - 1e-9;
+                            }
+                        borderPoints += border;
                         for (int c = 0; c < 15; ++c) {
+                            if (border && ((c >= 3 && c < 10) || c >= 13)) continue;
                             // P, N, T.xyz, T.w, uv, offset, uv scale (relative)
                             const double tol = c < 3    ? 1e-12 * (1 + std::abs(want[c]))
                                                : c < 9  ? 1e-9
@@ -443,10 +459,11 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
     EXPECT_GT(fast, 1000);    // both kernels were exercised
     EXPECT_GT(general, 100);
     EXPECT_GT(points, 100000);
+    EXPECT_LT(borderPoints, points / 100);  // the exception stays one
     std::printf("batch vs per point: %lld of %lld points bit-identical; largest differences: position %.2g, unit "
-                "vectors %.2g, uv/offset %.2g, uv scale %.2g\n",
+                "vectors %.2g, uv/offset %.2g, uv scale %.2g; %lld on a bilinear cell border\n",
                 static_cast<long long>(identical), static_cast<long long>(points), worst[0], worst[1], worst[2],
-                worst[3]);
+                worst[3], static_cast<long long>(borderPoints));
 }
 
 // A FaceEvaluator's row cache (the v-pass of the last v) serves its scalar
