@@ -607,29 +607,32 @@ SUBDISP_BATCH_KERNEL void uvColumns(const double rows[3][4][2], const double* __
 }
 SUBDISP_BATCH_KERNEL void positionRows(const double* cp, double v, double rows[3][4][3]) { bsplineRows<3>(cp, v, rows); }
 SUBDISP_BATCH_KERNEL void uvRows(const double* cp, double v, double rows[3][4][2]) { bsplineRows<2>(cp, v, rows); }
-// evalAffine<2> and evalBilinear<2> per point.
-template <class Eval>
+// evalAffine<2> and evalBilinear<2> per point: the UV and (DERIVS, into a
+// LimitBatch) its derivatives.
+template <bool DERIVS, class Batch, class Eval>
 SUBDISP_ALWAYS_INLINE void uvPerPoint(Eval&& eval, const double* __restrict u, const double* __restrict v, int n,
-                                      LimitBatch& __restrict o) {
+                                      Batch& __restrict o) {
     for (int k = 0; k < n; ++k) {
         double P[2], Du[2], Dv[2];
         eval(u[k], v[k], P, Du, Dv);
         for (int c = 0; c < 2; ++c) {
             o.uv[c][k] = P[c];
-            o.uvDu[c][k] = Du[c];
-            o.uvDv[c][k] = Dv[c];
+            if constexpr (DERIVS) {
+                o.uvDu[c][k] = Du[c];
+                o.uvDv[c][k] = Dv[c];
+            }
         }
     }
 }
 SUBDISP_BATCH_KERNEL void uvAffine(const double* cp, const double* __restrict u, const double* __restrict v, int n,
                                    LimitBatch& __restrict o) {
-    uvPerPoint([cp](double a, double b, double* P, double* Du, double* Dv) { evalAffine<2>(cp, a, b, P, Du, Dv); }, u, v,
-               n, o);
+    uvPerPoint<true>([cp](double a, double b, double* P, double* Du, double* Dv) { evalAffine<2>(cp, a, b, P, Du, Dv); },
+                     u, v, n, o);
 }
 SUBDISP_BATCH_KERNEL void uvBilinear(const double* cp, const double* __restrict u, const double* __restrict v, int n,
                                      LimitBatch& __restrict o) {
-    uvPerPoint([cp](double a, double b, double* P, double* Du, double* Dv) { evalBilinear<2>(cp, a, b, P, Du, Dv); }, u,
-               v, n, o);
+    uvPerPoint<true>([cp](double a, double b, double* P, double* Du, double* Dv) { evalBilinear<2>(cp, a, b, P, Du, Dv); },
+                     u, v, n, o);
 }
 
 // Tensor-product evaluation of a bicubic patch of DIM-vectors given as
@@ -927,25 +930,15 @@ SUBDISP_BATCH_KERNEL void uvValuesPerPoint(const double* __restrict a, const dou
         }
     }
 }
-template <class Eval>
-SUBDISP_ALWAYS_INLINE void uvValues(Eval&& eval, const double* __restrict u, const double* __restrict v, int n,
-                                    PositionBatch& __restrict o) {
-    for (int k = 0; k < n; ++k) {
-        double P[2], Du[2], Dv[2];
-        eval(u[k], v[k], P, Du, Dv);
-        o.uv[0][k] = P[0];
-        o.uv[1][k] = P[1];
-    }
-}
 SUBDISP_BATCH_KERNEL void uvValuesAffine(const double* cp, const double* __restrict u, const double* __restrict v,
                                          int n, PositionBatch& __restrict o) {
-    uvValues([cp](double a, double b, double* P, double* Du, double* Dv) { evalAffine<2>(cp, a, b, P, Du, Dv); }, u, v,
-             n, o);
+    uvPerPoint<false>([cp](double a, double b, double* P, double* Du, double* Dv) { evalAffine<2>(cp, a, b, P, Du, Dv); },
+                      u, v, n, o);
 }
 SUBDISP_BATCH_KERNEL void uvValuesBilinear(const double* cp, const double* __restrict u, const double* __restrict v,
                                            int n, PositionBatch& __restrict o) {
-    uvValues([cp](double a, double b, double* P, double* Du, double* Dv) { evalBilinear<2>(cp, a, b, P, Du, Dv); }, u,
-             v, n, o);
+    uvPerPoint<false>([cp](double a, double b, double* P, double* Du, double* Dv) { evalBilinear<2>(cp, a, b, P, Du, Dv); },
+                      u, v, n, o);
 }
 }  // namespace
 
