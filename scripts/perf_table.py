@@ -15,6 +15,14 @@ for x in d["benchmarks"]:
         b.setdefault(x["name"], x)
 
 
+# Names of runs made before a benchmark took arguments.
+RENAMED = {"AdaptiveRule/1/iterations:2/real_time": "AdaptiveRule/iterations:2/real_time",
+           "MeasureError/1/iterations:2/real_time": "MeasureError/iterations:2/real_time"}
+for new, old in RENAMED.items():
+    if new not in b and old in b:
+        b[new] = b[old]
+
+
 def get(name, key):
     return b[name][key] if name in b else float("nan")
 
@@ -82,7 +90,8 @@ for name in ("RateSelection/real_time", "AdaptiveRule/1/iterations:2/real_time",
     if name in b:
         extra = f", {b[name]['items_per_second'] / 1e6:.2f} M samples/s" if "items_per_second" in b[name] else ""
         print(f"| {name.split('/')[0]} | {b[name]['real_time']:.0f} ms{extra} | |")
-print(f"| the viewer's preview of a camera move (estimate passes, vertices packed) | {get('AdaptiveRule/0/iterations:2/real_time', 'real_time'):.0f} ms | |")
+if "AdaptiveRule/0/iterations:2/real_time" in b:
+    print(f"| the viewer's preview of a camera move (estimate passes, vertices packed) | {get('AdaptiveRule/0/iterations:2/real_time', 'real_time'):.0f} ms | |")
 m0 = get("MeasureError/0/iterations:2/real_time", "real_time")
 m1 = get("MeasureError/1/iterations:2/real_time", "real_time")
 print(f"| error measurement: before (one evalSurfacePosition per sample) -> after (batches of 64) | {m0:.0f} -> {m1:.0f} ms ({m0 / m1:.2f}x) | |")
