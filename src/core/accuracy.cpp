@@ -172,6 +172,30 @@ private:
     PositionSurfaceBatch out_;
 };
 
+// How densely a triangle is sampled: n subdivisions per side, clamped to
+// [minSubdiv, maxSubdiv], from the texels its longest UV edge crosses (a
+// bilinear height has creases at texel borders: two samples per texel; a
+// Catmull-Rom height is C1: one). Without displacement, minSubdiv.
+struct SampleDensity {
+    SampleDensity(const Displacement& disp, const MeasureOptions& opts)
+        : texW(disp.active() ? disp.map->width() : 0), texH(disp.active() ? disp.map->height() : 0),
+          perTexel(disp.active() && disp.map->filter() == HeightFilter::CatmullRom ? 1.0 : 2.0),
+          minSubdiv(opts.minSubdiv), maxSubdiv(opts.maxSubdiv) {}
+    bool needsUVs() const { return texW > 0; }
+    int subdivisions(const glm::dvec2 st[3]) const {
+        if (texW <= 0) return minSubdiv;
+        double span = 0;
+        for (int j = 0; j < 3; ++j) {
+            const glm::dvec2 d = st[(j + 1) % 3] - st[j];
+            span = std::max(span, std::hypot(d.x * texW, d.y * texH));
+        }
+        return std::clamp(static_cast<int>(std::ceil(perTexel * span)), minSubdiv, maxSubdiv);
+    }
+    int texW, texH;
+    double perTexel;
+    int minSubdiv, maxSubdiv;
+};
+
 // One triangle of a face as the sampling sees it.
 struct TriSamples {
     glm::dvec2 X[3];   // corners in the face's ParamSpace plane
@@ -189,7 +213,6 @@ struct Worker {
     std::vector<int> rates, facets;
     std::vector<double> coords;
     std::vector<int> edgeOfBoundary;  // boundary coord -> edge (corners: -1 - corner index)
-    std::vector<float> samples;
     std::vector<TriSamples> tris;
     SampleQueue queue;
 };
@@ -229,10 +252,7 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
     const Projector proj(cam);
     const double imageDiag = std::hypot(cam.width, cam.height);
     const ErrorParams ep = errorParams(proj, imageDiag);
-    const int texW = disp.active() ? disp.map->width() : 0, texH = disp.active() ? disp.map->height() : 0;
-    // Samples per texel crossed: a bilinear height has creases at texel
-    // borders (two samples per texel); a Catmull-Rom height is C1 (one).
-    const double perTexel = disp.active() && disp.map->filter() == HeightFilter::CatmullRom ? 1.0 : 2.0;
+    const SampleDensity density(disp, opts);
     if (faceSamples) faceSamples->resize(nF);
     tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(sd); });
     const Bfr::Tessellation::Options topts = Bfr::Tessellation::Options().SetFacetSize(3);
@@ -292,15 +312,7 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
                     }
                 }
             }
-            ts.n = opts.minSubdiv;
-            if (texW > 0) {
-                double span = 0;
-                for (int j = 0; j < 3; ++j) {
-                    glm::dvec2 d = st[(j + 1) % 3] - st[j];
-                    span = std::max(span, std::hypot(d.x * texW, d.y * texH));
-                }
-                ts.n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
-            }
+            ts.n = density.subdivisions(st);
         }
         // Every sample: the exact displaced surface S against the
         // triangle's linear interpolant, in pixels; and whether the
@@ -403,8 +415,7 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
     const Projector proj(cam);
     const double imageDiag = std::hypot(cam.width, cam.height);
     const ErrorParams ep = errorParams(proj, imageDiag);
-    const int texW = disp.active() ? disp.map->width() : 0, texH = disp.active() ? disp.map->height() : 0;
-    const double perTexel = disp.active() && disp.map->filter() == HeightFilter::CatmullRom ? 1.0 : 2.0;
+    const SampleDensity density(disp, opts);
     struct Acc {
         double max = 0, sum = 0, seamMax = 0;
         int64_t n = 0;
@@ -459,21 +470,14 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
                     ts.P[j] = P[indices[3 * t + j]];
                 }
                 ts.seam = !triSeam.empty() && triSeam[t];
-                ts.n = opts.minSubdiv;
-                if (texW > 0) {
-                    glm::dvec2 st[3];
+                glm::dvec2 st[3] = {};
+                if (density.needsUVs())
                     for (int j = 0; j < 3; ++j) {
                         LimitSample s;
                         ev.evaluate(cornerParam[3 * t + j].x, cornerParam[3 * t + j].y, s, false);
                         st[j] = s.uv;
                     }
-                    double span = 0;
-                    for (int j = 0; j < 3; ++j) {
-                        glm::dvec2 d = st[(j + 1) % 3] - st[j];
-                        span = std::max(span, std::hypot(d.x * texW, d.y * texH));
-                    }
-                    ts.n = std::clamp(static_cast<int>(std::ceil(perTexel * span)), opts.minSubdiv, opts.maxSubdiv);
-                }
+                ts.n = density.subdivisions(st);
                 lc.pending.push_back(ts);
                 sampleTriangle(lc.pending.back(), static_cast<int>(lc.pending.size()) - 1, space, ctx, lc.queue, sink);
                 if (lc.pending.size() >= 64) drain();

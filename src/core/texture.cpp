@@ -93,25 +93,38 @@ int HeightMap::wrapIndex(int i, int n) const {
     return r < 0 ? r + n : r;
 }
 
-double HeightMap::bilinear(const Level& L, double s, double t) const {
-    double x = s * L.w - 0.5, y = t * L.h - 0.5;
-    double fx0 = std::floor(x), fy0 = std::floor(y);
-    double fx = x - fx0, fy = y - fy0;
-    // Keep the integer conversion in range for absurd coordinates.
-    fx0 = std::clamp(fx0, -1e9, 1e9);
-    fy0 = std::clamp(fy0, -1e9, 1e9);
-    int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+namespace {
+// The cell of a sample along one axis, for both filters: x = s n - 1/2 (in
+// texel centres), the texel below it (as a double, clamped so that its int
+// conversion stays in range for absurd coordinates) and the fraction past
+// it.
+SUBDISP_ALWAYS_INLINE void texelCell(double s, int n, double& x, double& cell, double& frac) {
+    x = s * n - 0.5;
+    cell = std::clamp(std::floor(x), -1e9, 1e9);
+    frac = x - std::floor(x);
+}
+}  // namespace
+
+SUBDISP_ALWAYS_INLINE void HeightMap::bilinearTexels(const Level& L, int x0, int y0, int& xa, int& xb, int& ya,
+                                                     int& yb) const {
     if (wrap_ == Wrap::Repeat) {  // the same texels one period over: tiled UVs take the fast path below
         x0 = wrapIndex(x0, L.w);
         y0 = wrapIndex(y0, L.h);
     }
-    int xa, xb, ya, yb;
     if (x0 >= 0 && x0 + 1 < L.w && y0 >= 0 && y0 + 1 < L.h) {  // inside: no wrapping (no divisions)
         xa = x0; xb = x0 + 1; ya = y0; yb = y0 + 1;
     } else {
         xa = wrapIndex(x0, L.w); xb = wrapIndex(x0 + 1, L.w);
         ya = wrapIndex(y0, L.h); yb = wrapIndex(y0 + 1, L.h);
     }
+}
+
+double HeightMap::bilinear(const Level& L, double s, double t) const {
+    double x, y, cx, cy, fx, fy;
+    texelCell(s, L.w, x, cx, fx);
+    texelCell(t, L.h, y, cy, fy);
+    int xa, xb, ya, yb;
+    bilinearTexels(L, static_cast<int>(cx), static_cast<int>(cy), xa, xb, ya, yb);
     const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
     const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
     double a = r0[xa] + (r0[xb] - r0[xa]) * fx;
@@ -140,13 +153,10 @@ SUBDISP_ALWAYS_INLINE void crWeights(double t, double w[4], double d[4]) {
 }  // namespace
 
 namespace {
-// The cell of catmullRom() along one axis: the texel index below the
-// sample (as a double, clamped so that its int conversion stays in range)
-// and the fraction past it.
+// The cell of catmullRom() along one axis (texelCell without x).
 SUBDISP_ALWAYS_INLINE void crCell(double s, int n, double& cell, double& frac) {
-    const double x = s * n - 0.5;
-    cell = std::clamp(std::floor(x), -1e9, 1e9);
-    frac = x - std::floor(x);
+    double x;
+    texelCell(s, n, x, cell, frac);
 }
 // The filter: h and its gradient in texels from the 4x4 texels texel(i, j).
 template <class Texel>
@@ -297,14 +307,6 @@ HeightSample HeightMap::sampleGrad(double s, double t) const {
 }
 
 namespace {
-// The bilinear cell along one axis: x = s n - 1/2, the texel below it (as a
-// double, clamped so that its int conversion stays in range) and the
-// fraction past it.
-SUBDISP_ALWAYS_INLINE void bilinearCell(double s, int n, double& x, double& cell, double& frac) {
-    x = s * n - 0.5;
-    cell = std::clamp(std::floor(x), -1e9, 1e9);
-    frac = x - std::floor(x);
-}
 // The bilinear value and its gradient (per unit of s and t) from the cell's
 // 2x2 texels; a clamped map is flat outside its outermost texel centres.
 template <bool CLAMP>
@@ -325,8 +327,8 @@ SUBDISP_BATCH_KERNEL void bilinearCells(const double* __restrict s, const double
                                         double* __restrict x, double* __restrict y, double* __restrict cx,
                                         double* __restrict cy, double* __restrict fx, double* __restrict fy) {
     for (int k = 0; k < n; ++k) {
-        bilinearCell(s[k], w, x[k], cx[k], fx[k]);
-        bilinearCell(t[k], h, y[k], cy[k], fy[k]);
+        texelCell(s[k], w, x[k], cx[k], fx[k]);
+        texelCell(t[k], h, y[k], cy[k], fy[k]);
     }
 }
 template <bool CLAMP>
@@ -360,27 +362,13 @@ SUBDISP_BATCH_KERNEL void bilinearFiltersClamp(const float (*__restrict tex)[Hei
 }
 }  // namespace
 
-SUBDISP_ALWAYS_INLINE void HeightMap::bilinearTexels(int x0, int y0, int& xa, int& xb, int& ya, int& yb) const {
-    const Level& L = levels_[0];
-    if (wrap_ == Wrap::Repeat) {  // the same texels one period over: tiled UVs take the fast path below
-        x0 = wrapIndex(x0, L.w);
-        y0 = wrapIndex(y0, L.h);
-    }
-    if (x0 >= 0 && x0 + 1 < L.w && y0 >= 0 && y0 + 1 < L.h) {
-        xa = x0; xb = x0 + 1; ya = y0; yb = y0 + 1;
-    } else {
-        xa = wrapIndex(x0, L.w); xb = wrapIndex(x0 + 1, L.w);
-        ya = wrapIndex(y0, L.h); yb = wrapIndex(y0 + 1, L.h);
-    }
-}
-
 HeightSample HeightMap::bilinearGrad(double s, double t) const {
     const Level& L = levels_[0];
     double x, y, cx, cy, fx, fy;
-    bilinearCell(s, L.w, x, cx, fx);
-    bilinearCell(t, L.h, y, cy, fy);
+    texelCell(s, L.w, x, cx, fx);
+    texelCell(t, L.h, y, cy, fy);
     int xa, xb, ya, yb;
-    bilinearTexels(static_cast<int>(cx), static_cast<int>(cy), xa, xb, ya, yb);
+    bilinearTexels(L, static_cast<int>(cx), static_cast<int>(cy), xa, xb, ya, yb);
     const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
     const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
     HeightSample r;
@@ -398,7 +386,7 @@ void HeightMap::bilinearGradBatch(const double* s, const double* t, int n, doubl
     bilinearCells(s, t, n, L.w, L.h, x, y, cx, cy, fx, fy);
     for (int k = 0; k < n; ++k) {
         int xa, xb, ya, yb;
-        bilinearTexels(static_cast<int>(cx[k]), static_cast<int>(cy[k]), xa, xb, ya, yb);
+        bilinearTexels(L, static_cast<int>(cx[k]), static_cast<int>(cy[k]), xa, xb, ya, yb);
         const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
         const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
         tex[0][k] = r0[xa];

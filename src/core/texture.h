@@ -84,9 +84,9 @@ private:
     };
     int wrapIndex(int i, int n) const;
     double bilinear(const Level& L, double s, double t) const;
-    // The 2x2 texels of the bilinear cell at texel (x0, y0) of level 0,
+    // The 2x2 texels of the bilinear cell at texel (x0, y0) of level L,
     // wrapped or clamped: columns xa, xb, rows ya, yb.
-    void bilinearTexels(int x0, int y0, int& xa, int& xb, int& ya, int& yb) const;
+    void bilinearTexels(const Level& L, int x0, int y0, int& xa, int& xb, int& ya, int& yb) const;
     HeightSample bilinearGrad(double s, double t) const;
     void bilinearGradBatch(const double* s, const double* t, int n, double* h, double* dhds, double* dhdt) const;
 

@@ -568,8 +568,7 @@ void Viewer::uploadSurface(GpuSurface& g, std::optional<SurfaceBuild>& b, const 
                  (g.heightScale == res.request.heightScale && g.midlevel == res.request.midlevel)) &&
                 sameRates(g.build->rates, build->rates);
     if (!same) {
-        auto m = packed.vertices.size() == build->mesh.numVertices() ? GpuMesh::upload(build->mesh, packed)
-                                                                      : GpuMesh::upload(build->mesh);
+        auto m = GpuMesh::upload(build->mesh, packed);
         if (!m) {
             message(m.error().message, true);
             return;
