@@ -119,17 +119,24 @@ SUBDISP_ALWAYS_INLINE void HeightMap::bilinearTexels(const Level& L, int x0, int
     }
 }
 
-double HeightMap::bilinear(const Level& L, double s, double t) const {
-    double x, y, cx, cy, fx, fy;
-    texelCell(s, L.w, x, cx, fx);
-    texelCell(t, L.h, y, cy, fy);
+SUBDISP_ALWAYS_INLINE HeightMap::BilinearCell HeightMap::bilinearCell(const Level& L, double s, double t) const {
+    BilinearCell c;
+    double cx, cy;
+    texelCell(s, L.w, c.x, cx, c.fx);
+    texelCell(t, L.h, c.y, cy, c.fy);
     int xa, xb, ya, yb;
     bilinearTexels(L, static_cast<int>(cx), static_cast<int>(cy), xa, xb, ya, yb);
     const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
     const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
-    double a = r0[xa] + (r0[xb] - r0[xa]) * fx;
-    double b = r1[xa] + (r1[xb] - r1[xa]) * fx;
-    return a + (b - a) * fy;
+    c.h00 = r0[xa], c.h10 = r0[xb], c.h01 = r1[xa], c.h11 = r1[xb];
+    return c;
+}
+
+double HeightMap::bilinear(const Level& L, double s, double t) const {
+    const BilinearCell c = bilinearCell(L, s, t);
+    double a = c.h00 + (c.h10 - c.h00) * c.fx;
+    double b = c.h01 + (c.h11 - c.h01) * c.fx;
+    return a + (b - a) * c.fy;
 }
 
 float HeightMap::texel(int x, int y) const {
@@ -364,16 +371,12 @@ SUBDISP_BATCH_KERNEL void bilinearFiltersClamp(const float (*__restrict tex)[Hei
 
 HeightSample HeightMap::bilinearGrad(double s, double t) const {
     const Level& L = levels_[0];
-    double x, y, cx, cy, fx, fy;
-    texelCell(s, L.w, x, cx, fx);
-    texelCell(t, L.h, y, cy, fy);
-    int xa, xb, ya, yb;
-    bilinearTexels(L, static_cast<int>(cx), static_cast<int>(cy), xa, xb, ya, yb);
-    const float* r0 = L.v.data() + static_cast<size_t>(ya) * L.w;
-    const float* r1 = L.v.data() + static_cast<size_t>(yb) * L.w;
+    const BilinearCell c = bilinearCell(L, s, t);
     HeightSample r;
-    if (wrap_ == Wrap::Clamp) bilinearFilter<true>(r0[xa], r0[xb], r1[xa], r1[xb], fx, fy, x, y, L.w, L.h, r.h, r.dhds, r.dhdt);
-    else bilinearFilter<false>(r0[xa], r0[xb], r1[xa], r1[xb], fx, fy, x, y, L.w, L.h, r.h, r.dhds, r.dhdt);
+    if (wrap_ == Wrap::Clamp)
+        bilinearFilter<true>(c.h00, c.h10, c.h01, c.h11, c.fx, c.fy, c.x, c.y, L.w, L.h, r.h, r.dhds, r.dhdt);
+    else
+        bilinearFilter<false>(c.h00, c.h10, c.h01, c.h11, c.fx, c.fy, c.x, c.y, L.w, L.h, r.h, r.dhds, r.dhdt);
     return r;
 }
 

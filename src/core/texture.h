@@ -87,6 +87,13 @@ private:
     // The 2x2 texels of the bilinear cell at texel (x0, y0) of level L,
     // wrapped or clamped: columns xa, xb, rows ya, yb.
     void bilinearTexels(const Level& L, int x0, int y0, int& xa, int& xb, int& ya, int& yb) const;
+    // The sample's cell on level L: x, y in texel centres, the fractions and
+    // the 2x2 texels around it.
+    struct BilinearCell {
+        double x, y, fx, fy;
+        float h00, h10, h01, h11;
+    };
+    BilinearCell bilinearCell(const Level& L, double s, double t) const;
     HeightSample bilinearGrad(double s, double t) const;
     void bilinearGradBatch(const double* s, const double* t, int n, double* h, double* dhds, double* dhdt) const;
 
