@@ -237,6 +237,44 @@ TEST(Lod, CulledFacesAreOffScreenOrFacingAway) {
         }
 }
 
+// The loop only raises rates, so how far it steps past the smallest rates
+// that meet the tolerance stays in the mesh. With every rate lowered by a
+// factor 1.25 (rounded down), most faces (those with inner rates of 3 or
+// more) must then fail the full measurement: the rule did not leave them a
+// quarter or more above what they need. (Measured: 28-36% still pass; with
+// the estimate loop's steps of at least 1.5, the rule before 2026-12-17,
+// 45-53% did, which fails this.)
+TEST(Lod, RatesAreCloseToTheSmallestThatMeetTheTolerance) {
+    for (const Model& m : models()) {
+        LodRun r = prepare(m, m.views[0], 1280, 720);
+        const LodOptions o = lod(1.0);
+        AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, o);
+        ASSERT_EQ(a.lod.facesAtMaxRate, 0);
+        TessRates lower = a.rates;
+        for (int& e : lower.edge) e = std::max(1, static_cast<int>(e / 1.25));
+        for (int& i : lower.inner) i = std::max(1, static_cast<int>(i / 1.25));
+        const TessMesh mesh = tessellate(*r.sd, lower, r.ps.displacement());
+        MeasureOptions mo;
+        mo.tolerancePx = o.tolerancePx;
+        mo.contourWeight = 1.0 / o.silhouetteFactor;
+        std::vector<FaceError> faceErr(r.sd->numFaces());
+        const std::vector<uint32_t> edgeOff = faceEdgeOffsets(*r.sd);
+        std::vector<float> edgeErr(edgeOff.back());
+        measureFaces(*r.sd, r.ps.displacement(), r.cam, mesh, lower, seamVertices(mesh, r.ps.displacement()), mo,
+                     nullptr, faceErr, edgeOff, edgeErr, nullptr);
+        int lowered = 0, stillPass = 0;
+        for (int f = 0; f < r.sd->numFaces(); ++f) {
+            if (a.faceCulled[f] || a.rates.inner[2 * f] < 3 || a.rates.inner[2 * f + 1] < 3) continue;
+            ++lowered;
+            const FaceError& e = faceErr[f];
+            stillPass += std::max<double>(e.maxPx, e.silhouettePx / o.silhouetteFactor) <= o.tolerancePx;
+        }
+        SCOPED_TRACE(m.mesh);
+        ASSERT_GT(lowered, 40);
+        EXPECT_LT(stillPass, 0.4 * lowered) << stillPass << " of " << lowered << " faces pass with their rates / 1.25";
+    }
+}
+
 TEST(Lod, FacesAtTheCapAreCounted) {
     LodRun r = prepare(models()[0], models()[0].views[1]);
     LodOptions o = lod(0.5);

@@ -18,7 +18,12 @@
 //    every triangle with sparse sampling (accuracy.h with 3..6 subdivisions).
 //    Where a face's error exceeds 0.9 * tolerance its inner rates, and the
 //    rate of each edge whose adjacent triangles exceed it, are multiplied by
-//    clamp(1.15*sqrt(err/target), 1.5, 4) (chord error falls as 1/rate^2).
+//    clamp(sqrt(err/target), 1.15, 4) (chord error falls as 1/rate^2, so
+//    this aims at the target itself). The loop only raises rates, so the
+//    step it takes past the smallest sufficient rate stays in the mesh: small
+//    steps (the estimate is cheap; up to maxIterations passes) leave a
+//    quarter fewer vertices than steps of at least 1.5 did, for the same
+//    tolerance.
 //    Shared edges take the largest rate their faces ask for. Contour
 //    triangles (the undisplaced limit surface changes facing inside them:
 //    the band where the silhouette is) count with their
@@ -28,8 +33,10 @@
 //    do not drive rates: refinement cannot remove a discontinuity.
 // 4. Verify-and-raise: the independent measurement (accuracy.h at full
 //    density) of every visible face; faces over the tolerance continue the
-//    same loop with the full measurement until none is over or the rates hit
-//    max_rate (those faces are counted: there the bound is not promised).
+//    same loop with the full measurement, in surer steps (clamp(1.15 *
+//    sqrt(err/target), 1.5, 4): each pass is costly, and it must converge in
+//    maxIterations) until none is over or the rates hit max_rate (those
+//    faces are counted: there the bound is not promised).
 #include "core/lod.h"
 
 #include <algorithm>
@@ -97,8 +104,12 @@ struct Worker {
     std::vector<double> coords;
 };
 
-double raiseFactor(double err, double target) {
-    return std::clamp(1.15 * std::sqrt(err / target), 1.5, 4.0);
+// How much a rate measured at `err` px against `target` is multiplied by:
+// in the estimate loop, to where the error model meets the target, at least
+// 1.15; in the verify loop, past it, at least 1.5 (see the top).
+double raiseFactor(double err, double target, bool verify) {
+    return verify ? std::clamp(1.15 * std::sqrt(err / target), 1.5, 4.0)
+                  : std::clamp(std::sqrt(err / target), 1.15, 4.0);
 }
 
 }  // namespace
@@ -284,7 +295,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         }
     };
     // One raise pass; returns the faces to re-measure (those whose rates changed).
-    auto raise = [&](double target) {
+    auto raise = [&](double target, bool verify) {
         std::vector<int> edgeNew(R.rates.edge);
         std::vector<uint8_t> faceDirty(nF, 0);
         for (int f = 0; f < nF; ++f) {
@@ -296,7 +307,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             // Inner rates follow every error of the face: the triangles along
             // an edge are transition triangles whose size is set by the edge
             // rate AND the inner rates.
-            double k = raiseFactor(err, target);
+            double k = raiseFactor(err, target, verify);
             for (int j = 0; j < 2; ++j) {
                 int& r = R.rates.inner[2 * f + j];
                 int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * k))));
@@ -307,7 +318,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
                 float ee = edgeErr[edgeOff[f] + i];
                 if (ee <= target) continue;
                 int r = R.rates.edge[fe[i]];
-                int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * raiseFactor(ee, target)))));
+                int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * raiseFactor(ee, target, verify)))));
                 edgeNew[fe[i]] = std::max(edgeNew[fe[i]], nr);
             }
         }
@@ -328,7 +339,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         const double estTarget = 0.9 * tol;
         measure(false, estTarget);
         for (int it = 0; it < opts.maxIterations; ++it) {
-            dirty = raise(estTarget);
+            dirty = raise(estTarget, false);
             if (dirty.empty()) break;
             ++R.lod.iterations;
             retessellate();
@@ -341,7 +352,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             if (visible[f]) dirty.push_back(f);
         measure(true, tol);
         for (int it = 0; it < opts.maxIterations; ++it) {
-            std::vector<int> changed = raise(tol);
+            std::vector<int> changed = raise(tol, true);
             if (changed.empty()) break;
             ++R.lod.iterations;
             retessellate();

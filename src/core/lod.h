@@ -32,7 +32,7 @@ struct LodOptions {
     int maxRate = 64;         // cap per edge/inner rate; faces that need more are counted
     CullMode cull = CullMode::Reduce;
     int threads = 0;          // 0 = all cores
-    int maxIterations = 6;    // refinement passes after the estimate
+    int maxIterations = 8;    // cap on the raise passes of each loop (estimate, verify); lod.cpp
     bool measure = true;      // verify with the independent measurement (and report it)
     int patchLevel = -1;      // cage refinement for per-patch rates; -1 = autoPatchLevel()
     // Contour triangles (where the undisplaced surface changes facing) must meet
