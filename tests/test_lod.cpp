@@ -1,6 +1,8 @@
 // Adaptive tessellation: the measured error meets the tolerance on real
 // models with real height maps, from several views; culling is sound;
 // results are deterministic.
+#include <map>
+
 #include "core/accuracy.h"
 #include "core/lod.h"
 #include "core/pipeline.h"
@@ -273,6 +275,47 @@ TEST(Lod, RatesAreCloseToTheSmallestThatMeetTheTolerance) {
         ASSERT_GT(lowered, 40);
         EXPECT_LT(stillPass, 0.4 * lowered) << stillPass << " of " << lowered << " faces pass with their rates / 1.25";
     }
+}
+
+// seamVertices flags the vertices whose position is shared by vertices with
+// different heights (a UV seam across which the map jumps). Against the
+// definition, computed independently: every vertex's scalar height, the
+// range per position (std::map). The three models have shared positions
+// that are seams (spot's UV atlas, the cube) and that are not (the torus's
+// wrap-around, a few on the cube).
+TEST(Lod, SeamVerticesAreThePositionsWhoseHeightsDiffer) {
+    int flagged = 0, sharedNotSeam = 0;
+    for (const Model& m : models()) {
+        LodRun r = prepare(m, m.views[0]);
+        AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, lod(2.0));
+        const TessMesh& mesh = a.mesh;
+        const Displacement disp = r.ps.displacement();
+        const std::vector<uint8_t> seam = seamVertices(mesh, disp);
+        ASSERT_EQ(seam.size(), mesh.numVertices());
+        std::map<int32_t, std::pair<double, double>> range;
+        std::map<int32_t, int> count;
+        for (size_t i = 0; i < mesh.numVertices(); ++i) {
+            const double h = disp.map->sample(mesh.UV[i].x, mesh.UV[i].y);
+            auto [it, fresh] = range.try_emplace(mesh.posId[i], h, h);
+            if (!fresh) it->second = {std::min(it->second.first, h), std::max(it->second.second, h)};
+            ++count[mesh.posId[i]];
+        }
+        const double eps = 1e-4 * (disp.map->maxValue() - disp.map->minValue());
+        int mismatches = 0;
+        for (size_t i = 0; i < mesh.numVertices(); ++i) {
+            const auto [lo, hi] = range[mesh.posId[i]];
+            // The batch sampler agrees with sample() to rounding: a range
+            // within 1e-9 of eps may go either way.
+            if (std::abs((hi - lo) - eps) < 1e-9) continue;
+            const bool expect = count[mesh.posId[i]] > 1 && hi - lo > eps;
+            mismatches += (seam[i] != 0) != expect;
+            flagged += seam[i] != 0;
+            sharedNotSeam += count[mesh.posId[i]] > 1 && !expect;
+        }
+        EXPECT_EQ(mismatches, 0) << m.mesh;
+    }
+    EXPECT_GT(flagged, 100);
+    EXPECT_GT(sharedNotSeam, 100);
 }
 
 TEST(Lod, FacesAtTheCapAreCounted) {

@@ -17,31 +17,35 @@ namespace subdisp {
 std::vector<uint8_t> seamVertices(const TessMesh& m, const Displacement& disp) {
     std::vector<uint8_t> seam(m.numVertices(), 0);
     if (!disp.active()) return seam;
-    // Height range of the vertices sharing each position.
-    std::vector<float> lo(m.numPositions, 1e30f), hi(m.numPositions, -1e30f);
+    // Only vertices that share their position with another (the copies a UV
+    // seam makes) can be on one: their heights, 64 at a time (the batch
+    // sampler), and the range of each such position's heights.
     std::vector<uint32_t> count(m.numPositions, 0);
-    // The heights of the vertices' UVs, 64 at a time (the batch sampler).
+    for (size_t i = 0; i < m.numVertices(); ++i) ++count[m.posId[i]];
+    std::vector<uint32_t> shared;
+    for (size_t i = 0; i < m.numVertices(); ++i)
+        if (count[m.posId[i]] > 1) shared.push_back(static_cast<uint32_t>(i));
+    std::vector<float> lo(m.numPositions, 1e30f), hi(m.numPositions, -1e30f);
     constexpr int K = HeightMap::kBatch;
     double s[K], t[K], h[K], hs[K], ht[K];
-    for (size_t i0 = 0; i0 < m.numVertices(); i0 += K) {
-        const int n = static_cast<int>(std::min<size_t>(K, m.numVertices() - i0));
+    for (size_t i0 = 0; i0 < shared.size(); i0 += K) {
+        const int n = static_cast<int>(std::min<size_t>(K, shared.size() - i0));
         for (int k = 0; k < n; ++k) {
-            s[k] = m.UV[i0 + k].x;
-            t[k] = m.UV[i0 + k].y;
+            s[k] = m.UV[shared[i0 + k]].x;
+            t[k] = m.UV[shared[i0 + k]].y;
         }
         disp.map->sampleGradBatch(s, t, n, h, hs, ht);
         for (int k = 0; k < n; ++k) {
-            int32_t p = m.posId[i0 + k];
-            ++count[p];
+            const int32_t p = m.posId[shared[i0 + k]];
             const float hf = static_cast<float>(h[k]);
             lo[p] = std::min(lo[p], hf);
             hi[p] = std::max(hi[p], hf);
         }
     }
     const float eps = 1e-4f * static_cast<float>(std::max(1e-30, disp.map->maxValue() - disp.map->minValue()));
-    for (size_t i = 0; i < m.numVertices(); ++i) {
-        int32_t p = m.posId[i];
-        seam[i] = count[p] > 1 && hi[p] - lo[p] > eps;
+    for (uint32_t i : shared) {
+        const int32_t p = m.posId[i];
+        seam[i] = hi[p] - lo[p] > eps;
     }
     return seam;
 }
