@@ -188,12 +188,17 @@ struct SampleDensity {
     bool needsUVs() const { return texW > 0; }
     int subdivisions(const glm::dvec2 st[3]) const {
         if (texW <= 0) return minSubdiv;
-        double span = 0;
+        // The longest side in texels: squared lengths compared, one square
+        // root (std::hypot, overflow-safe and slow, was 2% of a preview; a
+        // span beyond 1e150 texels or not finite just gives maxSubdiv).
+        double span2 = 0;
         for (int j = 0; j < 3; ++j) {
-            const glm::dvec2 d = st[(j + 1) % 3] - st[j];
-            span = std::max(span, std::hypot(d.x * texW, d.y * texH));
+            const double dx = (st[(j + 1) % 3].x - st[j].x) * texW, dy = (st[(j + 1) % 3].y - st[j].y) * texH;
+            span2 = std::max(span2, dx * dx + dy * dy);
         }
-        return std::clamp(static_cast<int>(std::ceil(perTexel * span)), minSubdiv, maxSubdiv);
+        const double n = std::ceil(perTexel * std::sqrt(span2));
+        if (!(n < maxSubdiv)) return maxSubdiv;
+        return std::max(static_cast<int>(n), minSubdiv);
     }
     int texW, texH;
     double perTexel;
