@@ -190,7 +190,8 @@ struct SampleDensity {
         if (texW <= 0) return minSubdiv;
         // The longest side in texels: squared lengths compared, one square
         // root (std::hypot, overflow-safe and slow, was 2% of a preview; a
-        // span beyond 1e150 texels or not finite just gives maxSubdiv).
+        // side beyond about 1e154 texels, whose square overflows, or one
+        // that is not finite just gives maxSubdiv).
         double span2 = 0;
         for (int j = 0; j < 3; ++j) {
             const double dx = (st[(j + 1) % 3].x - st[j].x) * texW, dy = (st[(j + 1) % 3].y - st[j].y) * texH;
