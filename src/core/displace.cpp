@@ -129,6 +129,11 @@ struct V3 {
     double x, y, z;
 };
 inline V3 load(const double (*a)[LimitBatch::kMax], int k) { return {a[0][k], a[1][k], a[2][k]}; }
+inline void store(double (*a)[LimitBatch::kMax], int k, V3 v) {
+    a[0][k] = v.x;
+    a[1][k] = v.y;
+    a[2][k] = v.z;
+}
 inline V3 cross(V3 a, V3 b) { return {a.y * b.z - b.y * a.z, a.z * b.x - b.z * a.x, a.x * b.y - b.x * a.y}; }
 inline double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline double length(V3 a) { return std::sqrt(dot(a, a)); }
@@ -219,15 +224,9 @@ SUBDISP_ALWAYS_INLINE void surfaceKernel(const LimitBatch& __restrict s, int n, 
         bad = unless(bad, finite(l));
         bad = unless(bad, finite(r.x + r.y + r.z));
         slow[k] = bad;
-        out.P[0][k] = Pd.x;
-        out.P[1][k] = Pd.y;
-        out.P[2][k] = Pd.z;
-        out.N[0][k] = N.x;
-        out.N[1][k] = N.y;
-        out.N[2][k] = N.z;
-        out.T[0][k] = r.x;
-        out.T[1][k] = r.y;
-        out.T[2][k] = r.z;
+        store(out.P, k, Pd);
+        store(out.N, k, N);
+        store(out.T, k, r);
         out.T[3][k] = w;
         out.uv[0][k] = s.uv[0][k];
         out.uv[1][k] = s.uv[1][k];
@@ -320,12 +319,8 @@ SUBDISP_ALWAYS_INLINE void positionKernel(const PositionBatch& __restrict s, int
         const V3 nrm = Nr * (1.0 / std::sqrt(len2));
         const V3 Pd = ACTIVE ? P + (scale * (h[k] - mid)) * nrm : P;
         slow[k] = bad;
-        out.P[0][k] = Pd.x;
-        out.P[1][k] = Pd.y;
-        out.P[2][k] = Pd.z;
-        out.baseN[0][k] = nrm.x;
-        out.baseN[1][k] = nrm.y;
-        out.baseN[2][k] = nrm.z;
+        store(out.P, k, Pd);
+        store(out.baseN, k, nrm);
     }
 }
 SUBDISP_BATCH_KERNEL void positionKernelDisplaced(const PositionBatch& __restrict s, int n, const double* __restrict h,
