@@ -1,10 +1,15 @@
 // Adaptive tessellation: the measured error meets the tolerance on real
 // models with real height maps, from several views; culling is sound;
 // results are deterministic.
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <random>
+#include <span>
 
 #include "core/accuracy.h"
 #include "core/lod.h"
+#include "core/order_stat.h"
 #include "core/pipeline.h"
 #include "test_support.h"
 
@@ -340,4 +345,103 @@ TEST(Lod, DropModeOmitsCulledFaces) {
         if (b.faceCulled[f]) {
             ASSERT_EQ(b.mesh.faceTriStart[f + 1], b.mesh.faceTriStart[f]);
         }
+}
+
+// The measurement's p99 is counted where the samples lie (kthSmallest over
+// the per-face lists, no copy): the same value std::nth_element gives on
+// their concatenation, for every face and for a mask, on a real model.
+TEST(Lod, SummarizedP99IsTheOrderStatisticOfTheKeptSamples) {
+    LodRun r = prepare(models()[1], models()[1].views[0]);
+    LodOptions o = lod(1.0);
+    o.measure = false;
+    AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, o);
+    const std::vector<uint8_t> seam = seamVertices(a.mesh, r.ps.displacement());
+    const std::vector<uint32_t> off = faceEdgeOffsets(*r.sd);
+    std::vector<FaceError> faces;
+    std::vector<float> edges;
+    std::vector<std::vector<float>> samples;
+    measureFaces(*r.sd, r.ps.displacement(), r.cam, a.mesh, a.rates, seam, MeasureOptions{}, nullptr, faces, off,
+                 edges, &samples);
+    std::vector<uint8_t> odd(faces.size(), 0);
+    for (size_t f = 1; f < odd.size(); f += 2) odd[f] = 1;
+    for (const std::vector<uint8_t>& mask : {std::vector<uint8_t>{}, odd}) {
+        std::vector<float> all;
+        for (size_t f = 0; f < samples.size(); ++f)
+            if (mask.empty() || mask[f]) all.insert(all.end(), samples[f].begin(), samples[f].end());
+        ASSERT_GT(all.size(), 10000u);
+        const size_t k = static_cast<size_t>(std::ceil(0.99 * all.size())) - 1;
+        std::nth_element(all.begin(), all.begin() + k, all.end());
+        EXPECT_EQ(summarize(faces, mask, &samples).p99Px, all[k]) << all.size() << " samples";
+        EXPECT_LT(all[k], *std::max_element(all.begin(), all.end()));  // a p99, not the maximum
+    }
+}
+
+// kthSmallest against std::nth_element, exactly, on values made to be
+// awkward: ties, one value only, zeros of both signs, negatives,
+// subnormals, infinities, every value in one counting bucket (the second
+// pass decides), and parts of every size including empty ones.
+TEST(OrderStat, KthSmallestIsNthElement) {
+    std::mt19937 rng(7);
+    auto check = [&](const std::vector<float>& values, const char* what) {
+        // Random cuts into parts, some empty.
+        std::vector<std::vector<float>> parts(1);
+        for (float x : values) {
+            while (rng() % 7 == 0) parts.emplace_back();
+            parts.back().push_back(x);
+        }
+        auto forEach = [&](auto&& visit) {
+            for (const std::vector<float>& p : parts) visit(std::span<const float>(p));
+        };
+        const size_t n = values.size();
+        for (size_t k : {size_t(0), n - 1, n / 2, quantileRank(n, 0.99), size_t(rng() % n), size_t(rng() % n)}) {
+            std::vector<float> v = values;
+            std::nth_element(v.begin(), v.begin() + k, v.end());
+            EXPECT_EQ(kthSmallest(forEach, k), v[k]) << what << ", k = " << k << " of " << n;
+        }
+    };
+    std::uniform_real_distribution<float> u(0.f, 1000.f);
+    std::vector<float> a(20000);
+    for (float& x : a) x = u(rng);
+    check(a, "uniform");
+    for (float& x : a) x = static_cast<float>(rng() % 5) * 0.25f;
+    check(a, "five values");
+    check(std::vector<float>(777, 3.5f), "one value");
+    for (float& x : a) x = 1.f + std::ldexp(static_cast<float>(rng() % 65536), -23);  // one bucket of keys
+    check(a, "one bucket");
+    for (float& x : a) {
+        const float specials[] = {0.f, -0.f, -2.5f, 1e-42f, -1e-42f, INFINITY, -INFINITY, u(rng), -u(rng)};
+        x = specials[rng() % 9];
+    }
+    check(a, "signs, subnormals, infinities");
+    check({42.f}, "a single value");
+    // Too few values: 0 rather than a read past the counts.
+    EXPECT_EQ(kthSmallest([](auto&& visit) { visit(std::span<const float>()); }, 0), 0.f);
+}
+
+TEST(OrderStat, QuantileRankIsTheCeilingRank) {
+    for (size_t n = 1; n < 5000; ++n) {
+        const size_t want = std::min(n - 1, static_cast<size_t>(std::ceil(0.99 * n)) - 1);
+        ASSERT_EQ(quantileRank(n, 0.99), want) << n;
+    }
+    EXPECT_EQ(quantileRank(1, 0.5), 0u);
+    EXPECT_EQ(quantileRank(10, 1.0), 9u);
+}
+
+// Blocks fill to kBlock before the next begins; every value is visited once,
+// in order.
+TEST(OrderStat, FloatChunksKeepOrderAndBlockSize) {
+    FloatChunks c;
+    const size_t n = 2 * FloatChunks::kBlock + 1234;
+    for (size_t i = 0; i < n; ++i) c.push_back(static_cast<float>(i % 100003));
+    EXPECT_EQ(c.size(), n);
+    size_t seen = 0, parts = 0;
+    bool inOrder = true;
+    c.forEachPart([&](std::span<const float> p) {
+        EXPECT_EQ(p.size(), parts < 2 ? FloatChunks::kBlock : size_t(1234));
+        for (float x : p) inOrder &= x == static_cast<float>(seen++ % 100003);
+        ++parts;
+    });
+    EXPECT_EQ(parts, 3u);
+    EXPECT_EQ(seen, n);
+    EXPECT_TRUE(inOrder);
 }

@@ -2,6 +2,7 @@
 #include <cstring>
 #include <map>
 #include <malloc.h>
+#include <random>
 #include <set>
 
 #include <opensubdiv/bfr/tessellation.h>
@@ -438,6 +439,40 @@ TEST(Tessellator, GrowingRatesCompactTheCacheAndMatchFresh) {
     ASSERT_EQ(a.numVertices(), b.numVertices());
     EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0])));
     EXPECT_LE(inc.cachedPoints(), peak);
+}
+
+// Rates that grow for a random part of the faces at each run (as the
+// adaptive rule's passes do): the pool's blocks end up interleaved, some in
+// place, some moved to the end, and the compaction slides them down over
+// the abandoned space in place. Every run is a fresh tessellation's bits,
+// and the pool shrinks when it compacts.
+TEST(Tessellator, PartlyGrowingRatesCompactInPlaceAndMatchFresh) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    auto sd = test::makeSubdivision(m);
+    Tessellator inc(*sd, Displacement{});
+    TessRates r = uniformRates(*sd, 2);
+    std::mt19937 rng(11);
+    int compactions = 0;
+    size_t before = 0;
+    for (int step = 0; step < 14; ++step) {
+        for (int f = 0; f < sd->numFaces(); ++f)
+            if (rng() % 3 == 0) {
+                r.inner[2 * f] += 1 + rng() % 3;
+                r.inner[2 * f + 1] += 1 + rng() % 2;
+                for (int e : sd->base().GetFaceEdges(f)) r.edge[e] = std::max(r.edge[e], 1 + static_cast<int>(rng() % 12));
+            }
+        const TessMesh& a = inc.run(r);
+        TessMesh b = tessellate(*sd, r, Displacement{});
+        ASSERT_EQ(a.numVertices(), b.numVertices()) << "step " << step;
+        EXPECT_EQ(0, std::memcmp(a.P.data(), b.P.data(), a.P.size() * sizeof(a.P[0]))) << "step " << step;
+        EXPECT_EQ(0, std::memcmp(a.T.data(), b.T.data(), a.T.size() * sizeof(a.T[0]))) << "step " << step;
+        EXPECT_EQ(0, std::memcmp(a.param.data(), b.param.data(), a.param.size() * sizeof(a.param[0])));
+        EXPECT_EQ(a.indices, b.indices) << "step " << step;
+        EXPECT_LE(inc.cachedPoints(), 2 * a.numVertices() + 4096) << "step " << step;
+        compactions += inc.cachedPoints() < before;
+        before = inc.cachedPoints();
+    }
+    EXPECT_GE(compactions, 2);
 }
 
 // The incremental Tessellator reuses what did not change and gives the same

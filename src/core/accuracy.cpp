@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/order_stat.h"
 #include "core/param_space.h"
 #include "core/simd_dispatch.h"
 
@@ -361,6 +362,10 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
                 if (ts.edgeMask & (1u << e)) edgeErr[e] = std::max(edgeErr[e], edgeValue);
         }
         faceOut[f] = fe;
+        // Kept to the end of the rule: without the growth's slack (up to
+        // half of the block; a face's list is refilled in place when the
+        // face is measured again).
+        if (keep && keep->capacity() - keep->size() > keep->size() / 8) keep->shrink_to_fit();
     };
 
     int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
@@ -386,14 +391,17 @@ ErrorStats summarize(const std::vector<FaceError>& faces, const std::vector<uint
         s.trianglesOverTolerance += faces[f].trianglesOver;
     }
     s.meanPx = s.samples ? sum / s.samples : 0.0;
-    std::vector<float> samples;
-    if (faceSamples)
-        for (size_t f = 0; f < faceSamples->size(); ++f)
-            if (faceMask.empty() || faceMask[f]) samples.insert(samples.end(), (*faceSamples)[f].begin(), (*faceSamples)[f].end());
-    if (!samples.empty()) {
-        size_t k = std::min(samples.size() - 1, static_cast<size_t>(std::ceil(0.99 * samples.size())) - 1);
-        std::nth_element(samples.begin(), samples.begin() + k, samples.end());
-        s.p99Px = samples[k];
+    if (faceSamples) {
+        // The p99 of the kept samples, counted where they lie (a copy of
+        // them all for std::nth_element was the largest block of a fine
+        // tessellation's peak memory).
+        auto forEachPart = [&](auto&& visit) {
+            for (size_t f = 0; f < faceSamples->size(); ++f)
+                if (faceMask.empty() || faceMask[f]) visit(std::span<const float>((*faceSamples)[f]));
+        };
+        size_t n = 0;
+        forEachPart([&](std::span<const float> part) { n += part.size(); });
+        if (n) s.p99Px = kthSmallest(forEachPart, quantileRank(n, 0.99));
     }
     return s;
 }
@@ -429,7 +437,7 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
     struct Acc {
         double max = 0, sum = 0, seamMax = 0;
         int64_t n = 0;
-        std::vector<float> samples;
+        FloatChunks samples;  // in blocks: no growth by copying, little slack
     };
     struct Local {
         explicit Local(const Subdivision& sd) : ev(sd) {}
@@ -496,20 +504,21 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
         });
     });
     ErrorStats s;
-    std::vector<float> all;
     double sum = 0;
+    size_t kept = 0;
     for (Acc& a : accs) {
         s.maxPx = std::max(s.maxPx, a.max);
         s.seamMaxPx = std::max(s.seamMaxPx, a.seamMax);
         sum += a.sum;
         s.samples += a.n;
-        all.insert(all.end(), a.samples.begin(), a.samples.end());
+        kept += a.samples.size();
     }
     s.meanPx = s.samples ? sum / s.samples : 0;
-    if (!all.empty()) {
-        size_t k = std::min(all.size() - 1, static_cast<size_t>(std::ceil(0.99 * all.size())) - 1);
-        std::nth_element(all.begin(), all.begin() + k, all.end());
-        s.p99Px = all[k];
+    if (kept) {
+        auto forEachPart = [&](auto&& visit) {
+            for (const Acc& a : accs) a.samples.forEachPart(visit);
+        };
+        s.p99Px = kthSmallest(forEachPart, quantileRank(kept, 0.99));
     }
     return s;
 }

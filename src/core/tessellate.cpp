@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <limits>
 #include <memory>
+#include <new>
+#include <type_traits>
 
 #include <glm/geometric.hpp>
 #include <opensubdiv/bfr/tessellation.h>
@@ -73,16 +77,27 @@ struct VertexData {
 // must grow moves to the end; compact() drops abandoned space when it is
 // more than a third of the pool. Blocks are placed serially (place(), then
 // commit()); the parallel phases only read and write inside them.
+// The array is malloc'ed and grown by realloc: a large one (glibc maps it
+// with mmap) then moves by remapping its pages, so growing neither copies
+// it nor holds the old and the new array at once -- with a std::vector that
+// transient was the largest block of a fine adaptive tessellation's peak
+// memory (the rule grows the pool at every pass).
 template <class T>
 struct Pool {
+    static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
     struct Block {
         uint32_t off = 0, cap = 0;
     };
-    NoInitVector<T> data;
     size_t used = 0;
 
-    T* at(const Block& b) { return data.data() + b.off; }
-    const T* at(const Block& b) const { return data.data() + b.off; }
+    Pool() = default;
+    Pool(const Pool&) = delete;
+    Pool& operator=(const Pool&) = delete;
+    ~Pool() { std::free(data_); }
+
+    size_t size() const { return size_; }  // items allocated
+    T* at(const Block& b) { return data_ + b.off; }
+    const T* at(const Block& b) const { return data_ + b.off; }
     // Makes b hold n items; its content is kept when it already could.
     void place(Block& b, size_t n) {
         if (n <= b.cap) return;
@@ -91,29 +106,50 @@ struct Pool {
         used += n;
     }
     void commit() {
-        if (data.size() >= used) return;
-        data.reserve(used);  // exactly: resize alone would double the capacity
-        data.resize(used);
+        if (size_ < used) reallocate(used);  // exactly: no growth factor
     }
-    // Before any place() of a run: repacks the blocks (every block of the
-    // pool, in the vectors given) when abandoned space is more than a third
-    // of the pool.
+    // Before any place() of a run: when abandoned space is more than a third
+    // of the pool, slides the live blocks (every block of the pool, in the
+    // vectors given) down over it, in address order -- a block's new offset
+    // is never above its old one, so no block is overwritten before it
+    // moves -- and gives the tail back.
     void compact(std::initializer_list<std::vector<Block>*> lists) {
         size_t live = 0;
         for (const std::vector<Block>* v : lists)
             for (const Block& b : *v) live += b.cap;
         if (2 * used <= 3 * live + 8192) return;
-        NoInitVector<T> fresh(live);
-        size_t off = 0;
+        std::vector<Block*> order;
         for (std::vector<Block>* v : lists)
-            for (Block& b : *v) {
-                std::copy(data.begin() + b.off, data.begin() + b.off + b.cap, fresh.begin() + off);
-                b.off = static_cast<uint32_t>(off);
-                off += b.cap;
-            }
-        data.swap(fresh);
+            for (Block& b : *v)
+                if (b.cap) order.push_back(&b);
+        std::sort(order.begin(), order.end(), [](const Block* a, const Block* b) { return a->off < b->off; });
+        size_t off = 0;
+        for (Block* b : order) {
+            if (b->off != off) std::memmove(data_ + off, data_ + b->off, b->cap * sizeof(T));
+            b->off = static_cast<uint32_t>(off);
+            off += b->cap;
+        }
+        for (std::vector<Block>* v : lists)
+            for (Block& b : *v)
+                if (!b.cap) b.off = 0;
         used = live;
+        reallocate(live);
     }
+
+private:
+    void reallocate(size_t n) {
+        if (n == 0) {
+            std::free(data_);
+            data_ = nullptr;
+        } else {
+            void* p = std::realloc(data_, n * sizeof(T));
+            if (!p) throw std::bad_alloc();
+            data_ = static_cast<T*>(p);
+        }
+        size_ = n;
+    }
+    T* data_ = nullptr;
+    size_t size_ = 0;
 };
 
 // Bfr lists a quad's interior points ring by ring, so consecutive points
@@ -422,7 +458,7 @@ struct Tessellator::Impl {
 Tessellator::Tessellator(const Subdivision& sd, const Displacement& disp) : impl_(std::make_unique<Impl>(sd, disp)) {}
 Tessellator::~Tessellator() = default;
 
-size_t Tessellator::cachedPoints() const { return impl_->points.data.size(); }
+size_t Tessellator::cachedPoints() const { return impl_->points.size(); }
 
 void Tessellator::clearCache() {
     Impl& I = *impl_;
