@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The full benchmark sweep behind docs/benchmarks.md and docs/performance.md
-# (not a test: about 25 minutes on two cores, peak memory about 8 GB).
+# (not a test: about 25 minutes on two cores, peak memory about 6 GB).
 #   out/bench/accuracy720/  results.csv/json, plots, summary.md   (subdisp accuracy on benchmarks/accuracy_suite.json)
 #   out/bench/hotpaths.json                                        (Google Benchmark micro-benchmarks)
 #   out/bench/perf_table.md                                        (the ratios of docs/performance.md)

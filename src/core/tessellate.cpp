@@ -84,7 +84,8 @@ struct VertexData {
 // memory (the rule grows the pool at every pass).
 template <class T>
 struct Pool {
-    static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+    static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T> &&
+                  alignof(T) <= alignof(std::max_align_t));  // what malloc gives
     struct Block {
         uint32_t off = 0, cap = 0;
     };
