@@ -565,3 +565,45 @@ TEST(PackVertices, AreTheStreamsRelativeToTheirCentre) {
     EXPECT_EQ(differ, 0u);
     EXPECT_TRUE(packVertices(TessMesh{}).vertices.empty());
 }
+
+// countBoundaryEdges (a counting sort by the lower position id) against a
+// std::map of every undirected side, on tessellations with boundaries,
+// holes, non-manifold edges and seams, and on a hand-made mesh with a side
+// shared by three triangles and a degenerate triangle.
+TEST(Tessellate, BoundaryEdgesAreTheSidesUsedOnce) {
+    auto byMap = [](const TessMesh& m) {
+        std::map<std::pair<int32_t, int32_t>, int> uses;
+        for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
+            for (int k = 0; k < 3; ++k) {
+                const int32_t a = m.posId[m.indices[t + k]], b = m.posId[m.indices[t + (k + 1) % 3]];
+                if (a != b) ++uses[{std::min(a, b), std::max(a, b)}];
+            }
+        int64_t once = 0;
+        for (const auto& [side, n] : uses) once += n == 1;
+        return once;
+    };
+    int withBoundary = 0;
+    for (const char* p : {"/opensubdiv/catmark_hole_test1.obj", "/opensubdiv/catmark_nonman_edges.obj",
+                          "/opensubdiv/catmark_fvar_bound0.obj", "/opensubdiv/catmark_tent.obj",
+                          "/spot/spot_control_mesh.obj"}) {
+        ControlMesh cm = test::loadMesh(std::string(SUBDISP_MODELS) + p);
+        auto sd = test::makeSubdivision(cm);
+        ASSERT_TRUE(sd) << p;
+        for (int rate : {1, 3, 8}) {
+            const TessMesh m = tessellate(*sd, uniformRates(*sd, rate), Displacement{});
+            const int64_t want = byMap(m);
+            EXPECT_EQ(countBoundaryEdges(m), want) << p << " rate " << rate;
+            withBoundary += want > 0;
+        }
+    }
+    EXPECT_GE(withBoundary, 6);  // the open meshes are open at every rate
+    // Positions 0-4: triangles (0,1,2), (1,0,3), (0,1,4) share the side 0-1;
+    // (2,2,3) is degenerate. Sides used once: 1-2, 0-2, 0-3, 1-3, 0-4, 1-4,
+    // and 2-3 twice (the degenerate triangle's two real sides).
+    TessMesh h;
+    h.posId = {0, 1, 2, 3, 4, 2};
+    h.numPositions = 5;
+    h.indices = {0, 1, 2, 1, 0, 3, 0, 1, 4, 2, 5, 3};
+    EXPECT_EQ(byMap(h), 6);
+    EXPECT_EQ(countBoundaryEdges(h), 6);
+}

@@ -16,7 +16,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 namespace subdisp {
@@ -924,22 +923,40 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
 }
 
 int64_t countBoundaryEdges(const TessMesh& m) {
-    std::vector<uint64_t> edges;
-    edges.reserve(m.indices.size());
-    for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
-        for (int k = 0; k < 3; ++k) {
-            uint64_t a = static_cast<uint32_t>(m.posId[m.indices[t + k]]);
-            uint64_t b = static_cast<uint32_t>(m.posId[m.indices[t + (k + 1) % 3]]);
-            if (a == b) continue;  // degenerate triangle side
-            edges.push_back(a < b ? (a << 32) | b : (b << 32) | a);
-        }
-    tbb::parallel_sort(edges.begin(), edges.end());
+    // Every triangle side as (lo, hi) position ids, bucketed by lo with a
+    // counting sort, each bucket's hi values then sorted (a handful: a
+    // vertex's valence); a side found once is on the boundary. Linear, and
+    // 8 B a side, where sorting 64-bit keys took 0.3 s and 92 MB for the
+    // 3.8 M triangles of a 0.25 px tessellation.
+    int32_t nP = m.numPositions;
+    for (int32_t p : m.posId) nP = std::max(nP, p + 1);
+    std::vector<uint32_t> start(static_cast<size_t>(nP) + 1, 0);
+    auto forEachSide = [&](auto&& visit) {
+        for (size_t t = 0; t + 2 < m.indices.size(); t += 3)
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t a = static_cast<uint32_t>(m.posId[m.indices[t + k]]);
+                const uint32_t b = static_cast<uint32_t>(m.posId[m.indices[t + (k + 1) % 3]]);
+                if (a != b) visit(std::min(a, b), std::max(a, b));  // (a == b: a degenerate side)
+            }
+    };
+    forEachSide([&](uint32_t lo, uint32_t) { ++start[lo + 1]; });
+    for (size_t p = 0; p < static_cast<size_t>(nP); ++p) start[p + 1] += start[p];
+    std::vector<uint32_t> hi(start[nP]);
+    {
+        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+        forEachSide([&](uint32_t lo, uint32_t h) { hi[fill[lo]++] = h; });
+    }
     int64_t boundary = 0;
-    for (size_t i = 0; i < edges.size();) {
-        size_t j = i;
-        while (j < edges.size() && edges[j] == edges[i]) ++j;
-        if (j - i == 1) ++boundary;
-        i = j;
+    for (size_t p = 0; p < static_cast<size_t>(nP); ++p) {
+        uint32_t* b = hi.data() + start[p];
+        uint32_t* e = hi.data() + start[p + 1];
+        std::sort(b, e);
+        for (uint32_t* i = b; i != e;) {
+            uint32_t* j = i;
+            while (j != e && *j == *i) ++j;
+            boundary += j - i == 1;
+            i = j;
+        }
     }
     return boundary;
 }
