@@ -925,9 +925,9 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
 int64_t countBoundaryEdges(const TessMesh& m) {
     // Every triangle side as (lo, hi) position ids, bucketed by lo with a
     // counting sort, each bucket's hi values then sorted (a handful: a
-    // vertex's valence); a side found once is on the boundary. Linear, and
-    // 8 B a side, where sorting 64-bit keys took 0.3 s and 92 MB for the
-    // 3.8 M triangles of a 0.25 px tessellation.
+    // vertex's valence); a side found once is on the boundary. Linear, with
+    // 4 B a side and 8 B a position, where sorting 64-bit keys took 0.5 s
+    // of CPU and 92 MB for the 3.8 M triangles of a 0.25 px tessellation.
     int32_t nP = m.numPositions;
     for (int32_t p : m.posId) nP = std::max(nP, p + 1);
     std::vector<uint32_t> start(static_cast<size_t>(nP) + 1, 0);
