@@ -445,3 +445,34 @@ TEST(OrderStat, FloatChunksKeepOrderAndBlockSize) {
     EXPECT_EQ(seen, n);
     EXPECT_TRUE(inOrder);
 }
+
+// The per-face errors a result reports (the viewer's error overlay) are the
+// errors of the mesh it returns: measured again on that mesh -- with the
+// full density after the verified rule, the estimate's sparse one after the
+// preview -- every visible face's maximum comes out the same. The rule's
+// loops measure only what a raise changed and skip measurements nothing
+// reads; a pass skipped where its result is shown would fail here.
+TEST(Lod, ReportedFaceErrorsAreThoseOfTheReturnedMesh) {
+    for (int m : {0, 1})
+        for (bool verified : {true, false}) {
+            LodRun r = prepare(models()[m], models()[m].views[0]);
+            SCOPED_TRACE(std::string(models()[m].mesh) + (verified ? " verified" : " preview"));
+            LodOptions o = lod(1.0);
+            o.measure = verified;
+            o.maxIterations = 3;  // the loops run out: their last raise is what a skip would miss
+            AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, o);
+            MeasureOptions mo;
+            if (!verified) mo.minSubdiv = 3, mo.maxSubdiv = 6;
+            std::vector<float> faceMax;
+            measureError(*r.sd, r.ps.displacement(), r.cam, a.mesh, a.rates, mo, &faceMax);
+            ASSERT_EQ(a.faceErrorPx.size(), faceMax.size());
+            int compared = 0, stale = 0;
+            for (size_t f = 0; f < faceMax.size(); ++f) {
+                if (a.faceCulled[f] || a.mesh.faceTriStart[f + 1] == a.mesh.faceTriStart[f]) continue;
+                ++compared;
+                stale += a.faceErrorPx[f] != faceMax[f];
+            }
+            EXPECT_GT(compared, 100);
+            EXPECT_EQ(stale, 0) << "of " << compared << " faces";
+        }
+}

@@ -343,6 +343,10 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             if (dirty.empty()) break;
             ++R.lod.iterations;
             retessellate();
+            // The verify pass measures every visible face again: the estimate
+            // of the last allowed raise would go unread (the preview keeps it:
+            // its per-face errors are what the viewer's error overlay shows).
+            if (opts.measure && it + 1 == opts.maxIterations) break;
             measure(false, estTarget);
         }
         if (!opts.measure) return;
