@@ -462,7 +462,10 @@ TEST(Lod, ReportedFaceErrorsAreThoseOfTheReturnedMesh) {
             o.maxIterations = 3;  // the loops run out: their last raise is what a skip would miss
             AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, o);
             MeasureOptions mo;
-            if (!verified) mo.minSubdiv = 3, mo.maxSubdiv = 6;
+            if (!verified) {
+                mo.minSubdiv = 3;
+                mo.maxSubdiv = 6;
+            }
             std::vector<float> faceMax;
             measureError(*r.sd, r.ps.displacement(), r.cam, a.mesh, a.rates, mo, &faceMax);
             ASSERT_EQ(a.faceErrorPx.size(), faceMax.size());
