@@ -1,5 +1,8 @@
 // Uniform tessellation: exact counts, watertightness, seams, thread invariance.
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <malloc.h>
 #include <random>
@@ -8,6 +11,7 @@
 #include <opensubdiv/bfr/tessellation.h>
 
 #include "core/gpu_vertex.h"
+#include "core/io_write.h"
 #include "core/image.h"
 #include "core/texture.h"
 #include "core/tessellate.h"
@@ -606,4 +610,42 @@ TEST(Tessellate, BoundaryEdgesAreTheSidesUsedOnce) {
     h.indices = {0, 1, 2, 1, 0, 3, 0, 1, 4, 2, 5, 3};
     EXPECT_EQ(byMap(h), 6);
     EXPECT_EQ(countBoundaryEdges(h), 6);
+}
+
+// The PLY writer fills fixed-size records in parallel: its file is, byte for
+// byte, the header and the records appended field by field in order (the
+// serial writer it replaced), for a patch-level mesh (parameters mapped back
+// to the base faces) large enough to be split across threads.
+TEST(WritePly, FileIsTheRecordsInOrder) {
+    ControlMesh cm = test::loadMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    auto base = test::makeSubdivision(cm);
+    auto sd = Subdivision::refined(*base, 2);
+    ASSERT_TRUE(sd.ok());
+    const Subdivision& s = *sd.value();
+    const TessMesh m = tessellate(s, uniformRates(s, 6), Displacement{});
+    ASSERT_GT(m.numVertices(), 100000u);
+    const std::string path = (std::filesystem::temp_directory_path() / "subdisp_test_write.ply").string();
+    ASSERT_TRUE(writePly(m, path, &s).ok());
+    std::ifstream in(path, std::ios::binary);
+    const std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string want = "ply\nformat binary_little_endian 1.0\ncomment subdisp tessellation\nelement vertex " +
+                       std::to_string(m.numVertices()) +
+                       "\nproperty double x\nproperty double y\nproperty double z\nproperty float nx\n"
+                       "property float ny\nproperty float nz\nproperty float s\nproperty float t\n"
+                       "property int base_face\nproperty double pu\nproperty double pv\nelement face " +
+                       std::to_string(m.numTriangles()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+    auto put = [&](auto v) { want.append(reinterpret_cast<const char*>(&v), sizeof v); };
+    for (size_t i = 0; i < m.numVertices(); ++i) {
+        put(m.P[i].x), put(m.P[i].y), put(m.P[i].z), put(m.N[i].x), put(m.N[i].y), put(m.N[i].z);
+        put(m.UV[i].x), put(m.UV[i].y);
+        const glm::dvec2 uv = s.toBaseParam(m.face[i], glm::dvec2(m.param[i]));
+        put(static_cast<int32_t>(s.baseFaceOf(m.face[i]))), put(uv.x), put(uv.y);
+    }
+    for (size_t t = 0; t < m.numTriangles(); ++t) {
+        put(static_cast<uint8_t>(3));
+        for (int k = 0; k < 3; ++k) put(static_cast<int32_t>(m.indices[3 * t + k]));
+    }
+    ASSERT_EQ(got.size(), want.size());
+    EXPECT_TRUE(got == want);
+    std::filesystem::remove(path);
 }

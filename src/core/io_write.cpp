@@ -1,62 +1,84 @@
 #include "core/io_write.h"
 
+#include <bit>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/no_init.h"
+
 namespace subdisp {
 namespace {
 
-template <class T>
-void put(std::string& buf, T v) {
-    char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));  // little-endian host (x86-64, aarch64)
-    buf.append(b, sizeof(T));
-}
-
-Status writeFile(const std::string& path, const std::string& data) {
+Status writeFile(const std::string& path, const char* data, size_t size) {
     std::ofstream out(path, std::ios::binary);
     if (!out) return makeError(path, "cannot create file (" + std::string(std::strerror(errno)) + ")");
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
+    out.write(data, static_cast<std::streamsize>(size));
     out.close();
     if (!out) return makeError(path, "write failed (disk full?)");
     return okStatus();
+}
+Status writeFile(const std::string& path, const std::string& data) { return writeFile(path, data.data(), data.size()); }
+
+// Stores v at p (little-endian host, x86-64 and aarch64) and returns p past it.
+template <class T>
+char* putAt(char* p, T v) {
+    std::memcpy(p, &v, sizeof(T));
+    return p + sizeof(T);
 }
 
 }  // namespace
 
 Status writePly(const TessMesh& m, const std::string& path, const Subdivision* sd) {
     static_assert(std::endian::native == std::endian::little, "PLY writer assumes a little-endian host");
-    std::string buf;
-    buf.reserve(256 + m.numVertices() * 60 + m.numTriangles() * 13);
-    buf += "ply\nformat binary_little_endian 1.0\ncomment subdisp tessellation\n";
-    buf += "element vertex " + std::to_string(m.numVertices()) + "\n";
-    buf += "property double x\nproperty double y\nproperty double z\n";
-    buf += "property float nx\nproperty float ny\nproperty float nz\n";
-    buf += "property float s\nproperty float t\n";
-    buf += "property int base_face\nproperty double pu\nproperty double pv\n";
-    buf += "element face " + std::to_string(m.numTriangles()) + "\n";
-    buf += "property list uchar int vertex_indices\nend_header\n";
-    for (size_t i = 0; i < m.numVertices(); ++i) {
-        put(buf, m.P[i].x); put(buf, m.P[i].y); put(buf, m.P[i].z);
-        put(buf, m.N[i].x); put(buf, m.N[i].y); put(buf, m.N[i].z);
-        put(buf, m.UV[i].x); put(buf, m.UV[i].y);
-        int32_t f = m.face[i];
-        glm::dvec2 uv(m.param[i]);
-        if (sd && sd->patchLevel() > 0) {
-            uv = sd->toBaseParam(f, uv);
-            f = sd->baseFaceOf(f);
+    std::string header;
+    header += "ply\nformat binary_little_endian 1.0\ncomment subdisp tessellation\n";
+    header += "element vertex " + std::to_string(m.numVertices()) + "\n";
+    header += "property double x\nproperty double y\nproperty double z\n";
+    header += "property float nx\nproperty float ny\nproperty float nz\n";
+    header += "property float s\nproperty float t\n";
+    header += "property int base_face\nproperty double pu\nproperty double pv\n";
+    header += "element face " + std::to_string(m.numTriangles()) + "\n";
+    header += "property list uchar int vertex_indices\nend_header\n";
+    // Fixed-size records, so every vertex and triangle has its place in the
+    // buffer and both loops run in parallel (the writer was a serial append
+    // per field: 0.2 s of a 1.9 M-vertex tessellation's 0.45 s of writing).
+    constexpr size_t kVertex = 3 * 8 + 3 * 4 + 2 * 4 + 4 + 2 * 8, kFace = 1 + 3 * 4;
+    const size_t nv = m.numVertices(), nt = m.numTriangles();
+    NoInitVector<char> buf(header.size() + nv * kVertex + nt * kFace);
+    std::memcpy(buf.data(), header.data(), header.size());
+    char* const vertices = buf.data() + header.size();
+    char* const faces = vertices + nv * kVertex;
+    const bool toBase = sd && sd->patchLevel() > 0;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 8192), [&](const tbb::blocked_range<size_t>& r) {
+        char* p = vertices + r.begin() * kVertex;
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            int32_t f = m.face[i];
+            glm::dvec2 uv(m.param[i]);
+            if (toBase) {
+                uv = sd->toBaseParam(f, uv);
+                f = sd->baseFaceOf(f);
+            }
+            p = putAt(p, m.P[i].x), p = putAt(p, m.P[i].y), p = putAt(p, m.P[i].z);
+            p = putAt(p, m.N[i].x), p = putAt(p, m.N[i].y), p = putAt(p, m.N[i].z);
+            p = putAt(p, m.UV[i].x), p = putAt(p, m.UV[i].y);
+            p = putAt(p, f);
+            p = putAt(p, uv.x), p = putAt(p, uv.y);
         }
-        put(buf, f);
-        put(buf, uv.x); put(buf, uv.y);
-    }
-    for (size_t t = 0; t < m.numTriangles(); ++t) {
-        put(buf, static_cast<uint8_t>(3));
-        for (int k = 0; k < 3; ++k) put(buf, static_cast<int32_t>(m.indices[3 * t + k]));
-    }
-    return writeFile(path, buf);
+    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nt, 16384), [&](const tbb::blocked_range<size_t>& r) {
+        char* p = faces + r.begin() * kFace;
+        for (size_t t = r.begin(); t != r.end(); ++t) {
+            p = putAt(p, static_cast<uint8_t>(3));
+            for (int k = 0; k < 3; ++k) p = putAt(p, static_cast<int32_t>(m.indices[3 * t + k]));
+        }
+    });
+    return writeFile(path, buf.data(), buf.size());
 }
 
 Status writeObj(const TessMesh& m, const std::string& path) {
