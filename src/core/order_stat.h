@@ -37,9 +37,8 @@ inline float floatFromOrderKey(uint32_t k) {
 // count, no copy. NaNs are not values here: they count as the largest.
 template <class ForEachPart>
 float kthSmallest(ForEachPart&& forEachPart, size_t k) {
-    auto count = std::make_unique<std::array<uint64_t, 65536>>();
+    auto count = std::make_unique<std::array<uint64_t, 65536>>();  // value-initialised: zeros
     std::array<uint64_t, 65536>& c = *count;
-    c.fill(0);
     forEachPart([&](std::span<const float> part) {
         for (float x : part) ++c[floatOrderKey(x) >> 16];
     });

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/order_stat.h"
+
 namespace subdisp {
 
 int64_t Mask::count() const {
@@ -124,7 +126,7 @@ SilhouetteMetrics compareSilhouettes(const Mask& a, const Mask& b, const Image* 
         for (const glm::ivec2& p : ea) dists.push_back(db[static_cast<size_t>(p.y) * b.width + p.x]);
         for (const glm::ivec2& p : eb) dists.push_back(da[static_cast<size_t>(p.y) * a.width + p.x]);
         m.hausdorffMaxPx = *std::max_element(dists.begin(), dists.end());
-        size_t k = std::min(dists.size() - 1, static_cast<size_t>(std::ceil(0.95 * dists.size())) - 1);
+        const size_t k = quantileRank(dists.size(), 0.95);
         std::nth_element(dists.begin(), dists.begin() + k, dists.end());
         m.hausdorff95Px = dists[k];
     }
