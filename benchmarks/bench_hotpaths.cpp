@@ -20,6 +20,9 @@
 //                          viewer's preview (estimate loops, packed vertices)
 //   MeasureError         - the independent error measurement (per sample /
 //                          in batches)
+//   P99OfSamples         - the measurement's p99 over its per-face sample
+//                          lists (gathered for std::nth_element / counted in
+//                          place by kthSmallest)
 //   RendererVertices     - the renderer's packed vertices from a finished mesh
 //                          (UV scale estimated from triangles, or analytic)
 //   Memcpy               - write bandwidth of this machine, for the ratio
@@ -27,10 +30,12 @@
 // bytes written per output vertex.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <span>
 #include <string>
 
 #include <glm/trigonometric.hpp>
@@ -40,6 +45,7 @@
 #include "core/accuracy.h"
 #include "core/gpu_vertex.h"
 #include "core/lod.h"
+#include "core/order_stat.h"
 #include "core/pipeline.h"
 
 using namespace subdisp;
@@ -483,6 +489,44 @@ void RendererVertices(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(m.numVertices()));
 }
 BENCHMARK(RendererVertices)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The p99 of the full measurement's kept samples of the default view (one
+// list per face, as the adaptive rule keeps them): /0 gathers them into one
+// vector for std::nth_element, as summarize() did before 2026-12-17's fourth
+// session; /1 counts them where they lie (kthSmallest, what it does now).
+void P99OfSamples(benchmark::State& state) {
+    Fixture& fx = fixture();
+    static const std::vector<std::vector<float>> samples = [&] {
+        const Displacement disp = fx.ps.displacement();
+        std::vector<FaceError> faces;
+        std::vector<float> edges;
+        std::vector<std::vector<float>> s;
+        measureFaces(*fx.sd, disp, fx.cam, fx.adaptive.mesh, fx.adaptive.rates, seamVertices(fx.adaptive.mesh, disp),
+                     MeasureOptions{}, nullptr, faces, faceEdgeOffsets(*fx.sd), edges, &s);
+        return s;
+    }();
+    size_t n = 0;
+    for (const std::vector<float>& f : samples) n += f.size();
+    const size_t k = quantileRank(n, 0.99);
+    float p99 = 0;
+    for (auto _ : state) {
+        if (state.range(0) == 0) {
+            std::vector<float> all;
+            for (const std::vector<float>& f : samples) all.insert(all.end(), f.begin(), f.end());
+            std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(k), all.end());
+            p99 = all[k];
+        } else {
+            p99 = kthSmallest([&](auto&& visit) {
+                for (const std::vector<float>& f : samples) visit(std::span<const float>(f));
+            }, k);
+        }
+        benchmark::DoNotOptimize(p99);
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(n));
+    state.counters["samples"] = static_cast<double>(n);
+    state.counters["p99_px"] = p99;
+}
+BENCHMARK(P99OfSamples)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void Memcpy(benchmark::State& state) {
     const size_t n = 256u << 20;  // 256 MiB, well beyond the caches
