@@ -2,7 +2,7 @@
 # subdisp quick start. On a fresh Debian 12 machine, as root:
 #   ./quickstart.sh demo   install what is missing, build, run the main job on the default scene (-> out/)
 #   ./quickstart.sh test   install what is missing, build, run the whole test suite (ctest)
-# Other verbs: build (set-up only), bench (full benchmark sweep -> docs/), sanitize (ASan+UBSan test run).
+# Other verbs: build (set-up only), bench (full benchmark sweep -> out/bench/; docs/ holds the published copies), sanitize (ASan+UBSan test run).
 set -euo pipefail
 cd "$(dirname "$0")"
 verb="${1:-demo}"
