@@ -649,3 +649,37 @@ TEST(WritePly, FileIsTheRecordsInOrder) {
     EXPECT_TRUE(got == want);
     std::filesystem::remove(path);
 }
+
+// Rates whose mesh 32-bit indices cannot hold are an error before anything
+// is allocated for it: uniform 2^10 on the car (1,578 faces) is about 1.65
+// G vertices and 3.3 G triangles. (It used to wrap the triangle offsets and
+// write past the index array.) The count is the sum of the faces' own
+// counts, so exactly (rate + 1)^2 points and 2 rate^2 triangles per quad.
+TEST(Tessellate, RatesTooLargeToIndexThrowBeforeAllocating) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_car.obj");
+    auto sd = test::makeSubdivision(m);
+    ASSERT_TRUE(sd);
+    int64_t quads = 0;
+    for (int f = 0; f < sd->numFaces(); ++f) quads += sd->base().GetFaceVertices(f).size() == 4;
+    ASSERT_EQ(quads, sd->numFaces());  // the counts below are those of quads
+    const int64_t r = 1024;
+    try {
+        (void)tessellate(*sd, uniformRates(*sd, static_cast<int>(r)), Displacement{});
+        FAIL() << "no exception";
+    } catch (const TessellationTooLarge& e) {
+        const std::string want = "about " + std::to_string(quads * (r + 1) * (r + 1)) + " vertices and " +
+                                 std::to_string(quads * 2 * r * r) + " triangles";
+        EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+    // The same rates through a Tessellator that holds a tessellation: it
+    // throws before changing anything, so its next run is still exact
+    // (incremental from rate 2 to 3, against a fresh one).
+    Tessellator t(*sd, Displacement{});
+    (void)t.run(uniformRates(*sd, 2));
+    EXPECT_THROW(t.run(uniformRates(*sd, static_cast<int>(r))), TessellationTooLarge);
+    const TessMesh& ok = t.run(uniformRates(*sd, 3));
+    const TessMesh fresh = tessellate(*sd, uniformRates(*sd, 3), Displacement{});
+    EXPECT_EQ(ok.numVertices(), fresh.numVertices());
+    EXPECT_EQ(ok.indices, fresh.indices);
+    EXPECT_EQ(0, std::memcmp(ok.P.data(), fresh.P.data(), ok.P.size() * sizeof(ok.P[0])));
+}

@@ -1,4 +1,5 @@
 #include "core/image.h"
+#include "core/input_file.h"
 
 #include <cmath>
 #include <cstdio>
@@ -124,7 +125,7 @@ Status checkImageHeader(const std::string& path) {
 }
 
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
-    if (!std::filesystem::exists(path)) return makeError(path, "no such file");
+    if (Status s = checkInputFile(path); !s) return s.error();
     if (Status s = checkImageHeader(path); !s) return s.error();
     LibpngErrorFilter quiet(opts.quietDecoders);
     // Values as stored: without this OIIO premultiplies colour by alpha when

@@ -1,4 +1,5 @@
 #include "core/io_mesh.h"
+#include "core/input_file.h"
 
 #include <algorithm>
 #include <cctype>
@@ -291,9 +292,9 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
 
 Result<LoadedMesh> readMesh(const std::string& path, const MeshReadOptions& opts) {
     std::string ext = lowerExt(path);
+    if (Status s = checkInputFile(path); !s) return s.error();
     if (ext == ".obj") return readObj(path, opts);
     if (ext == ".ply" || ext == ".off") return readOpenMesh(path, opts);
-    if (!std::filesystem::exists(path)) return makeError(path, "no such file");
     return makeError(path, "unknown mesh format '" + ext + "' (expected .obj, .ply or .off)");
 }
 

@@ -13,7 +13,6 @@
 #include "core/no_init.h"
 
 namespace subdisp {
-namespace {
 
 Status writeFile(const std::string& path, const char* data, size_t size) {
     std::ofstream out(path, std::ios::binary);
@@ -23,7 +22,8 @@ Status writeFile(const std::string& path, const char* data, size_t size) {
     if (!out) return makeError(path, "write failed (disk full?)");
     return okStatus();
 }
-Status writeFile(const std::string& path, const std::string& data) { return writeFile(path, data.data(), data.size()); }
+
+namespace {
 
 // Stores v at p (little-endian host, x86-64 and aarch64) and returns p past it.
 template <class T>

@@ -19,6 +19,13 @@
 
 namespace subdisp {
 
+// Writes `data` to `path` (created or truncated), checking the stream after
+// the close: a failed flush (disk full, /dev/full) is an error, not success.
+Status writeFile(const std::string& path, const char* data, size_t size);
+inline Status writeFile(const std::string& path, const std::string& data) {
+    return writeFile(path, data.data(), data.size());
+}
+
 // `sd` is the Subdivision the mesh was tessellated from: base_face/pu/pv are
 // mapped back to the user's control mesh when it is a refined cage.
 Status writePly(const TessMesh& mesh, const std::string& path, const Subdivision* sd = nullptr);

@@ -1,4 +1,5 @@
 #include "core/scene.h"
+#include "core/input_file.h"
 
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,7 @@ struct Reader {
 }  // namespace
 
 Result<Scene> loadScene(const std::string& path) {
+    if (Status s = checkInputFile(path); !s) return s.error();
     std::ifstream in(path);
     if (!in) return makeError(path, fs::exists(path) ? "cannot open scene file" : "no such file");
     json j;

@@ -9,6 +9,8 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include <glm/geometric.hpp>
@@ -101,6 +103,7 @@ struct Pool {
     // Makes b hold n items; its content is kept when it already could.
     void place(Block& b, size_t n) {
         if (n <= b.cap) return;
+        if (used + n > UINT32_MAX) throw std::length_error("tessellation too large: its cache would hold more than 2^32 items");
         b.off = static_cast<uint32_t>(used);
         b.cap = static_cast<uint32_t>(n);
         used += n;
@@ -455,6 +458,11 @@ struct Tessellator::Impl {
     }
 };
 
+TessellationTooLarge::TessellationTooLarge(int64_t vertices, int64_t triangles)
+    : std::length_error("tessellation too large: about " + std::to_string(vertices) + " vertices and " +
+                        std::to_string(triangles) + " triangles, more than the " + std::to_string(kMaxTessVertices) +
+                        " a mesh can index (lower the rates)") {}
+
 Tessellator::Tessellator(const Subdivision& sd, const Displacement& disp) : impl_(std::make_unique<Impl>(sd, disp)) {}
 Tessellator::~Tessellator() = default;
 
@@ -516,6 +524,27 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         int nb = 0, ni = 0, nt = 0;
     };
     std::vector<Counts> counts(nF);  // of the faces whose interior is (re)evaluated
+    // The counts first, and their sums in 64 bits: rates a mesh cannot index
+    // (2^31 vertices or triangles: uniform 2^10 on the car) are an error,
+    // thrown before anything is placed or allocated, so the Tessellator is
+    // left as it was (an overflowed size would have been writes past the end).
+    int64_t vertexBound = 0, triangleSum = 0;
+    for (int f = 0; f < nF; ++f) {
+        if (interiorWork[f]) {
+            Bfr::Tessellation tess(sd.factory().GetFaceParameterization(f), newLen[f], newSig.data() + I.sigOff(f),
+                                   topts);
+            Counts& c = counts[f];
+            c.nb = tess.GetNumBoundaryCoords();
+            c.ni = tess.GetNumCoords() - c.nb;
+            c.nt = tess.GetNumFacets();
+        }
+        if (!sd.faceHasLimit(f) || dropped(f)) continue;
+        const Counts c = interiorWork[f] ? counts[f] : Counts{I.faces[f].nb, I.faces[f].ni, I.faces[f].nt};
+        vertexBound += static_cast<int64_t>(c.nb) + c.ni;  // borders counted by both sides: an upper bound
+        triangleSum += c.nt;
+    }
+    if (vertexBound > kMaxTessVertices || triangleSum > kMaxTessVertices)
+        throw TessellationTooLarge(vertexBound, triangleSum);
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;
         auto fe = L.GetFaceEdges(f);
@@ -526,12 +555,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             if (sideWork[f] && side >= 0 && I.sideRate[side] != r) I.points.place(I.sidePts[side], r - 1);
         }
         if (interiorWork[f]) {
-            Bfr::Tessellation tess(sd.factory().GetFaceParameterization(f), newLen[f], newSig.data() + I.sigOff(f),
-                                   topts);
-            Counts& c = counts[f];
-            c.nb = tess.GetNumBoundaryCoords();
-            c.ni = tess.GetNumCoords() - c.nb;
-            c.nt = tess.GetNumFacets();
+            const Counts& c = counts[f];
             // A one-shot run caches neither (interiors and triangles go
             // straight into the output): no fresh pool pages to fault in.
             if (!I.oneShot) {

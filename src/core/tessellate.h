@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -101,6 +102,15 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
 // -- e.g. the faces whose rates a camera move or a refinement pass altered.
 // The output is bit-identical to tessellate() with the same rates.
 // Not thread-safe; run() itself uses opts.threads workers.
+// Thrown by Tessellator::run() and tessellate() for rates whose mesh cannot
+// be indexed (more than kMaxTessVertices vertices or triangles; 32-bit
+// indices) -- before anything is placed or allocated for it: a Tessellator
+// that threw is as it was before the call.
+constexpr int64_t kMaxTessVertices = INT32_MAX;
+struct TessellationTooLarge : std::length_error {
+    TessellationTooLarge(int64_t vertices, int64_t triangles);
+};
+
 class Tessellator {
 public:
     Tessellator(const Subdivision& sd, const Displacement& disp);

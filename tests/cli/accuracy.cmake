@@ -7,3 +7,20 @@ add_test(NAME cli.accuracy_quick
 set_tests_properties(cli.accuracy_quick PROPERTIES TIMEOUT 600)
 subdisp_cli_error(accuracy_no_input "accuracy: give --suite FILE or --scene FILE" ${SUBDISP_CLI} accuracy)
 subdisp_cli_error(accuracy_missing_suite "nope\\.json: no such file" ${SUBDISP_CLI} accuracy --suite ${SUBDISP_TEST_DATA}/nope.json)
+
+# The suite file by its types: a wrong type or an unknown key (a misspelt
+# "eyes" would silently give the default camera) is one line, exit code 1.
+subdisp_cli_error(accuracy_suite_fov_string "suite_fov_string\\.json: 'scenes\\[0\\]\\.views\\[0\\]\\.fov' must be a number"
+                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_fov_string.json)
+subdisp_cli_error(accuracy_suite_unknown_key "suite_unknown_key\\.json: unknown key 'scenes\\[0\\]\\.views\\[0\\]\\.eyes'"
+                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_unknown_key.json)
+subdisp_cli_error(accuracy_suite_view_number "suite_view_number\\.json: scenes\\[0\\]\\.views\\[0\\] must be an object"
+                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_view_number.json)
+subdisp_cli_error(accuracy_suite_directory "^subdisp: .*bad: is a directory, not a file$" ${SUBDISP_CLI} accuracy --suite ${BAD})
+subdisp_cli_error(accuracy_tolerance_nan "^subdisp: --tolerances: 'nan' is not a finite number"
+                  ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --tolerances 1,nan)
+subdisp_cli_error(accuracy_dicing_zero "^subdisp: --dicing: 0 is outside \\[0.01, 1e\\+06\\]"
+                  ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --dicing 0)
+add_test(NAME cli.accuracy_csv_quotes_names
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_csv.py ${SUBDISP_CLI}
+                 ${SUBDISP_TEST_DATA}/suite/quoted_names.json ${CMAKE_BINARY_DIR}/cli_accuracy_quoted)

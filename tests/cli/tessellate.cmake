@@ -28,3 +28,27 @@ add_test(NAME cli.top_help COMMAND ${EXPECT} 0 "tessellate" -- ${SUBDISP_CLI} --
 add_test(NAME cli.tessellate_closed_uniform3
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_tessellate.sh ${SUBDISP_CLI}
                  ${SUBDISP_MODELS}/spot/spot_control_mesh.obj ${CMAKE_BINARY_DIR}/cli_out)
+
+# Input that is not a regular file, settings past what a mesh can index or
+# memory can hold, and floating-point flags that are not finite numbers (CLI11's
+# own range checks let NaN through): one line and exit code 1, never a signal.
+subdisp_cli_error(scene_is_directory "^subdisp: .*: is a directory, not a file$" ${SUBDISP_CLI} tessellate --scene ${BAD})
+subdisp_cli_error(mesh_is_directory "^subdisp: .*bad: is a directory, not a file$" ${SUBDISP_CLI} tessellate --mesh ${BAD})
+subdisp_cli_error(mesh_is_device "^subdisp: /dev/null: is not a regular file$" ${SUBDISP_CLI} tessellate --mesh /dev/null)
+subdisp_cli_error(height_is_directory "^subdisp: .*bad: is a directory, not a file$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --height ${BAD} --height-scale 0.1)
+subdisp_cli_error(too_large_to_index
+                  "^subdisp: .*catmark_car\\.obj: tessellation too large: about 1654734375 vertices and 3303014400 triangles, more than the 2147483647"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_car.obj --uniform 10 --no-measure)
+if(NOT SUBDISP_SANITIZE)  # ASan reserves terabytes of address space: no ulimit -v under it
+  subdisp_cli_error(out_of_memory "^subdisp: .*catmark_car\\.obj: out of memory"
+                    /bin/sh -c "ulimit -v 3000000 && exec \"$0\" tessellate --mesh \"$1\" --uniform 8 --no-measure"
+                    ${SUBDISP_CLI} ${SUBDISP_MODELS}/opensubdiv/catmark_car.obj)
+endif()
+foreach(flag_value "tolerance;nan" "tolerance;-1" "silhouette-factor;nan" "height-scale;inf" "uv-scale;nan,1" "fov;nan")
+  list(GET flag_value 0 flag)
+  list(GET flag_value 1 value)
+  string(REPLACE "," "_" tname "${flag}_${value}")
+  subdisp_cli_error(flag_${tname} "^subdisp: --${flag}: .*(is not a finite number|is not > 0)"
+                    ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --${flag} ${value})
+endforeach()

@@ -37,7 +37,7 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
         ->check(CLI::IsMember({"cpu", "gpu"}));
     app.add_option("--gpu-edge-px", a.gpuEdgePx,
                    "gpu backend: target length of the tessellated edges in pixels (default 2)")
-        ->check(CLI::Range(0.25, 64.0));
+        ->check(cli::finiteRange(0.25, 64.0));
     app.add_flag("--freeze", a.freeze, "Freeze the LOD at the initial camera (the view can move; the frustum is drawn)");
     app.add_flag("--no-preview", a.noPreview,
                  "While the camera moves, still run the full error measurement (default: an unmeasured estimate "
@@ -50,9 +50,9 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
     app.add_option("--frames", a.frames,
                    "Scripted mode: draw N frames and exit (the last one waits for the tessellation of its camera)")
         ->check(CLI::Range(1, 100000));
-    app.add_option("--orbit", a.orbit, "Scripted mode: orbit by DEG degrees of yaw per frame");
+    app.add_option("--orbit", a.orbit, "Scripted mode: orbit by DEG degrees of yaw per frame")->check(cli::finiteRange(-360, 360));
     app.add_option("--zoom", a.zoom, "Scripted mode: multiply the camera distance by F per frame (> 1 moves away)")
-        ->check(CLI::PositiveNumber);
+        ->check(cli::finitePositive(1e3));
     app.add_option("--resize", a.resize, "Scripted mode: resize the window to WxH after the first frame");
     app.add_flag("--sync", a.sync,
                  "Scripted mode: every frame waits for the tessellation of its camera (to measure each camera "

@@ -20,6 +20,8 @@
 #include "core/accuracy.h"
 #include "core/baselines.h"
 #include "core/hausdorff.h"
+#include "core/input_file.h"
+#include "core/io_write.h"
 #include "core/lod.h"
 #include "core/pipeline.h"
 #include "options.h"
@@ -30,6 +32,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+
+// A CSV field (RFC 4180): quoted, with its quotes doubled, when it holds a
+// comma, a quote or a line break (scene and view names are the user's).
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+}
 using Clock = std::chrono::steady_clock;
 
 struct AccuracyArgs {
@@ -77,44 +88,82 @@ size_t meshBytes(const TessMesh& m) {
 }
 
 Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
+    if (Status s = checkInputFile(path); !s) return s.error();
     std::ifstream in(path);
-    if (!in) return makeError(path, fs::exists(path) ? "cannot open suite file" : "no such file");
+    if (!in) return makeError(path, "cannot open suite file");
     json j;
     try {
         j = json::parse(in, nullptr, true, true);
     } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-        return makeError(path, std::string("invalid JSON: ") + e.what());
+        std::string w = e.what();
+        size_t p = w.find("] ");
+        return makeError(path, "invalid JSON: " + (p == std::string::npos ? w : w.substr(p + 2)));
     }
-    std::vector<SceneSpec> out;
-    if (!j.contains("scenes") || !j["scenes"].is_array()) return makeError(path, "suite needs a 'scenes' array");
+    // Every field by its type, and no unknown key (a misspelt "eyes" would
+    // otherwise fall back to the default camera without a word).
+    auto keys = [&](const json& o, const std::string& where, std::initializer_list<const char*> allowed) -> Status {
+        if (!o.is_object()) return makeError(path, where + " must be an object");
+        for (auto it = o.begin(); it != o.end(); ++it)
+            if (std::find_if(allowed.begin(), allowed.end(), [&](const char* k) { return it.key() == k; }) ==
+                allowed.end())
+                return makeError(path, "unknown key '" + where + "." + it.key() + "'");
+        return okStatus();
+    };
+    auto str = [&](const json& o, const char* key, std::string& out, const std::string& where) -> Status {
+        if (!o.contains(key)) return okStatus();
+        if (!o[key].is_string()) return makeError(path, "'" + where + "." + key + "' must be a string");
+        out = o[key].get<std::string>();
+        return okStatus();
+    };
+    auto v3 = [&](const json& o, const char* key, glm::dvec3& out, const std::string& where) -> Status {
+        const json& a = o[key];
+        if (!a.is_array() || a.size() != 3) return makeError(path, "'" + where + "." + key + "' must be [x, y, z]");
+        for (int i = 0; i < 3; ++i) {
+            if (!a[i].is_number()) return makeError(path, "'" + where + "." + key + "' must be [x, y, z]");
+            out[i] = a[i].get<double>();
+            if (!std::isfinite(out[i])) return makeError(path, "'" + where + "." + key + "' is not finite");
+        }
+        return okStatus();
+    };
+    if (Status s = keys(j, "suite", {"scenes", "description"}); !s) return s.error();
+    if (!j.contains("scenes") || !j["scenes"].is_array() || j["scenes"].empty())
+        return makeError(path, "suite needs a non-empty 'scenes' array");
     std::error_code ec;  // absolute() throws when the working directory is gone
     fs::path abs = fs::absolute(path, ec);
     fs::path dir = (ec ? fs::path(path) : abs).parent_path();
-    auto v3 = [](const json& a, glm::dvec3& o) {
-        if (!a.is_array() || a.size() != 3) return false;
-        for (int i = 0; i < 3; ++i) {
-            if (!a[i].is_number()) return false;
-            o[i] = a[i].get<double>();
-        }
-        return true;
-    };
-    for (const json& s : j["scenes"]) {
+    std::vector<SceneSpec> out;
+    for (size_t si = 0; si < j["scenes"].size(); ++si) {
+        const json& s = j["scenes"][si];
+        const std::string where = "scenes[" + std::to_string(si) + "]";
+        if (Status st = keys(s, where, {"name", "scene", "views"}); !st) return st.error();
         SceneSpec sc;
-        if (!s.contains("scene") || !s["scene"].is_string()) return makeError(path, "each scene needs a 'scene' path");
+        if (!s.contains("scene") || !s["scene"].is_string()) return makeError(path, where + " needs a 'scene' path");
         sc.path = (dir / s["scene"].get<std::string>()).lexically_normal().string();
-        sc.name = s.value("name", fs::path(sc.path).stem().string());
+        sc.name = fs::path(sc.path).stem().string();
+        if (Status st = str(s, "name", sc.name, where); !st) return st.error();
         if (!s.contains("views") || !s["views"].is_array() || s["views"].empty())
             return makeError(path, "scene '" + sc.name + "' needs a non-empty 'views' array");
-        for (const json& v : s["views"]) {
+        for (size_t vi = 0; vi < s["views"].size(); ++vi) {
+            const json& v = s["views"][vi];
+            const std::string vw = where + ".views[" + std::to_string(vi) + "]";
+            if (Status st = keys(v, vw, {"name", "eye", "target", "up", "fov"}); !st) return st.error();
             ViewSpec vs;
-            vs.name = v.value("name", "view" + std::to_string(sc.views.size()));
+            vs.name = "view" + std::to_string(sc.views.size());
+            if (Status st = str(v, "name", vs.name, vw); !st) return st.error();
             if (v.contains("eye") || v.contains("target")) {
-                if (!v.contains("eye") || !v.contains("target") || !v3(v["eye"], vs.eye) || !v3(v["target"], vs.target))
-                    return makeError(path, "view '" + vs.name + "' needs 'eye' and 'target' as [x,y,z]");
-                if (v.contains("up") && !v3(v["up"], vs.up)) return makeError(path, "view '" + vs.name + "': bad 'up'");
+                if (!v.contains("eye") || !v.contains("target"))
+                    return makeError(path, "view '" + vs.name + "' needs both 'eye' and 'target'");
+                if (Status st = v3(v, "eye", vs.eye, vw); !st) return st.error();
+                if (Status st = v3(v, "target", vs.target, vw); !st) return st.error();
+                if (v.contains("up"))
+                    if (Status st = v3(v, "up", vs.up, vw); !st) return st.error();
                 vs.hasCamera = true;
             }
-            vs.fov = v.value("fov", 40.0);
+            if (v.contains("fov")) {
+                if (!v["fov"].is_number()) return makeError(path, "'" + vw + ".fov' must be a number");
+                vs.fov = v["fov"].get<double>();
+                if (!(vs.fov > 0 && vs.fov < 180)) return makeError(path, "'" + vw + ".fov' is outside (0, 180) degrees");
+            }
             sc.views.push_back(vs);
         }
         out.push_back(sc);
@@ -171,23 +220,30 @@ Runner addAccuracy(CLI::App& app) {
     app.add_option("--out", a->out, "Output directory for results.csv / results.json")->capture_default_str();
     app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
     app.add_option("--reps", a->reps, "Repetitions per timing (median reported)")->check(CLI::Range(1, 100))->capture_default_str();
-    app.add_option("--max-vertices", a->maxVertices, "Stop uniform levels beyond this many vertices")->capture_default_str();
+    app.add_option("--max-vertices", a->maxVertices, "Stop uniform levels beyond this many vertices")
+        ->check(finitePositive(1e12))
+        ->capture_default_str();
     app.add_option("--far-max-vertices", a->farMaxVertices,
                    "Stop Far uniform + Limit levels beyond this many vertices (they are there for speed; their error "
                    "equals uniform's)")
+        ->check(finitePositive(1e12))
         ->capture_default_str();
     app.add_option("--reference-vertices", a->referenceVertices,
                    "Vertex budget of the dense uniform reference for the Hausdorff distance")
+        ->check(finitePositive(1e12))
         ->capture_default_str();
     app.add_option("--hausdorff-samples", a->hausdorffSamples, "Random surface samples per Hausdorff direction (0 = skip)")
         ->capture_default_str();
-    app.add_option("--tolerances", a->tolerances, "Adaptive tolerances in px")->delimiter(',');
-    app.add_option("--dicing", a->dicing, "Edge-length dicing rates in px")->delimiter(',');
+    app.add_option("--tolerances", a->tolerances, "Adaptive tolerances in px")->delimiter(',')->check(finitePositive(1e6));
+    app.add_option("--dicing", a->dicing, "Edge-length dicing rates in px (at least 0.01)")
+        ->delimiter(',')
+        ->check(finiteRange(0.01, 1e6));
     app.add_flag("--quick", a->quick, "Small, fast configuration (for the test suite)");
     app.add_flag("--plots", a->plots, "Also draw PNG plots with scripts/plot_accuracy.py (matplotlib)");
     return [a]() -> int {
         std::vector<SceneSpec> suite;
         if (!a->suite.empty()) {
+            currentInput() = a->suite;
             auto s = readSuite(a->suite);
             if (!s) return fail(s.error().message);
             suite = s.value();
@@ -403,31 +459,27 @@ Runner addAccuracy(CLI::App& app) {
 
         // ---- write results ----
         const std::string csvPath = (fs::path(a->out) / "results.csv").string();
-        std::ofstream csv(csvPath);
-        if (!csv) return fail(csvPath + ": cannot create file");
-        csv << "scene,view,method,param,vertices,triangles,tess_ms,rule_ms,threads,mesh_mb,peak_rss_mb,max_error_px,"
+        std::string csv;
+        csv += "scene,view,method,param,vertices,triangles,tess_ms,rule_ms,threads,mesh_mb,peak_rss_mb,max_error_px,"
                "mean_error_px,p99_error_px,seam_max_error_px,hausdorff_rel,hausdorff_in_view_rel,faces_culled,"
                "faces_at_max_rate\n";
         json all = json::array();
         for (const Row& r : rows) {
-            char line[512];
-            std::snprintf(line, sizeof line,
-                          "%s,%s,%s,%g,%zu,%zu,%.3f,%.3f,%d,%.3f,%.1f,%.5f,%.5f,%.5f,%.5f,%.3e,%.3e,%d,%d\n",
-                          r.scene.c_str(), r.view.c_str(), r.method.c_str(), r.param, r.vertices, r.triangles, r.tessMs,
-                          r.ruleMs, threads, r.meshMb, r.rssMb, r.err.maxPx, r.err.meanPx, r.err.p99Px, r.err.seamMaxPx,
-                          r.hausdorff, r.hausdorffInView, r.culled, r.atCap);
-            csv << line;
+            char numbers[512];
+            std::snprintf(numbers, sizeof numbers,
+                          "%g,%zu,%zu,%.3f,%.3f,%d,%.3f,%.1f,%.5f,%.5f,%.5f,%.5f,%.3e,%.3e,%d,%d\n", r.param,
+                          r.vertices, r.triangles, r.tessMs, r.ruleMs, threads, r.meshMb, r.rssMb, r.err.maxPx,
+                          r.err.meanPx, r.err.p99Px, r.err.seamMaxPx, r.hausdorff, r.hausdorffInView, r.culled, r.atCap);
+            csv += csvField(r.scene) + "," + csvField(r.view) + "," + r.method + "," + numbers;
             all.push_back(rowJson(r, threads));
             // One stable line per case on stdout (STYLE.md §10).
             std::printf("%-8s %-10s %-12s %6g %10zu vertices %10.3f px max %9.2f ms\n", r.scene.c_str(), r.view.c_str(),
                         r.method.c_str(), r.param, r.vertices, r.err.maxPx, r.tessMs);
         }
-        csv.close();
+        if (Status s = writeFile(csvPath, csv); !s) return fail(s.error().message);
         const std::string jsonPath = (fs::path(a->out) / "results.json").string();
-        std::ofstream js(jsonPath);
-        if (!js) return fail(jsonPath + ": cannot create file");
-        js << json{{"threads", threads}, {"reps", a->reps}, {"rows", all}}.dump(1) << "\n";
-        js.close();
+        if (Status s = writeFile(jsonPath, json{{"threads", threads}, {"reps", a->reps}, {"rows", all}}.dump(1) + "\n"); !s)
+            return fail(s.error().message);
         std::printf("subdisp: wrote %s and %s (%zu rows)\n", csvPath.c_str(), jsonPath.c_str(), rows.size());
         if (a->plots) {
             fs::path script = fs::path(SUBDISP_SOURCE_DIR_STR) / "scripts" / "plot_accuracy.py";

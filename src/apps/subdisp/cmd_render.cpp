@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "core/io_write.h"
 #include "core/lod.h"
 #include "core/pipeline.h"
 #include "options.h"
@@ -99,7 +100,7 @@ Runner addRender(CLI::App& app) {
                    "with the same tolerance)")
         ->check(CLI::Range(1, 4096));
     app.add_option("--exposure", a->exposure, "Multiplies the linear colour before encoding (default 1)")
-        ->check(CLI::PositiveNumber);
+        ->check(finitePositive(1e6));
     app.add_option("--stats", a->stats, "Write timings and counts as JSON");
     app.add_option("--backend", a->backend,
                    "cpu: subdisp's adaptive tessellation (default); gpu: hardware tessellation of OpenSubdiv's\n"
@@ -108,7 +109,7 @@ Runner addRender(CLI::App& app) {
         ->check(CLI::IsMember({"cpu", "gpu"}))
         ->capture_default_str();
     app.add_option("--gpu-edge-px", a->gpuEdgePx, "gpu backend: target tessellated edge length on screen, pixels")
-        ->check(CLI::Range(0.25, 256.0))
+        ->check(finiteRange(0.25, 256.0))
         ->capture_default_str();
 
     return [a]() -> int {
@@ -268,9 +269,7 @@ Runner addRender(CLI::App& app) {
             j["total_ms"] = totalMs;
             j["gl_renderer"] = (*ctx)->info().renderer;
             j["out"] = a->out;
-            std::ofstream f(a->stats);
-            if (!f) return fail(a->stats + ": cannot create file");
-            f << j.dump(2) << "\n";
+            if (Status s = writeFile(a->stats, j.dump(2) + "\n"); !s) return fail(s.error().message);
         }
         return 0;
     };

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "core/io_write.h"
 #include "core/pipeline.h"
 #include "core/silhouette.h"
 #include "options.h"
@@ -156,12 +157,12 @@ Runner addSilhouette(CLI::App& app) {
     app.add_flag("--no-extra-views", a->noExtraViews, "Without the grazing and close-up views");
     app.add_option("--reference-factor", a->referenceFactor,
                    "Reference tolerance = tolerance / this factor (default 4)")
-        ->check(CLI::Range(1.0, 64.0));
+        ->check(finiteRange(1.0, 64.0));
     app.add_option("--methods", a->methods, "Methods to compare (displaced, pom, steep, offset, normal, gpu)")
         ->delimiter(',')
         ->check(CLI::IsMember({"displaced", "pom", "steep", "offset", "normal", "gpu"}));
     app.add_option("--gpu-edge-px", a->gpuEdgePx, "gpu method: target tessellated edge length on screen, pixels")
-        ->check(CLI::Range(0.25, 256.0))
+        ->check(finiteRange(0.25, 256.0))
         ->capture_default_str();
     app.add_option("--gpu-isolation", a->gpuIsolation, "gpu method: adaptive isolation level of the patches")
         ->check(CLI::Range(1, 10))
@@ -411,12 +412,9 @@ Runner addSilhouette(CLI::App& app) {
         report["views"] = rows;
         report["total_ms"] = msSince(t0);
         {
-            std::ofstream jf(fs::path(a->out) / "report.json");
-            if (!jf) return fail(a->out + "/report.json: cannot create file");
-            jf << report.dump(2) << "\n";
-            std::ofstream cf(fs::path(a->out) / "report.csv");
-            if (!cf) return fail(a->out + "/report.csv: cannot create file");
-            cf << csv;
+            if (Status s = writeFile((fs::path(a->out) / "report.json").string(), report.dump(2) + "\n"); !s)
+                return fail(s.error().message);
+            if (Status s = writeFile((fs::path(a->out) / "report.csv").string(), csv); !s) return fail(s.error().message);
         }
         // Summary table.
         std::printf("%-10s %-10s %9s %9s %9s %9s %9s %10s\n", "view", "method", "IoU", "symdiff", "haus px", "haus95",

@@ -144,10 +144,7 @@ Runner addTessellate(CLI::App& app) {
                         {"faces_without_limit", S.facesWithoutLimit}, {"uv_seam_edges", S.uvSeamEdges},
                         {"max_valence", S.maxValence}};
         if (!a->stats.empty()) {
-            std::ofstream f(a->stats);
-            if (!f) return fail(a->stats + ": cannot create file");
-            f << j.dump(2) << "\n";
-            if (!f) return fail(a->stats + ": write failed");
+            if (Status s = writeFile(a->stats, j.dump(2) + "\n"); !s) return fail(s.error().message);
         }
         std::printf("%s: %s, %zu vertices, %zu triangles, %lld boundary edges (%s)", ps->scene.mesh.c_str(),
                     uniform ? ("uniform L" + std::to_string(a->uniform)).c_str() : "adaptive", tm.numVertices(),

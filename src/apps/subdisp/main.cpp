@@ -2,6 +2,8 @@
 // A thin main: parse arguments, run the chosen subcommand from the library.
 #include <cstdio>
 #include <iostream>
+#include <new>
+#include <stdexcept>
 #include <vector>
 
 #include "commands.h"
@@ -41,6 +43,19 @@ int main(int argc, char** argv) {
 #endif
     if (std::optional<int> code = subdisp::cli::parseCommandLine(app, argc, argv, fail)) return *code;
     for (auto& [sub, run] : commands)
-        if (sub->parsed()) return run();
+        if (sub->parsed()) {
+            // Failures that travel as exceptions (allocation, a tessellation
+            // too large to index, a library's own): one line naming the
+            // input, exit code 1 -- never std::terminate's abort.
+            auto prefix = [&] { return (currentInput().empty() ? sub->get_name() : currentInput()) + ": "; };
+            try {
+                return run();
+            } catch (const std::bad_alloc&) {
+                return fail(prefix() + "out of memory (the input or its settings need more than this machine has; "
+                                     "try a coarser --tolerance, --uniform or --max-rate)");
+            } catch (const std::exception& e) {
+                return fail(prefix() + e.what());
+            }
+        }
     return fail("no command given (see --help)");
 }

@@ -22,14 +22,56 @@ std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv,
     return std::nullopt;
 }
 
+namespace {
+std::string shortNumber(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
+// A validator over the value as a double: `check` returns "" or what is wrong.
+CLI::Validator doubleValidator(std::string description, std::function<std::string(double)> check) {
+    return CLI::Validator(
+        [check](std::string& s) -> std::string {
+            double x = 0;
+            if (!CLI::detail::lexical_cast(s, x)) return "'" + s + "' is not a number";
+            if (!std::isfinite(x)) return "'" + s + "' is not a finite number";
+            return check(x);
+        },
+        std::move(description));
+}
+}  // namespace
+
+CLI::Validator finiteNumber() {
+    return doubleValidator("FINITE", [](double) { return std::string(); });
+}
+CLI::Validator finiteRange(double lo, double hi) {
+    return doubleValidator("in [" + shortNumber(lo) + ", " + shortNumber(hi) + "]", [lo, hi](double x) {
+        return x < lo || x > hi ? shortNumber(x) + " is outside [" + shortNumber(lo) + ", " + shortNumber(hi) + "]"
+                                : std::string();
+    });
+}
+CLI::Validator finitePositive(double hi) {
+    return doubleValidator("POSITIVE", [hi](double x) {
+        if (x <= 0) return shortNumber(x) + " is not > 0";
+        if (x > hi) return shortNumber(x) + " is above " + shortNumber(hi);
+        return std::string();
+    });
+}
+
+std::string& currentInput() {
+    static std::string input;
+    return input;
+}
+
 void addSceneOptions(CLI::App& app, SceneArgs& a) {
     app.add_option("--scene", a.scene, "Scene file (JSON; see models/*.json). Flags below override its fields");
     app.add_option("--mesh", a.mesh, "Control mesh (.obj with vt and OpenSubdiv 't' tags, .ply, .off)");
     app.add_option("--height", a.height,
                    "Height map (PNG 8/16-bit, JPEG, TIFF, EXR, HDR, PFM). 1-2 channels: first channel; "
                    "3+: Rec.709 luminance of RGB. t = 0 is the bottom row");
-    app.add_option("--height-scale", a.heightScale, "Displacement per unit of height, in object units");
-    app.add_option("--midlevel", a.midlevel, "Height value that means no displacement (default 0)");
+    app.add_option("--height-scale", a.heightScale, "Displacement per unit of height, in object units")
+        ->check(finiteNumber());
+    app.add_option("--midlevel", a.midlevel, "Height value that means no displacement (default 0)")->check(finiteNumber());
     app.add_option("--wrap", a.wrap, "Height map wrap mode")->check(CLI::IsMember({"repeat", "clamp"}));
     app.add_option("--height-filter", a.filter,
                    "Height function from the texels: bilinear (C0, default) or catmull-rom (C1 bicubic)")
@@ -38,14 +80,15 @@ void addSceneOptions(CLI::App& app, SceneArgs& a) {
         ->check(CLI::IsMember({"catmark", "loop", "bilinear"}));
     app.add_option("--uv-scale", a.uvScale, "Scale applied to the mesh UVs: S,T (texture tiling)")
         ->delimiter(',')
-        ->expected(2);
+        ->expected(2)
+        ->check(finiteRange(-1e6, 1e6));
 }
 
 void addCameraOptions(CLI::App& app, CameraArgs& a) {
-    app.add_option("--eye", a.eye, "Camera position x,y,z")->delimiter(',')->expected(3);
-    app.add_option("--target", a.target, "Point looked at x,y,z")->delimiter(',')->expected(3);
-    app.add_option("--up", a.up, "Up direction x,y,z (default 0,1,0)")->delimiter(',')->expected(3);
-    app.add_option("--fov", a.fov, "Vertical field of view in degrees (default 40)");
+    app.add_option("--eye", a.eye, "Camera position x,y,z")->delimiter(',')->expected(3)->check(finiteRange(-1e15, 1e15));
+    app.add_option("--target", a.target, "Point looked at x,y,z")->delimiter(',')->expected(3)->check(finiteRange(-1e15, 1e15));
+    app.add_option("--up", a.up, "Up direction x,y,z (default 0,1,0)")->delimiter(',')->expected(3)->check(finiteNumber());
+    app.add_option("--fov", a.fov, "Vertical field of view in degrees (default 40)")->check(finiteNumber());
     app.add_option("--size", a.size, "Image size WxH in pixels (default 1280x720)");
 }
 
@@ -53,7 +96,7 @@ void addLodOptions(CLI::App& app, LodArgs& a) {
     app.add_option("--tolerance", a.tolerance,
                    "Maximum screen-space error in pixels between the triangles and the exact displaced "
                    "surface (default 1)")
-        ->check(CLI::PositiveNumber);
+        ->check(finitePositive());
     app.add_option("--max-rate", a.maxRate, "Cap on every edge/inner tessellation rate (default 64)")
         ->check(CLI::Range(1, 4096));
     app.add_option("--cull", a.cull,
@@ -68,7 +111,7 @@ void addLodOptions(CLI::App& app, LodArgs& a) {
         ->check(CLI::Range(-1, 4));
     app.add_option("--silhouette-factor", a.silhouetteFactor,
                    "Contour triangles must meet tolerance x this factor (default 0.5; 1 = like the rest)")
-        ->check(CLI::Range(0.05, 1.0));
+        ->check(finiteRange(0.05, 1.0));
 }
 
 Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
@@ -88,6 +131,7 @@ Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
         return ec ? p : a.lexically_normal().string();
     };
     if (!s.mesh.empty()) scene.mesh = abs(s.mesh);
+    currentInput() = !scene.mesh.empty() ? scene.mesh : s.scene;
     if (!s.scheme.empty()) scene.scheme = s.scheme;
     if (!s.height.empty()) scene.height.map = abs(s.height);
     if (s.heightScale) scene.height.scale = *s.heightScale;

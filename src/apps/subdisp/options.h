@@ -48,6 +48,18 @@ void addLodOptions(CLI::App& app, LodArgs& a);
 Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c);
 LodOptions lodOptions(const LodArgs& a, const Scene& scene);
 
+// Validators for floating-point flags. CLI::Range and CLI::PositiveNumber
+// let NaN through (every comparison with it is false) and print their
+// bounds with 300 digits; these require a finite number and name the bound.
+CLI::Validator finiteNumber();                  // any finite value
+CLI::Validator finiteRange(double lo, double hi);  // lo <= x <= hi
+CLI::Validator finitePositive(double hi = 1e30);   // 0 < x <= hi
+
+// The input the running command reads (the mesh, else the scene or suite
+// file), for messages about failures that have no file of their own (out
+// of memory, a tessellation too large to index). Set by buildScene().
+std::string& currentInput();
+
 // Parses the command line. Returns nothing to go on, or the exit code to
 // stop with: 0 after --help / --version (printed by CLI11), or what
 // `fail` returns for a bad argument (given "MESSAGE (see --help)").
