@@ -130,7 +130,7 @@ TEST(Obj, LoopNeedsTriangles) {
 TEST(Obj, MissingFileAndBinaryGarbage) {
     auto r = readMesh("/nonexistent/dir/x.obj");
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("/nonexistent/dir/x.obj: cannot open file"), std::string::npos);
+    EXPECT_NE(r.error().message.find("/nonexistent/dir/x.obj: no such file"), std::string::npos);
     std::string p = tempFile("garbage.obj", std::string("v 1 2 3\n\0\x01\x02", 11));
     auto g = readMesh(p);
     ASSERT_FALSE(g.ok());

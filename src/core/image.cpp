@@ -1,5 +1,6 @@
 #include "core/image.h"
 #include "core/input_file.h"
+#include "core/io_write.h"
 
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include <unistd.h>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 namespace subdisp {
@@ -186,7 +188,18 @@ Status saveImage(const Image& img, const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     bool floatOut = ext == ".exr" || ext == ".hdr" || ext == ".pfm" || ext == ".EXR";
     OIIO::ImageSpec spec(img.width, img.height, img.channels, floatOut ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    if (!out->open(path, spec)) return makeError(path, "cannot create image: " + out->geterror());
+    // Encoded in memory, then written and closed by writeFile, which checks
+    // the stream: OIIO's PNG writer reports success when its writes fail
+    // (disk full, /dev/full). Writers without I/O proxies write directly.
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
+    const bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&memory);
+    if (inMemory) {
+        // open() must not create the file: the proxy takes the bytes.
+        if (!out->open(path, spec)) return makeError(path, "cannot encode image: " + out->geterror());
+    } else if (!out->open(path, spec)) {
+        return makeError(path, "cannot create image: " + out->geterror());
+    }
     size_t rowLen = static_cast<size_t>(img.width) * img.channels;
     std::vector<float> flipped(img.texels.size());
     for (int y = 0; y < img.height; ++y)
@@ -195,6 +208,7 @@ Status saveImage(const Image& img, const std::string& path) {
     if (!out->write_image(OIIO::TypeDesc::FLOAT, flipped.data()))
         return makeError(path, "cannot write image: " + out->geterror());
     if (!out->close()) return makeError(path, "cannot finish image: " + out->geterror());
+    if (inMemory) return writeFile(path, reinterpret_cast<const char*>(encoded.data()), encoded.size());
     return okStatus();
 }
 

@@ -40,8 +40,11 @@ Layout layoutFor(const Image& img, const TextureOptions& o) {
 }
 
 // Texels in the upload layout: `channels` per texel, sRGB-decoded when asked,
-// rows in Image order.
-std::vector<float> texelsFor(const Image& img, int channels, bool srgb) {
+// rows in Image order; for half-float storage clamped to its range (+-65504),
+// since a larger value -- an HDR sun at 70000, a float albedo of 1e5 --
+// would be stored as Inf and shade as Inf * 0 = NaN.
+std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool half) {
+    constexpr float kHalfMax = 65504.0f;
     std::vector<float> out(static_cast<size_t>(img.width) * img.height * channels);
     for (int y = 0; y < img.height; ++y) {
         int sy = y;
@@ -52,6 +55,7 @@ std::vector<float> texelsFor(const Image& img, int channels, bool srgb) {
                 if (img.channels == 1 && c < 3) v = img.at(x, sy, 0);
                 bool colour = c < 3;
                 if (srgb && colour) v = static_cast<float>(srgbToLinear(v));
+                if (half) v = std::clamp(v, -kHalfMax, kHalfMax);
                 out[(static_cast<size_t>(y) * img.width + x) * channels + c] = v;
             }
     }
@@ -88,7 +92,9 @@ Result<gl::Texture> uploadTexture2D(const Image& img, const TextureOptions& o) {
     if (!tex) return tex.error();
     GLuint t = tex->id();
     glTextureStorage2D(t, o.mipmaps ? mipLevels(img.width, img.height) : 1, L.internalFormat, img.width, img.height);
-    std::vector<float> data = texelsFor(img, L.channels, o.srgb);
+    const bool half = L.internalFormat == GL_R16F || L.internalFormat == GL_RG16F || L.internalFormat == GL_RGB16F ||
+                      L.internalFormat == GL_RGBA16F;
+    std::vector<float> data = texelsFor(img, L.channels, o.srgb, half);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTextureSubImage2D(t, 0, 0, 0, img.width, img.height, L.format, GL_FLOAT, data.data());
     if (o.mipmaps) glGenerateTextureMipmap(t);
@@ -214,7 +220,7 @@ Result<Environment> environmentFrom(EnvironmentType type, std::vector<Image> lay
         lin.isFloat = true;
         lin.bitsPerChannel = 32;
         lin.path = l.path;
-        lin.texels = texelsFor(l, 3, o.srgb);
+        lin.texels = texelsFor(l, 3, o.srgb, /*half=*/true);  // RGB16F below
         l = std::move(lin);
     }
     Environment e;

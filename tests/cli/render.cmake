@@ -14,6 +14,9 @@ add_test(NAME cli.silhouette_gpu
                  ${CMAKE_BINARY_DIR}/cli_out/silhouette_gpu)
 set_tests_properties(cli.render_modes PROPERTIES TIMEOUT 600)
 
+add_test(NAME cli.render_finite_and_checked_writes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_render_finite.sh ${SUBDISP_CLI} ${CUBE} ${ROUT}/finite)
+
 function(subdisp_render_error name regex)
   add_test(NAME cli.render_${name} COMMAND ${EXPECT} 1 "${regex}" -- ${ARGN})
 endfunction()

@@ -52,3 +52,12 @@ foreach(flag_value "tolerance;nan" "tolerance;-1" "silhouette-factor;nan" "heigh
   subdisp_cli_error(flag_${tname} "^subdisp: --${flag}: .*(is not a finite number|is not > 0)"
                     ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --${flag} ${value})
 endforeach()
+
+# Scene fields within the ranges of their flags, integers read in 64 bits
+# (4294967297 is not 1), shading inputs far inside the float range.
+subdisp_cli_error(scene_light_1e39 "scene_light_1e39\\.json: 'light\\.intensity' is 1e\\+39, outside \\[0, 10000\\]"
+                  ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_light_1e39.json)
+subdisp_cli_error(scene_size_overflow "scene_size_overflow\\.json: 'render\\.size\\.width' is 4294967297, outside \\[1, 16384\\]"
+                  ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_size_overflow.json)
+subdisp_cli_error(scene_max_rate_0 "scene_max_rate_0\\.json: 'render\\.max_rate' is 0, outside \\[1, 4096\\]"
+                  ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_max_rate_0.json)
