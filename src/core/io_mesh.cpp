@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <unordered_map>
 
@@ -15,6 +16,7 @@
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/IO/reader/OFFReader.hh>
 #include <OpenMesh/Core/IO/reader/PLYReader.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 namespace subdisp {
 
@@ -185,65 +187,208 @@ std::string lowerExt(const std::string& path) {
     return e;
 }
 
-// What a PLY/OFF header declares, so that a reader which stops early (or,
-// as OpenMesh's ASCII readers do at end of file, repeats the last record) is
-// caught instead of giving a wrong mesh. count = -1 where unknown.
-struct Declared {
-    long long vertices = -1, faces = -1;
-    bool ascii = false;
-    long long dataLines = 0;  // non-empty lines after the header (ASCII only)
+// PLY and OFF files are checked here before OpenMesh reads them: its
+// readers trust the header (a count of 1e9 reserves gigabytes), stop
+// silently at a face line with extra or missing indices, take "abc" for
+// 0, and repeat the last record at the end of a short file. So:
+//   ASCII (both): every data line parses -- a vertex line as finite
+//     numbers, a face line as its count then that many indices in
+//     [0, vertices) -- and the file has exactly the declared records;
+//   binary PLY: the declared records fit in the file (at their smallest);
+//   binary OFF: not supported.
+// The first problem, with its line, is the error.
+struct PlyElement {
+    std::string name;
+    long long count = 0;
+    int scalars = 0, scalarBytes = 0;  // scalar properties, their bytes
+    bool faceList = false;             // a list property (face indices)
+    int listCountBytes = 0, listIndexBytes = 0;
 };
 
-Declared declaredCounts(const std::string& path, const std::string& ext) {
-    Declared d;
-    std::ifstream in(path, std::ios::binary);
-    std::string line;
-    bool inData = false;
-    if (ext == ".ply") {
-        while (std::getline(in, line)) {
-            if (inData) {
-                if (line.find_first_not_of(" \t\r") != std::string::npos) ++d.dataLines;
-                continue;
+int plyTypeBytes(const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+}
+
+bool parseNumber(const std::string& tok, double& x) {
+    const char* b = tok.c_str();
+    char* e = nullptr;
+    x = std::strtod(b, &e);
+    return e != b && *e == '\0';
+}
+bool parseIndex(const std::string& tok, long long& x) {
+    const char* b = tok.c_str();
+    char* e = nullptr;
+    errno = 0;
+    x = std::strtoll(b, &e, 10);
+    return e != b && *e == '\0' && errno == 0;
+}
+
+std::vector<std::string> tokens(const std::string& line) {
+    std::vector<std::string> t;
+    std::istringstream ls(line);
+    for (std::string w; ls >> w;) t.push_back(w);
+    return t;
+}
+
+// Checks the data lines [vertices, then faces] of an ASCII file; `line` is
+// the line number of the first data line minus one, `vertexTokens` the exact
+// token count of a vertex line (-1: at least 3), `exactFace` whether a face
+// line holds its indices only.
+Status checkAsciiRecords(std::istream& in, const std::string& path, int line, long long nv, long long nf,
+                         int vertexTokens, bool exactFace, const char* commentChars) {
+    std::string s;
+    long long vertices = 0, faces = 0;
+    while (std::getline(in, s)) {
+        ++line;
+        if (size_t h = s.find_first_of(commentChars); h != std::string::npos) s.resize(h);
+        std::vector<std::string> t = tokens(s);
+        if (t.empty()) continue;
+        if (vertices < nv) {
+            if (vertexTokens >= 0 ? static_cast<int>(t.size()) != vertexTokens : t.size() < 3)
+                return makeError(path, line, "vertex line has " + std::to_string(t.size()) + " values, expected " +
+                                                 (vertexTokens >= 0 ? std::to_string(vertexTokens) : "3 or more"));
+            for (const std::string& w : t) {
+                double x;
+                if (!parseNumber(w, x)) return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
+                if (!std::isfinite(x)) return makeError(path, line, "vertex coordinate is not finite");
             }
-            std::istringstream ls(line);
-            std::string a, b;
+            ++vertices;
+        } else if (faces < nf) {
             long long n;
-            ls >> a;
-            if (a == "format" && (ls >> b)) d.ascii = b == "ascii";
-            if (a == "element" && (ls >> b >> n)) {
-                if (b == "vertex") d.vertices = n;
-                if (b == "face") d.faces = n;
+            if (!parseIndex(t[0], n) || n < 0)
+                return makeError(path, line, "face vertex count '" + t[0].substr(0, 40) + "' is not a count");
+            if (static_cast<long long>(t.size()) - 1 < n)
+                return makeError(path, line, "face declares " + std::to_string(n) + " vertices but lists " +
+                                                 std::to_string(t.size() - 1));
+            if (exactFace && static_cast<long long>(t.size()) - 1 > n)
+                return makeError(path, line, "face declares " + std::to_string(n) + " vertices but the line has " +
+                                                 std::to_string(t.size() - 1 - n) + " more values");
+            for (long long k = 1; k <= n; ++k) {
+                long long v;
+                if (!parseIndex(t[k], v)) return makeError(path, line, "vertex index '" + t[k].substr(0, 40) + "' is not an integer");
+                if (v < 0 || v >= nv)
+                    return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
+                                                     std::to_string(nv) + " vertices)");
             }
-            if (a == "end_header") {
-                if (!d.ascii) break;
-                inData = true;
+            ++faces;
+        } else {
+            return makeError(path, line, "data after the " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                                             " faces the header declares");
+        }
+    }
+    if (vertices < nv || faces < nf)
+        return makeError(path, "truncated: header declares " + std::to_string(nv) + " vertices and " +
+                                   std::to_string(nf) + " faces but the file has " + std::to_string(vertices) +
+                                   " and " + std::to_string(faces));
+    return okStatus();
+}
+
+Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long long& nf) {
+    std::ifstream in(path, std::ios::binary);
+    std::string s;
+    int line = 0;
+    if (!std::getline(in, s) || (s != "ply" && s != "ply\r")) return makeError(path, 1, "not a PLY file (no 'ply' line)");
+    ++line;
+    std::string format;
+    std::vector<PlyElement> els;
+    bool ended = false;
+    while (std::getline(in, s)) {
+        ++line;
+        std::vector<std::string> t = tokens(s);
+        if (t.empty()) continue;
+        if (t[0] == "format" && t.size() >= 2) format = t[1];
+        else if (t[0] == "element") {
+            long long n;
+            if (t.size() != 3 || !parseIndex(t[2], n) || n < 0)
+                return makeError(path, line, "bad element line (expected 'element NAME COUNT', COUNT >= 0)");
+            els.push_back({t[1], n});
+        } else if (t[0] == "property") {
+            if (els.empty()) return makeError(path, line, "property before any element");
+            PlyElement& e = els.back();
+            if (t.size() == 5 && t[1] == "list") {
+                const int cb = plyTypeBytes(t[2]), ib = plyTypeBytes(t[3]);
+                if (!cb || !ib) return makeError(path, line, "unknown property type in '" + s + "'");
+                if (e.name == "face" && !e.faceList && e.scalars == 0) {
+                    e.faceList = true;
+                    e.listCountBytes = cb;
+                    e.listIndexBytes = ib;
+                } else {
+                    e.scalars += 1000;  // another list: the record's size is unknown
+                }
+            } else if (t.size() == 3) {
+                const int b = plyTypeBytes(t[1]);
+                if (!b) return makeError(path, line, "unknown property type '" + t[1] + "'");
+                e.scalars += 1;
+                e.scalarBytes += b;
+            } else {
+                return makeError(path, line, "bad property line '" + s.substr(0, 60) + "'");
             }
+        } else if (t[0] == "end_header") {
+            ended = true;
+            break;
         }
-        return d;
     }
-    // OFF: optional "OFF"/"COFF"/"NOFF"... keyword, comments, "nv nf ne", data.
-    d.ascii = true;
-    while (std::getline(in, line)) {
-        if (size_t h = line.find('#'); h != std::string::npos) line.resize(h);
-        if (inData) {
-            if (line.find_first_not_of(" \t\r") != std::string::npos) ++d.dataLines;
-            continue;
-        }
-        std::istringstream ls(line);
-        std::string first;
-        if (!(ls >> first)) continue;
-        if (first.find("OFF") != std::string::npos) {
-            if (first.size() > 3 && first.find("BINARY") != std::string::npos) { d.ascii = false; return d; }
-            long long nv, nf;
-            if (ls >> nv >> nf) { d.vertices = nv; d.faces = nf; inData = true; }
-            continue;
-        }
-        std::istringstream ls2(line);
-        long long nv, nf;
-        if (ls2 >> nv >> nf) { d.vertices = nv; d.faces = nf; inData = true; continue; }
-        return d;
+    if (!ended) return makeError(path, "PLY header has no end_header");
+    const PlyElement* vert = nullptr;
+    const PlyElement* face = nullptr;
+    for (const PlyElement& e : els) {
+        if (e.name == "vertex") vert = &e;
+        if (e.name == "face") face = &e;
     }
-    return d;
+    if (!vert) return makeError(path, "PLY header declares no vertex element");
+    nv = vert->count;
+    nf = face ? face->count : 0;
+    if (format == "ascii") {
+        // Only vertex then face elements are checked record by record.
+        if (els.size() > 2 || els[0].name != "vertex" || (face && (!face->faceList || face->scalars >= 1000)))
+            return okStatus();
+        return checkAsciiRecords(in, path, line, vert->count, face ? face->count : 0, vert->scalars,
+                                 face && face->scalars == 0, "");
+    }
+    // Binary: the smallest record of each element (a face of 3 indices),
+    // times its count, must fit in the file.
+    double need = 0;
+    for (const PlyElement& e : els)
+        need += static_cast<double>(e.count) * ((e.scalars >= 1000 ? 1 : e.scalarBytes) +
+                                                (e.faceList ? e.listCountBytes + 3 * e.listIndexBytes : 0));
+    if (need > static_cast<double>(fileSize))
+        return makeError(path, "header declares " + std::to_string(vert->count) + " vertices and " +
+                                   std::to_string(face ? face->count : 0) + " faces, more than the file's " +
+                                   std::to_string(fileSize) + " bytes can hold");
+    return okStatus();
+}
+
+Status checkOff(const std::string& path, long long& nvOut, long long& nfOut) {
+    std::ifstream in(path, std::ios::binary);
+    std::string s;
+    int line = 0;
+    while (std::getline(in, s)) {
+        ++line;
+        if (size_t h = s.find('#'); h != std::string::npos) s.resize(h);
+        std::vector<std::string> t = tokens(s);
+        if (t.empty()) continue;
+        size_t k = 0;
+        if (t[0].find("OFF") != std::string::npos) {
+            if (t.size() > 1 && t[1] == "BINARY")
+                return makeError(path, line, "binary OFF is not supported (use ASCII OFF, PLY or OBJ)");
+            if (t[0].find("4") != std::string::npos || t[0].find("n") == 0)
+                return makeError(path, line, "'" + t[0] + "' (higher-dimensional OFF) is not supported");
+            k = 1;
+            if (t.size() == 1) continue;  // the counts on a line of their own
+        }
+        long long nv, nf, ne = 0;
+        if (t.size() - k < 2 || !parseIndex(t[k], nv) || !parseIndex(t[k + 1], nf) ||
+            (t.size() - k > 2 && !parseIndex(t[k + 2], ne)) || nv < 0 || nf < 0)
+            return makeError(path, line, "expected the counts 'VERTICES FACES [EDGES]' (non-negative integers)");
+        nvOut = nv;
+        nfOut = nf;
+        return checkAsciiRecords(in, path, line, nv, nf, -1, false, "#");
+    }
+    return makeError(path, "empty OFF file");
 }
 
 }  // namespace
@@ -259,17 +404,40 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
     out.mesh.boundary = BoundaryInterp::EdgeAndCorner;
     VerbatimImporter imp(out.mesh);
     OpenMesh::IO::Options ropt = OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::FaceTexCoord;
-    // OpenMesh prints its complaints to std::cerr/omerr; our message is the one that counts.
-    bool ok = OpenMesh::IO::IOManager().read(path, imp, ropt);
-    if (!ok) return makeError(path, "OpenMesh could not parse the file as " + lowerExt(path).substr(1));
-    Declared decl = declaredCounts(path, lowerExt(path));
-    if (decl.faces >= 0 && decl.faces != out.mesh.numFaces())
-        return makeError(path, "header declares " + std::to_string(decl.faces) + " faces but " +
+    std::error_code ec;
+    const uint64_t fileSize = std::filesystem::file_size(path, ec);
+    if (ec) return makeError(path, "cannot read file size");
+    const bool ply = lowerExt(path) == ".ply";
+    long long declaredVertices = -1, declaredFaces = -1;
+    if (Status s = ply ? checkPly(path, fileSize, declaredVertices, declaredFaces)
+                       : checkOff(path, declaredVertices, declaredFaces);
+        !s)
+        return s.error();
+    // OpenMesh prints its complaints on std::cerr and omerr: they are
+    // caught, and the first one ends our message instead.
+    std::ostringstream said;
+    std::streambuf* cerrWas = std::cerr.rdbuf(said.rdbuf());
+    omerr().disable();
+    omlog().disable();
+    bool ok = false;
+    try {
+        ok = OpenMesh::IO::IOManager().read(path, imp, ropt);
+    } catch (...) {
+        std::cerr.rdbuf(cerrWas);
+        throw;
+    }
+    std::cerr.rdbuf(cerrWas);
+    if (!ok) {
+        std::string why = said.str();
+        why = why.substr(0, why.find('\n'));
+        return makeError(path, "OpenMesh could not parse the file as " + lowerExt(path).substr(1) +
+                                   (why.empty() ? " (truncated or malformed data)" : ": " + why));
+    }
+    if (out.mesh.numVertices() != declaredVertices || out.mesh.numFaces() != declaredFaces)
+        return makeError(path, "header declares " + std::to_string(declaredVertices) + " vertices and " +
+                                   std::to_string(declaredFaces) + " faces but " +
+                                   std::to_string(out.mesh.numVertices()) + " and " +
                                    std::to_string(out.mesh.numFaces()) + " were read (truncated or malformed file)");
-    if (decl.ascii && decl.vertices >= 0 && decl.faces >= 0 && decl.dataLines < decl.vertices + decl.faces)
-        return makeError(path, "truncated: header declares " + std::to_string(decl.vertices) + " vertices and " +
-                                   std::to_string(decl.faces) + " faces but the file has only " +
-                                   std::to_string(decl.dataLines) + " data lines");
     if (imp.haveFaceUV) {
         for (size_t f = 0; f < imp.faceUV.size(); ++f)
             if (imp.faceUV[f].size() != static_cast<size_t>(out.mesh.faceSizes[f]))

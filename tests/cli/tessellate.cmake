@@ -14,8 +14,18 @@ subdisp_cli_error(uv_out_of_range "uv_out_of_range\\.obj:5: texture coordinate i
 subdisp_cli_error(mixed_uv "mixed_uv\\.obj:7: face has no texture coordinates but earlier faces have them" ${SUBDISP_CLI} tessellate --mesh ${BAD}/mixed_uv.obj)
 subdisp_cli_error(tag_out_of_range "tag_out_of_range\\.obj:5: tag vertex index 7 out of range" ${SUBDISP_CLI} tessellate --mesh ${BAD}/tag_out_of_range.obj)
 subdisp_cli_error(bad_tag_counts "bad_tag_counts\\.obj:5: tag 'crease' needs argument counts" ${SUBDISP_CLI} tessellate --mesh ${BAD}/bad_tag_counts.obj)
-subdisp_cli_error(truncated_ply "truncated\\.ply: .*(truncated: header declares 4 vertices and 2 faces but the file has only 5 data lines)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/truncated.ply)
-subdisp_cli_error(off_index_out_of_range "index_out_of_range\\.off: .*(vertex 9 out of range|could not parse|declares)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/index_out_of_range.off)
+subdisp_cli_error(truncated_ply "truncated\\.ply: truncated: header declares 4 vertices and 2 faces but the file has 4 and 1$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/truncated.ply)
+subdisp_cli_error(off_index_out_of_range "index_out_of_range\\.off:8: vertex index 9 out of range \\(4 vertices\\)$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/index_out_of_range.off)
+# PLY and OFF are checked before OpenMesh reads them (it trusts the header's
+# counts, stops silently at a face line with extra or missing values, and
+# reads "abc" as 0): no face dropped or changed without an error.
+subdisp_cli_error(ply_face_extra_values "face_extra_values\\.ply:14: face declares 4 vertices but the line has 3 more values$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/face_extra_values.ply)
+subdisp_cli_error(ply_more_faces "more_faces_than_declared\\.ply:15: data after the 4 vertices and 1 faces the header declares$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/more_faces_than_declared.ply)
+subdisp_cli_error(ply_face_short "face_short\\.ply:14: face declares 5 vertices but lists 4$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/face_short.ply)
+subdisp_cli_error(ply_unparsable_number "unparsable_number\\.ply:12: unparsable number 'abc'$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/unparsable_number.ply)
+subdisp_cli_error(off_huge_vertex_count "huge_vertex_count\\.off: truncated: header declares 2000000000 vertices and 1 faces but the file has 5 and 0$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/huge_vertex_count.off)
+subdisp_cli_error(ply_binary_huge_count "binary_huge_vertex_count\\.ply: header declares 2000000000 vertices and 1 faces, more than the file's 243 bytes can hold$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary_huge_vertex_count.ply)
+subdisp_cli_error(off_binary "binary\\.off:1: binary OFF is not supported" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary.off)
 subdisp_cli_error(unknown_format "x\\.stl: (no such file|unknown mesh format)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/x.stl)
 subdisp_cli_error(wrong_flag "^subdisp: .*--frobnicate" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --frobnicate)
 subdisp_cli_error(bad_output_ext "x\\.stl: unknown output format" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --out ${CMAKE_BINARY_DIR}/x.stl)
