@@ -175,3 +175,18 @@ TEST(OpenMeshIo, BadPlyAndOff) {
     auto e = readMesh(tempFile("empty.off", "OFF\n0 0 0\n"));
     EXPECT_FALSE(e.ok());
 }
+
+// A UTF-8 byte order mark before the first statement is skipped (it made the
+// first "v" an unknown statement, so every index was off by one), and only
+// there: elsewhere the bytes are still an error.
+TEST(Obj, ByteOrderMarkIsSkipped) {
+    const std::string body = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+    auto plain = parseObj(body, "plain.obj");
+    auto bom = parseObj("\xEF\xBB\xBF" + body, "bom.obj");
+    ASSERT_TRUE(plain.ok() && bom.ok()) << (bom.ok() ? "" : bom.error().message);
+    EXPECT_EQ(bom->mesh.numVertices(), 4);
+    EXPECT_EQ(bom->mesh.positions, plain->mesh.positions);
+    EXPECT_EQ(bom->mesh.faceVerts, plain->mesh.faceVerts);
+    auto late = parseObj("v 0 0 0\n\xEF\xBB\xBFv 1 0 0\nv 1 1 0\nf 1 2 3\n", "late.obj");
+    EXPECT_FALSE(late.ok() && late->mesh.numVertices() == 3);
+}

@@ -151,22 +151,22 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (img.width <= 0 || img.height <= 0 || img.channels <= 0)
         return makeError(path, "image has zero size (" + std::to_string(img.width) + "x" +
                                    std::to_string(img.height) + ", " + std::to_string(img.channels) + " channels)");
-    if (static_cast<double>(img.width) * img.height * img.channels > 1.0e9)
-        return makeError(path, "image is too large (" + std::to_string(img.width) + "x" + std::to_string(img.height) + ")");
-    std::vector<float> raw(static_cast<size_t>(img.width) * img.height * img.channels);
+    // The decoded texels are 4 bytes a value: 3e8 values (16384 x 16384 in
+    // one channel, 8192 x 8192 RGBA) is 1.2 GB. A small file can declare far
+    // more (a 30000 x 30000 PNG of 875 KB needs 10.8 GB).
+    constexpr double kMaxValues = 3.0e8;
+    if (static_cast<double>(img.width) * img.height * img.channels > kMaxValues)
+        return makeError(path, "image is too large (" + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                   ", " + std::to_string(img.channels) + " channels: more than 300 million values)");
+    std::vector<float>& raw = img.texels;
+    raw.resize(static_cast<size_t>(img.width) * img.height * img.channels);
     if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::FLOAT, raw.data())) {
         std::string e = in->geterror();
         if (e.empty()) e = "read failed";
         return makeError(path, "cannot decode image: " + e.substr(0, e.find('\n')));
     }
     in->close();
-    // Flip so that row 0 is the bottom row (t = 0).
-    img.texels.resize(raw.size());
-    size_t rowLen = static_cast<size_t>(img.width) * img.channels;
-    for (int y = 0; y < img.height; ++y)
-        std::copy_n(raw.data() + static_cast<size_t>(img.height - 1 - y) * rowLen, rowLen,
-                    img.texels.data() + static_cast<size_t>(y) * rowLen);
-    if (opts.rejectNonFinite) {
+    if (opts.rejectNonFinite) {  // before the flip: y counts from the top
         for (size_t i = 0; i < raw.size(); ++i) {
             if (!std::isfinite(raw[i])) {
                 size_t px = i / img.channels;
@@ -178,6 +178,12 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
             }
         }
     }
+    // Flip in place so that row 0 is the bottom row (t = 0).
+    const size_t rowLen = static_cast<size_t>(img.width) * img.channels;
+    for (int y = 0; y < img.height / 2; ++y)
+        std::swap_ranges(raw.begin() + static_cast<ptrdiff_t>(y * rowLen),
+                         raw.begin() + static_cast<ptrdiff_t>((y + 1) * rowLen),
+                         raw.begin() + static_cast<ptrdiff_t>((img.height - 1 - y) * rowLen));
     return img;
 }
 

@@ -67,7 +67,10 @@ public:
     }
 
     Result<LoadedMesh> parse(std::string_view text) {
-        size_t pos = 0;
+        // A UTF-8 byte order mark (editors on Windows write one) is not part
+        // of the first line: with it, "v" read as an unknown statement and
+        // the first vertex was lost.
+        size_t pos = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
         int lineNo = 0;
         std::string joined;
         while (pos < text.size()) {

@@ -71,3 +71,7 @@ subdisp_cli_error(scene_size_overflow "scene_size_overflow\\.json: 'render\\.siz
                   ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_size_overflow.json)
 subdisp_cli_error(scene_max_rate_0 "scene_max_rate_0\\.json: 'render\\.max_rate' is 0, outside \\[1, 4096\\]"
                   ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_max_rate_0.json)
+# A 370-byte PNG that declares 30000 x 30000 texels (10.8 GB decoded): refused from its header.
+subdisp_cli_error(height_huge_dimensions "huge_dimensions\\.png: image is too large \\(30000x30000, 1 channels"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj
+                  --height ${BAD}/huge_dimensions.png --height-scale 0.1)
