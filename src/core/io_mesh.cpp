@@ -49,6 +49,10 @@ Status validate(const ControlMesh& m) {
         const glm::dvec3& p = m.positions[v];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             return makeError(file, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+        // Finite but huge (1e308): the surface's derivatives, their cross
+        // products and squared lengths would overflow to Inf and NaN.
+        if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinate)
+            return makeError(file, "vertex " + std::to_string(v) + " has a coordinate beyond +-1e30");
     }
     size_t k = 0;
     for (size_t f = 0; f < m.faceSizes.size(); ++f) {
@@ -76,6 +80,8 @@ Status validate(const ControlMesh& m) {
         for (const glm::dvec2& uv : m.uvs)
             if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
                 return makeError(file, "texture coordinate is not finite");
+            else if (std::max(std::abs(uv.x), std::abs(uv.y)) > kMaxTexCoord)
+                return makeError(file, "texture coordinate beyond +-1e12 (after the scene's UV transform)");
     }
     for (const Crease& c : m.creases) {
         if (c.v0 < 0 || c.v1 < 0 || c.v0 >= m.numVertices() || c.v1 >= m.numVertices())

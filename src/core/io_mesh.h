@@ -44,6 +44,9 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
 // Checks that do not depend on the file format: indices in range, finite
 // coordinates, faces of >= 3 vertices, non-empty, UV indices consistent,
 // tags referencing existing vertices/faces. Called by every reader.
+// Also bounds the values: coordinates within +-kMaxCoordinate, texture
+// coordinates (after a scene's UV transform) within +-kMaxTexCoord.
+constexpr double kMaxCoordinate = 1e30, kMaxTexCoord = 1e12;
 Status validate(const ControlMesh& mesh);
 
 // Gives every UV value one vertex: a `vt` index used at two different

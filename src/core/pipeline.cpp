@@ -24,6 +24,9 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
         auto hm = HeightMap::fromImage(img.value(), scene.height.wrap, scene.height.filter);
         if (!hm) return hm.error();
         ps.height = std::make_unique<HeightMap>(std::move(hm.value()));
+        if (scene.height.scale == 0.0)
+            ps.warnings.push_back(scene.height.map + ": height scale 0 displaces nothing (give --height-scale or "
+                                  "the scene's height.scale)");
     }
     auto sd = Subdivision::create(mesh, &ps.warnings);
     if (!sd) return sd.error();

@@ -75,3 +75,10 @@ subdisp_cli_error(scene_max_rate_0 "scene_max_rate_0\\.json: 'render\\.max_rate'
 subdisp_cli_error(height_huge_dimensions "huge_dimensions\\.png: image is too large \\(30000x30000, 1 channels"
                   ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj
                   --height ${BAD}/huge_dimensions.png --height-scale 0.1)
+# Settings of the adaptive rule given with --uniform are said to be ignored.
+add_test(NAME cli.uniform_ignores_rule_flags
+         COMMAND ${EXPECT} 0 "subdisp: warning: --cull applies to the adaptive rule: ignored with --uniform"
+                 -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 1 --cull drop --no-measure)
+# Finite but huge coordinates would overflow the surface's derivatives to Inf.
+subdisp_cli_error(huge_coordinate "huge_coordinate\\.obj: vertex 2 has a coordinate beyond \\+-1e30$"
+                  ${SUBDISP_CLI} tessellate --mesh ${BAD}/huge_coordinate.obj --uniform 1)

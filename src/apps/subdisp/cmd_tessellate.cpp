@@ -41,7 +41,10 @@ Runner addTessellate(CLI::App& app) {
         ->check(CLI::Range(0, 10));
     app.add_option("--out", a->out, "Write the tessellation (.ply binary little-endian, or .obj)");
     app.add_option("--stats", a->stats, "Write statistics as JSON");
-    return [a]() -> int {
+    return [a, &app]() -> int {
+        if (a->uniform >= 0)
+            for (const char* flag : {"--max-rate", "--cull", "--patch-level", "--silhouette-factor"})
+                if (app.count(flag)) warn(std::string(flag) + " applies to the adaptive rule: ignored with --uniform");
         auto scene = buildScene(a->scene, a->camera);
         if (!scene) return fail(scene.error().message);
         auto ps = prepareScene(scene.value());
@@ -110,8 +113,10 @@ Runner addTessellate(CLI::App& app) {
         j["total_ms"] = totalMs;
         j["threads"] = lo.threads;
         j["tolerance_px"] = lo.tolerancePx;
-        j["max_rate"] = lo.maxRate;
-        j["cull"] = cullModeName(lo.cull);
+        if (!uniform) {  // the adaptive rule's settings; --uniform ignores them
+            j["max_rate"] = lo.maxRate;
+            j["cull"] = cullModeName(lo.cull);
+        }
         j["faces_visible"] = res.lod.facesVisible;
         j["faces_culled"] = res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing;
         j["faces_culled_frustum"] = res.lod.facesCulledFrustum;
