@@ -352,10 +352,30 @@ TEST(Displacement, ClosedMeshesStayWatertightAndZeroScaleIsTheLimit) {
         TessMesh none = tessellate(*sd, uniformRates(*sd, 8), Displacement{});
         ASSERT_EQ(zero.P.size(), none.P.size());
         EXPECT_EQ(0, std::memcmp(zero.P.data(), none.P.data(), zero.P.size() * sizeof(zero.P[0]))) << path;
-        // Displacement moves points along the normal by exactly the offset.
-        double worst = 0;
-        for (size_t i = 0; i < a.numVertices(); ++i) worst = std::max(worst, std::abs(glm::length(a.P[i] - none.P[i]) - std::abs(a.offset[i])));
-        EXPECT_LT(worst, 1e-9) << path;
+        // Displacement moves each point outward along the limit normal by
+        // offset = scale (h(uv) - midlevel), h sampled here from the map at
+        // the vertex's UV: p' = p + offset n (the same numbering: same rates).
+        // (The copies of a position on a UV seam share the first copy's
+        // position and offset, watertight by construction: the offset is
+        // checked on positions with one vertex.)
+        ASSERT_EQ(a.numVertices(), none.numVertices());
+        std::vector<int> copies(a.numPositions, 0);
+        for (int32_t p : a.posId) ++copies[p];
+        double worstP = 0, worstOffset = 0;
+        int64_t moved = 0, checked = 0;
+        for (size_t i = 0; i < a.numVertices(); ++i) {
+            const glm::dvec3 want = none.P[i] + static_cast<double>(a.offset[i]) * glm::dvec3(none.N[i]);
+            worstP = std::max(worstP, glm::length(a.P[i] - want));
+            if (copies[a.posId[i]] != 1) continue;
+            ++checked;
+            const double h = hm.sample(a.UV[i].x, a.UV[i].y);
+            worstOffset = std::max(worstOffset, std::abs(a.offset[i] - 0.05 * (h - 0.5)));
+            moved += std::abs(a.offset[i]) > 1e-3;
+        }
+        EXPECT_LT(worstP, 1e-7) << path;         // float normal and offset: about 1e-9
+        EXPECT_LT(worstOffset, 2e-4) << path;    // UVs kept in float: a 1e-7 shift on the rock map
+        EXPECT_GT(checked, static_cast<int64_t>(a.numVertices() * 3 / 4)) << path;
+        EXPECT_GT(moved, checked / 2) << path;  // not a flat map
     }
 }
 

@@ -44,7 +44,9 @@ TEST(Silhouette, ShiftedDiscHasTheShiftAsHausdorff) {
         SilhouetteMetrics m = compareSilhouettes(a, b);
         EXPECT_NEAR(m.hausdorffMaxPx, shift, 0.5) << shift;
         EXPECT_LE(m.hausdorff95Px, m.hausdorffMaxPx);
-        EXPECT_GT(m.hausdorff95Px, 0.5 * shift - 1.0);
+        // Most contour points of a shifted disc are about shift * |cos| away:
+        // the 95th percentile is close to the shift, not 0.
+        EXPECT_GE(m.hausdorff95Px, 0.8 * shift) << shift;
         // IoU of two unit discs shifted by d: lens area / union area.
         double r = 60, d = shift;
         double lens = 2 * r * r * std::acos(d / (2 * r)) - 0.5 * d * std::sqrt(4 * r * r - d * d);
@@ -54,11 +56,16 @@ TEST(Silhouette, ShiftedDiscHasTheShiftAsHausdorff) {
 }
 
 TEST(Silhouette, ContourNotFilledMask) {
-    // A ring inside a disc: the filled masks differ by a ring of width 10,
-    // but the contour distance sees the hole's boundary too.
-    Mask a = disc(200, 200, 100, 100, 60), b = disc(200, 200, 100, 100, 50);
+    // A disc against the same disc with a small hole at its centre: the
+    // filled masks are at most 5 px apart (every pixel of the hole is within
+    // 5 px of b's pixels), but b's contour includes the hole's boundary,
+    // 55 px from a's only contour, the outer circle.
+    Mask a = disc(200, 200, 100, 100, 60), b = a;
+    const Mask hole = disc(200, 200, 100, 100, 5);
+    for (size_t i = 0; i < b.v.size(); ++i) b.v[i] = b.v[i] && !hole.v[i];
     SilhouetteMetrics m = compareSilhouettes(a, b);
-    EXPECT_NEAR(m.hausdorffMaxPx, 10.0, 1.0);
+    EXPECT_NEAR(m.hausdorffMaxPx, 55.0, 1.5);
+    EXPECT_EQ(m.symmetricDifference, hole.count());
 }
 
 TEST(Silhouette, DistanceTransformIsExact) {

@@ -106,11 +106,17 @@ TEST_P(BfrVsFar, LimitPositionsAndNormalsAgreeAtSharedPoints) {
 // change in either direction is noticed; docs/hard_cases.md explains them.
 TEST(BfrVsFarKnown, DivergencesStayBounded) {
     // Dart vertex next to infinitely sharp creases: 9.8e-5 of the diagonal.
+    // Bounds on both sides: a fix in either library shows as a value below
+    // the lower one, comparing the wrong points as a value far off.
     Divergence dart = compare({"opensubdiv/catmark_inf_crease0.obj", 3, 1e-3});
+    EXPECT_EQ(dart.unmatched, 0);
+    EXPECT_GE(dart.position, 5e-5);
     EXPECT_LE(dart.position, 1.5e-4);
     // Semi-sharp creases (0.1 and 5) at cube corners: positions exact, normals 6.1e-3.
     Divergence semi = compare({"opensubdiv/catmark_cube_creases1.obj", 5, 1e-5});
+    EXPECT_EQ(semi.unmatched, 0);
     EXPECT_LE(semi.position, 1e-5);
+    EXPECT_GE(semi.normal, 3e-3);
     EXPECT_LE(semi.normal, 1e-2);
 }
 

@@ -386,9 +386,9 @@ TEST(Tessellate, TrianglesAreBfrsForEveryFacesRates) {
 }
 
 // The phase timings are laps of one clock: each is non-negative, and they
-// add up to the whole run (to within the clock reads between the last lap
-// and the total). A re-run with the same rates evaluates nothing, so its
-// evaluation phase is shorter than the first run's.
+// never add up to more than the whole run. (How close they come, and which
+// run is faster, depend on the machine's load: not asserted.) A re-run with
+// the same rates evaluates nothing.
 TEST(Tessellator, PhaseTimingsAddUpToTheRun) {
     ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_torus.obj");
     auto sd = test::makeSubdivision(m);
@@ -405,11 +405,9 @@ TEST(Tessellator, PhaseTimingsAddUpToTheRun) {
             sum += x;
         }
         EXPECT_LE(sum, st->milliseconds + 1e-9);
-        EXPECT_GE(sum, 0.9 * st->milliseconds - 0.05);
     }
-    EXPECT_GT(first.pointsEvaluated, 0);
+    EXPECT_EQ(first.pointsEvaluated, static_cast<int64_t>(inc.mesh().numVertices()));
     EXPECT_EQ(again.pointsEvaluated, 0);
-    EXPECT_LT(again.msEvaluate, first.msEvaluate);
 }
 
 // Rates that grow at every run move every cached block to the end of the

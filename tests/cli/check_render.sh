@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # subdisp render end to end: the default scene in every mode at a small size
 # (capped rates, so it runs in seconds on llvmpipe). Each PNG is decoded
-# (python's zlib; no imaging library needed) and checked: right size, the
-# torus visible (centre differs from the corner), the mask both 0 and 255,
-# the depth EXR written, the stats JSON and the stdout timing line.
+# (Pillow, tests/cli/pngread.py) and checked: right size, the torus visible
+# (centre differs from the corner), every picture different from every other
+# (an ignored --mode or --parallax would repeat one), the mask both 0 and
+# 255, the depth EXR written, the stats JSON and the stdout timing line.
 set -eu
 bin=$1; scene=$2; out=$3
 mkdir -p "$out"
@@ -27,12 +28,17 @@ out = sys.argv[1]
 from pngread import png
 names = ["displaced", "parallax_offset", "parallax_steep", "parallax_pom", "normal", "flat",
          "normals", "tangents", "uv", "rates", "wireframe"]
+pictures = {}
 for n in names:
     w, h, ch, rows = png(os.path.join(out, n + ".png"))
     assert (w, h) == (96, 54), (n, w, h)
     px = lambda x, y: tuple(rows[y][x*ch:(x+1)*ch])
     centre, corner = px(48, 27), px(1, 1)
     assert centre != corner, (n, "torus not visible", centre, corner)
+    pictures[n] = b"".join(rows)
+for i, a in enumerate(names):
+    for b in names[i + 1:]:
+        assert pictures[a] != pictures[b], (a, b, "the same picture: a mode or variant was ignored")
 w, h, ch, rows = png(os.path.join(out, "mask.png"))
 vals = set(v for r in rows for v in r)
 assert 0 in vals and 255 in vals, ("mask needs background and surface", sorted(vals)[:5])

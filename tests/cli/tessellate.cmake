@@ -26,7 +26,7 @@ subdisp_cli_error(ply_unparsable_number "unparsable_number\\.ply:12: unparsable 
 subdisp_cli_error(off_huge_vertex_count "huge_vertex_count\\.off: truncated: header declares 2000000000 vertices and 1 faces but the file has 5 and 0$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/huge_vertex_count.off)
 subdisp_cli_error(ply_binary_huge_count "binary_huge_vertex_count\\.ply: header declares 2000000000 vertices and 1 faces, more than the file's 243 bytes can hold$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary_huge_vertex_count.ply)
 subdisp_cli_error(off_binary "binary\\.off:1: binary OFF is not supported" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary.off)
-subdisp_cli_error(unknown_format "x\\.stl: (no such file|unknown mesh format)" ${SUBDISP_CLI} tessellate --mesh ${BAD}/x.stl)
+subdisp_cli_error(unknown_format "x\\.stl: unknown mesh format .\\.stl. \\(expected \\.obj, \\.ply or \\.off\\)$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/x.stl)
 subdisp_cli_error(wrong_flag "^subdisp: .*--frobnicate" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --frobnicate)
 subdisp_cli_error(bad_output_ext "x\\.stl: unknown output format" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --out ${CMAKE_BINARY_DIR}/x.stl)
 

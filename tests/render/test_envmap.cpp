@@ -196,8 +196,12 @@ TEST(CubeMapRender, TiesShowThePointOnTheEdge) {
         glm::dvec3 want = cubeExpect(face, c.u, c.v);
         EXPECT_NEAR(got.y, want.y, 2e-3);
         EXPECT_NEAR(got.z, want.z, 2e-3);
-        // And the CPU's own tie rule picks one of the faces at the point.
-        EXPECT_GE(cubeFaceLookup(r).face, 0);
+        // And the CPU's own tie rule picks one of the faces that touch the
+        // point: one of its largest components.
+        const CubeLookup own = cubeFaceLookup(r);
+        const double m = std::max({std::abs(r.x), std::abs(r.y), std::abs(r.z)});
+        EXPECT_EQ(std::abs(r[own.face / 2]), m) << "face " << own.face;
+        EXPECT_EQ(r[own.face / 2] > 0, own.face % 2 == 0) << "face " << own.face;
     }
 }
 
@@ -247,8 +251,11 @@ TEST(EquirectRender, PixelsMatchTheCpuFormulaAndPolesAreFinite) {
     }
 }
 
-// Reflection on a surface: head-on, r = 2(n.v)n - v = v, so a mirror quad
-// facing the camera along +Z shows the cube's +Z face centre.
+// Reflection on a surface: a mirror quad (n = +Z) seen by a camera on its
+// axis. At every pixel the colour is the cube lookup of r = 2(n.v)n - v for
+// that pixel's surface point, computed here from the pixel's ray: r mirrors
+// the view vector's x and y, so it differs from a lookup of n (the same
+// colour everywhere) and of v (u and v flipped) off the centre.
 TEST(Reflection, MirrorQuadReflectsTheViewDirection) {
     ASSERT_TRUE(context());
     auto env = Environment::fromCube(uvCube(), TextureOptions{});
@@ -266,11 +273,24 @@ TEST(Reflection, MirrorQuadReflectsTheViewDirection) {
     o.width = o.height = 33;
     auto r = renderOffscreen(renderer(), in, RenderSettings{}, o);
     ASSERT_TRUE(r.ok()) << r.error().message;
-    CubeLookup c = cubeFaceLookup(reflectView({0, 0, 1}, {0, 0, 1}));
-    EXPECT_EQ(c.face, CubePosZ);
-    EXPECT_NEAR(test::pixel(r->color, 16, 16, 0), c.face / 5.0, 1e-3);
-    EXPECT_NEAR(test::pixel(r->color, 16, 16, 1), c.u, 2e-3);
-    EXPECT_NEAR(test::pixel(r->color, 16, 16, 2), c.v, 2e-3);
+    const glm::dvec3 eye = in.camera.eye, n{0, 0, 1};
+    int checked = 0;
+    double spreadU = 0;
+    for (int py = 2; py < 31; py += 4)
+        for (int px = 2; px < 31; px += 4) {
+            const glm::dvec3 d = test::pixelRay(in.camera, px, py);
+            const glm::dvec3 p = eye + (-eye.z / d.z) * d;  // on the quad's plane z = 0
+            const glm::dvec3 v = glm::normalize(eye - p);
+            const CubeLookup c = cubeFaceLookup(reflectView(n, v));
+            ASSERT_EQ(c.face, CubePosZ);
+            EXPECT_NEAR(test::pixel(r->color, px, py, 0), c.face / 5.0, 1e-3) << px << "," << py;
+            EXPECT_NEAR(test::pixel(r->color, px, py, 1), c.u, 2e-3) << px << "," << py;
+            EXPECT_NEAR(test::pixel(r->color, px, py, 2), c.v, 2e-3) << px << "," << py;
+            spreadU = std::max(spreadU, std::abs(c.u - 0.5));
+            ++checked;
+        }
+    EXPECT_EQ(checked, 64);
+    EXPECT_GT(spreadU, 0.05);  // the lookups span many texels: n or v would be told apart
 }
 
 }  // namespace

@@ -102,8 +102,8 @@ TEST(ShaderSource, IncludesAreResolvedOnceWithLineDirectives) {
     EXPECT_EQ(src->files.size(), 3u);  // main, a, b: each once (cycle a -> b -> a is harmless)
     EXPECT_NE(t.find("#line 1 1\nfloat a()"), std::string::npos) << t;
     EXPECT_NE(t.find("#line 1 2\n"), std::string::npos);
-    EXPECT_EQ(lineOf(t, "float a()"), lineOf(t, "float a()"));  // present
     size_t first = t.find("float a()");
+    ASSERT_NE(first, std::string::npos) << t;
     EXPECT_EQ(t.find("float a()", first + 1), std::string::npos) << "a.glsl included twice";
     // Back in main.frag after the include: line 3.
     EXPECT_NE(t.find("#line 3 0\n"), std::string::npos) << t;

@@ -32,7 +32,9 @@ struct Case {
     RenderMode mode;
 };
 
-void checkReference(const Case& c) {
+// The default scene rendered in `mode` at 128 x 72 (4x MSAA), as displayed,
+// and its coverage fraction.
+void renderDefault(RenderMode mode, Image& shown, double& coveredFraction) {
     ASSERT_TRUE(context());
     auto ps = test::defaultScene(128, 72);
     ASSERT_TRUE(ps.ok()) << ps.error().message;
@@ -41,7 +43,7 @@ void checkReference(const Case& c) {
     auto assets = SceneAssets::load(ps.value());
     ASSERT_TRUE(assets.ok()) << assets.error().message;
     const Subdivision& sd = *ps->subdivision;
-    Displacement disp = c.mode == RenderMode::Displaced ? ps->displacement() : Displacement{};
+    Displacement disp = mode == RenderMode::Displaced ? ps->displacement() : Displacement{};
     TessMesh tm = tessellate(sd, uniformRates(sd, 8), disp);
     auto mesh = GpuMesh::upload(tm);
     ASSERT_TRUE(mesh.ok());
@@ -53,7 +55,7 @@ void checkReference(const Case& c) {
     in.camera = cam.value();
     in.lights = Lights::fromScene(ps->scene.light);
     RenderSettings s;
-    s.mode = c.mode;
+    s.mode = mode;
     OffscreenOptions o;
     o.width = 128;
     o.height = 72;
@@ -61,7 +63,17 @@ void checkReference(const Case& c) {
     o.coverage = true;
     auto r = renderOffscreen(renderer(), in, s, o);
     ASSERT_TRUE(r.ok()) << r.error().message;
-    Image shown = toDisplay(r->color, true);
+    shown = toDisplay(r->color, true);
+    double covered = 0;
+    for (float v : r->coverage.texels) covered += v;
+    coveredFraction = covered / (128.0 * 72.0);
+}
+
+void checkReference(const Case& c) {
+    Image shown;
+    double covered = 0;
+    renderDefault(c.mode, shown, covered);
+    if (shown.empty()) return;  // renderDefault failed an assertion
 
     std::string ref = std::string(SUBDISP_TEST_DATA) + "/render/default_" + c.name + ".png";
     std::string actual = std::string(SUBDISP_BINARY_DIR) + "/tests/default_" + c.name + "_actual.png";
@@ -84,22 +96,26 @@ void checkReference(const Case& c) {
     EXPECT_LE(fraction, 0.005) << c.name << ": " << fraction * 100 << "% of values off by > 8/255 (see " << actual
                                << ")";
     // Not trivially passing: the torus covers a good part of the picture.
-    double covered = 0;
-    for (float v : r->coverage.texels) covered += v;
-    EXPECT_GT(covered / (128.0 * 72.0), 0.2);
+    EXPECT_GT(covered, 0.2);
 }
 
 TEST(Reference, DefaultSceneDisplaced) { checkReference({"displaced", RenderMode::Displaced}); }
 TEST(Reference, DefaultScenePom) { checkReference({"pom", RenderMode::Parallax}); }
 
-// The displaced and POM pictures describe the same surface: on average they
-// agree to a few 8-bit steps (silhouette and fine detail differ).
+// The displaced and POM renders (made here, not the stored references)
+// describe the same surface: on average they agree to a few 8-bit steps, yet
+// they are not the same picture (the silhouette and fine detail differ).
 TEST(Reference, DisplacedAndPomAgree) {
-    auto load = [](const char* n) { return loadImage(std::string(SUBDISP_TEST_DATA) + "/render/default_" + n + ".png"); };
-    auto a = load("displaced"), b = load("pom");
-    ASSERT_TRUE(a.ok() && b.ok());
-    test::Diff d = test::diff(a.value(), b.value(), 16.0 / 255);
+    Image a, b;
+    double ca = 0, cb = 0;
+    renderDefault(RenderMode::Displaced, a, ca);
+    renderDefault(RenderMode::Parallax, b, cb);
+    ASSERT_FALSE(a.empty() || b.empty());
+    test::Diff d = test::diff(a, b, 16.0 / 255);
     EXPECT_LT(d.meanAbs, 12.0 / 255);
+    EXPECT_GT(d.meanAbs, 0.5 / 255);
+    EXPECT_GT(d.over, 0);     // some values differ by more than 16/255: the silhouette
+    EXPECT_NE(ca, cb);        // POM cannot move the silhouette: the coverage differs
 }
 
 }  // namespace
