@@ -132,6 +132,65 @@ TEST(Lod, IndependentDenserMeasurementAgrees) {
     EXPECT_GT(e.samples, a.error.samples);
 }
 
+// The tolerance, checked without the measurement code: for every triangle
+// of a face whose three vertices that face created (so their Bfr parameters
+// are in its coordinates; a quad's ParamSpace is the identity) and whose
+// positions have one vertex each (a UV seam's copies carry the first copy's
+// position and height, so they are measured apart, as seam error),
+// points on a barycentric grid of 8 subdivisions per side are compared with
+// the exact displaced surface at the interpolated parameter (evalSurfacePosition,
+// one call per point), both projected by Camera::project. The rule's own
+// check samples 4..16 per side, so a little more than the tolerance may be
+// found between its samples (the denser test above allows 10%).
+TEST(Lod, BruteForceScreenErrorOfInteriorTrianglesMeetsTheTolerance) {
+    for (const Model& m : {models()[0], models()[2]})
+        for (const View& v : {m.views[0], m.views[1]}) {
+            LodRun r = prepare(m, v);
+            const double tol = 1.0;
+            AdaptiveResult a = tessellateAdaptive(*r.sd, r.ps.displacement(), r.cam, lod(tol));
+            const TessMesh& mesh = a.mesh;
+            const Displacement disp = r.ps.displacement();
+            FaceEvaluator ev(*r.sd);
+            std::vector<int> copies(mesh.numPositions, 0);
+            for (int32_t p : mesh.posId) ++copies[p];
+            double worst = 0;
+            int64_t triangles = 0, samples = 0;
+            constexpr int n = 8;
+            for (int f = 0; f < r.sd->numFaces(); ++f) {
+                if (r.sd->base().GetFaceVertices(f).size() != 4 || !ev.bind(f)) continue;
+                for (uint32_t t = mesh.faceTriStart[f]; t < mesh.faceTriStart[f + 1]; ++t) {
+                    const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(t)];
+                    bool own = true;
+                    for (int k = 0; k < 3; ++k) own = own && mesh.face[tri[k]] == f && copies[mesh.posId[tri[k]]] == 1;
+                    if (!own) continue;
+                    ++triangles;
+                    for (int i = 0; i <= n; ++i)
+                        for (int j = 0; i + j <= n; ++j) {
+                            const double b[3] = {double(i) / n, double(j) / n, double(n - i - j) / n};
+                            glm::dvec3 L(0);
+                            glm::dvec2 uv(0);
+                            for (int k = 0; k < 3; ++k) {
+                                L += b[k] * mesh.P[tri[k]];
+                                uv += b[k] * glm::dvec2(mesh.param[tri[k]]);
+                            }
+                            const glm::dvec3 S = evalSurfacePosition(ev, uv.x, uv.y, disp);
+                            glm::dvec2 ps, pl;
+                            if (!r.cam.project(S, ps) || !r.cam.inImage(ps) || !r.cam.project(L, pl)) continue;
+                            worst = std::max(worst, glm::length(ps - pl));
+                            ++samples;
+                        }
+                }
+            }
+            SCOPED_TRACE(std::string(m.mesh) + " " + v.name);
+            EXPECT_GT(triangles, static_cast<int64_t>(mesh.numTriangles() / 3));  // most are checked
+            EXPECT_GT(samples, 100000);
+            EXPECT_LE(worst, 1.1 * tol);
+            EXPECT_GT(worst, 0.3 * tol);  // rates close to the smallest that pass, not far finer
+            std::printf("%s %s: %lld triangles checked, %lld samples, worst %.3f px (rule: %.3f px)\n", m.mesh, v.name,
+                        static_cast<long long>(triangles), static_cast<long long>(samples), worst, a.error.maxPx);
+        }
+}
+
 // The measurement evaluates its samples in batches (evalSurfacePositionBatch);
 // one evalSurfacePosition call per sample gives the same errors to rounding:
 // every face's statistics, each model and view (the grazing views have
