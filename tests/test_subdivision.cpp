@@ -210,13 +210,21 @@ TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
 
 // subdisp's own patch kernels (bicubic B-spline, bilinear, affine UV grid)
 // against Bfr's general evaluation of the same faces: every derivative, on
-// a grid of points, to 1e-11 of the patch size. Each kernel must be used.
+// a grid of points, to 64e-11 of the patch size (1e-11 for UVs). Each kernel
+// must be used: the bilinear one by the bilinear scheme (positions) and by
+// linear face-varying interpolation (UVs), the last two meshes.
 TEST(Subdivision, FastKernelsAgreeWithBfr) {
     int used[4][2] = {};  // [kind][0 = positions, 1 = UVs]
     int fitted = 0;       // regular patches whose B-spline points were fitted from Bfr
-    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj",
-                             "/opensubdiv/catmark_fvar_bound1.obj", "/opensubdiv/catmark_cube.obj"}) {
+    for (std::string path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj",
+                             "/opensubdiv/catmark_fvar_bound1.obj", "/opensubdiv/catmark_cube.obj",
+                             "/opensubdiv/catmark_cube.obj bilinear", "/spot/spot_control_mesh.obj fvar-linear"}) {
+        const size_t sp = path.find(' ');
+        const std::string variant = sp == std::string::npos ? "" : path.substr(sp + 1);
+        path = path.substr(0, sp);
         ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        if (variant == "bilinear") m.scheme = Scheme::Bilinear;
+        if (variant == "fvar-linear") m.fvarInterp = FVarInterp::All;
         auto base = test::makeSubdivision(m);
         ASSERT_TRUE(base);
         for (int level : {1, 2}) {
@@ -231,8 +239,8 @@ TEST(Subdivision, FastKernelsAgreeWithBfr) {
                 used[a.positionKernel()][0]++;
                 used[a.uvKernel()][1]++;
                 fitted += a.positionsFitted() + a.uvsFitted();
-                if (a.isRegular()) {
-                    EXPECT_EQ(a.positionKernel(), 1) << path << " face " << f;
+                if (a.isRegular()) {  // bicubic, or bilinear under the bilinear scheme
+                    EXPECT_EQ(a.positionKernel(), variant == "bilinear" ? 2 : 1) << path << " face " << f;
                 }
                 if (a.positionsFitted()) {  // the fitted points' bounds hold the surface
                     glm::dvec3 lo, hi;
@@ -267,12 +275,14 @@ TEST(Subdivision, FastKernelsAgreeWithBfr) {
     EXPECT_GT(used[1][0], 1000);  // B-spline positions
     EXPECT_GT(used[1][1], 100);   // B-spline UVs
     EXPECT_GT(used[3][1], 100);   // affine UV grids
+    EXPECT_GT(used[2][0], 100);   // bilinear positions (the bilinear scheme)
+    EXPECT_GT(used[2][1], 100);   // bilinear UVs (linear face-varying interpolation)
     EXPECT_GT(used[0][0], 10);    // Bfr's general path (extraordinary faces)
     // Regular patches at a boundary (Bfr folds the missing rows into its
     // basis, so its 16 points are not the plain bicubic) fail the check in
     // bind() on Bfr's points and get fitted ones, which agree on the grids
     // above.
     EXPECT_GT(fitted, 50);
-    std::printf("kernels: positions bspline %d bfr %d; UVs bspline %d bilinear %d affine %d bfr %d\n", used[1][0],
-                used[0][0], used[1][1], used[2][1], used[3][1], used[0][1]);
+    std::printf("kernels: positions bspline %d bilinear %d bfr %d; UVs bspline %d bilinear %d affine %d bfr %d\n",
+                used[1][0], used[2][0], used[0][0], used[1][1], used[2][1], used[3][1], used[0][1]);
 }
