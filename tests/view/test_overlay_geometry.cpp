@@ -100,6 +100,7 @@ TEST(OverlayGeometry, EdgeCurvesEndOnTheTessellationCorners) {
     // A constant height map: the displaced corners are the limit corners
     // moved by scale * (1 - 0.25) along the normal.
     HeightMap hm = HeightMap::fromValues(4, 4, std::vector<float>(16, 1.0f));
+    std::vector<glm::dvec3> limitEnds;  // edge e's two ends on the limit surface
     for (bool displaced : {false, true}) {
         Displacement d;
         if (displaced) {
@@ -110,20 +111,43 @@ TEST(OverlayGeometry, EdgeCurvesEndOnTheTessellationCorners) {
         LineSet s = edgeRateLines(*sd, rates, d, segments, 8);
         ASSERT_EQ(s.numSegments(), static_cast<size_t>(sd->numEdges()) * segments);
         TessMesh corners = tessellate(*sd, uniformRates(*sd, 1), d);
+        // The corner of the tessellation nearest to a control vertex is that
+        // vertex's limit point (the cube's symmetry).
+        auto cornerOf = [&](int v) {
+            const glm::dvec3 c = sd->mesh().positions[v];
+            size_t best = 0;
+            for (size_t i = 1; i < corners.P.size(); ++i)
+                if (glm::length(corners.P[i] - c) < glm::length(corners.P[best] - c)) best = i;
+            return corners.P[best];
+        };
         for (int e = 0; e < sd->numEdges(); ++e) {
             const glm::dvec3* p = &s.points[static_cast<size_t>(e) * segments * 2];
-            EXPECT_LT(nearestDistance(p[0], corners.P), 1e-9) << "edge " << e;
-            EXPECT_LT(nearestDistance(p[2 * segments - 1], corners.P), 1e-9) << "edge " << e;
+            const auto ev = sd->base().GetEdgeVertices(e);
+            const glm::dvec3 a = p[0], b = p[2 * segments - 1];
+            // From the edge's first vertex to its second (or the reverse), not
+            // between two other corners.
+            const bool forward = glm::length(a - cornerOf(ev[0])) < 1e-9 && glm::length(b - cornerOf(ev[1])) < 1e-9;
+            const bool backward = glm::length(a - cornerOf(ev[1])) < 1e-9 && glm::length(b - cornerOf(ev[0])) < 1e-9;
+            EXPECT_TRUE(forward || backward) << "edge " << e;
             for (int k = 1; k < segments; ++k) EXPECT_EQ(p[2 * k - 1], p[2 * k]);  // a connected polyline
+            if (!displaced) {
+                limitEnds.push_back(a);
+                limitEnds.push_back(b);
+            } else {
+                // Moved along the limit normal (radial at a cube corner, by
+                // symmetry) by scale * (1 - midlevel) = 0.15.
+                for (int k = 0; k < 2; ++k) {
+                    const glm::dvec3 L = limitEnds[2 * e + k];
+                    EXPECT_LT(glm::length((k ? b : a) - (L + 0.15 * glm::normalize(L))), 1e-6) << "edge " << e;  // float normals
+                }
+            }
         }
         // Colours: the rate-8 edge is the top of the ramp, the others log2(2)/log2(8).
-        int red = 0;
+        ASSERT_EQ(s.colors.size(), s.points.size());
         for (size_t i = 0; i < s.colors.size(); ++i) {
-            glm::vec3 c(s.colors[i]);
-            if (c == heatRamp(1.0)) ++red;
-            else EXPECT_EQ(c, heatRamp(1.0 / 3.0));
+            const bool edge3 = i / (2 * segments) == 3;
+            EXPECT_EQ(glm::vec3(s.colors[i]), heatRamp(edge3 ? 1.0 : 1.0 / 3.0)) << "point " << i;
         }
-        EXPECT_EQ(red, 2 * segments);
     }
 }
 
