@@ -190,3 +190,15 @@ TEST(Obj, ByteOrderMarkIsSkipped) {
     auto late = parseObj("v 0 0 0\n\xEF\xBB\xBFv 1 0 0\nv 1 1 0\nf 1 2 3\n", "late.obj");
     EXPECT_FALSE(late.ok() && late->mesh.numVertices() == 3);
 }
+
+// Numbers beyond double's range are numbers: 1e-400 underflows to 0, 1e999
+// is reported as not finite (both were "unparsable").
+TEST(Obj, OutOfRangeNumbersUnderflowOrAreNotFinite) {
+    auto small = parseObj("v 0 0 1e-400\nv 1 0 0\nv 1 1 0\nf 1 2 3\n", "small.obj");
+    ASSERT_TRUE(small.ok()) << small.error().message;
+    EXPECT_EQ(small->mesh.positions[0].z, 0.0);
+    auto big = parseObj("v 0 0 1e999\nv 1 0 0\nv 1 1 0\nf 1 2 3\n", "big.obj");
+    ASSERT_FALSE(big.ok());
+    EXPECT_NE(big.error().message.find("big.obj:1: vertex coordinate is not finite"), std::string::npos)
+        << big.error().message;
+}

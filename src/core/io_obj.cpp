@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <cmath>
@@ -38,7 +39,14 @@ bool parseDouble(std::string_view t, double& out) {
     const char* e = b + t.size();
     if (*b == '+') ++b;  // from_chars rejects a leading '+'
     auto r = std::from_chars(b, e, out);
-    return r.ec == std::errc() && r.ptr == e;
+    if (r.ptr != e) return false;
+    // A number beyond double's range is still a number: 1e-400 is 0 (or a
+    // subnormal), 1e999 is infinite (which validate() reports as such).
+    if (r.ec == std::errc::result_out_of_range) {
+        out = std::strtod(std::string(b, e).c_str(), nullptr);
+        return true;
+    }
+    return r.ec == std::errc();
 }
 
 bool parseInt(std::string_view t, long long& out) {

@@ -31,6 +31,9 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
     auto sd = Subdivision::create(mesh, &ps.warnings);
     if (!sd) return sd.error();
     ps.subdivision = std::move(sd.value());
+    if (ps.subdivision->summary().facesWithoutLimit >= ps.subdivision->numBaseFaces())
+        return makeError(scene.mesh, "no face has a limit surface (every face is a hole, or none can be evaluated): "
+                                     "nothing to tessellate");
     ps.controlBounds = bounds(ps.subdivision->mesh());
     ps.displacedBounds = ps.controlBounds;
     double off = ps.displacement().maxAbsOffset();

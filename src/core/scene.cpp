@@ -139,6 +139,7 @@ Result<Scene> loadScene(const std::string& path) {
         return done();
     if (!j.contains("mesh")) return makeError(path, "scene has no 'mesh'");
     r.pathOf(j, "mesh", s.mesh, "");
+    if (s.mesh.empty() && !r.err) r.fail("'mesh' is empty");
     r.string(j, "scheme", s.scheme, "");
     if (s.scheme != "catmark" && s.scheme != "loop" && s.scheme != "bilinear")
         r.fail("'scheme' must be catmark, loop or bilinear");

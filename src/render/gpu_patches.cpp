@@ -81,6 +81,9 @@ Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOpt
     std::vector<int32_t> params;
     for (int a = 0; a < table->GetNumPatchArrays(); ++a) {
         const Far::PatchDescriptor d = table->GetPatchArrayDescriptor(a);
+        if (d.GetType() == Far::PatchDescriptor::LOOP || d.GetType() == Far::PatchDescriptor::TRIANGLES)
+            return Error{"GPU patches: the Loop scheme's triangle patches are not drawn (the GPU backend draws "
+                         "Catmull-Clark B-spline patches; use the CPU backend)"};
         if (d.GetType() != Far::PatchDescriptor::REGULAR)
             return Error{"GPU patches: patch type " + std::to_string(static_cast<int>(d.GetType())) +
                          " is not drawn (only 16-point B-spline patches are)"};

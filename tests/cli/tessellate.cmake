@@ -82,3 +82,5 @@ add_test(NAME cli.uniform_ignores_rule_flags
 # Finite but huge coordinates would overflow the surface's derivatives to Inf.
 subdisp_cli_error(huge_coordinate "huge_coordinate\\.obj: vertex 2 has a coordinate beyond \\+-1e30$"
                   ${SUBDISP_CLI} tessellate --mesh ${BAD}/huge_coordinate.obj --uniform 1)
+subdisp_cli_error(all_holes "all_holes\\.obj: no face has a limit surface" ${SUBDISP_CLI} tessellate --mesh ${BAD}/all_holes.obj --uniform 1)
+subdisp_cli_error(scene_empty_mesh "scene_empty_mesh\\.json: 'mesh' is empty$" ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_empty_mesh.json)

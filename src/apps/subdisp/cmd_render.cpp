@@ -222,6 +222,9 @@ Runner addRender(CLI::App& app) {
         oo.coverage = !a->mask.empty();
         auto images = renderOffscreen(renderer.value(), in, rs, oo);
         if (!images) return fail(images.error().message);
+        if (images->samples < msaa)
+            warn("--msaa " + std::to_string(msaa) + ": this GL driver does at most " + std::to_string(images->samples) +
+                 " samples; rendered with " + std::to_string(images->samples));
 
         // ---- output --------------------------------------------------------
         bool data = rs.debug != DebugView::None;
