@@ -202,3 +202,50 @@ TEST(Obj, OutOfRangeNumbersUnderflowOrAreNotFinite) {
     EXPECT_NE(big.error().message.find("big.obj:1: vertex coordinate is not finite"), std::string::npos)
         << big.error().message;
 }
+
+// ASCII OFF is read by subdisp itself (OpenMesh's reader takes no comments,
+// no counts on the OFF line and no face colours in plain OFF, and misread
+// them silently). Every variant below is the same quad: 4 vertices, one face
+// 0 1 2 3, and for STOFF the UVs from the vertex lines' last two values.
+TEST(Off, CommentsColoursAndTheirPlacesReadTheSameQuad) {
+    const std::string quad = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+    const std::pair<const char*, std::string> cases[] = {
+        {"plain", "OFF\n4 1 0\n" + quad + "4 0 1 2 3\n"},
+        {"counts on the OFF line", "OFF 4 1 0\n" + quad + "4 0 1 2 3\n"},
+        {"comments", "OFF\n# a comment\n4 1 0 # counts\n0 0 0 # v0\n1 0 0\n# between\n1 1 0\n0 1 0\n4 0 1 2 3 # the face\n"},
+        {"face colour", "OFF\n4 1 0\n" + quad + "4 0 1 2 3 200 10 10\n"},
+        {"COFF", "COFF\n4 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n1 1 0 0 0 255 255\n0 1 0 9 9 9 255\n4 0 1 2 3\n"},
+        {"CRLF", "OFF\r\n4 1 0\r\n0 0 0\r\n1 0 0\r\n1 1 0\r\n0 1 0\r\n4 0 1 2 3\r\n"},
+        {"STOFF", "STOFF\n4 1 0\n0 0 0 0 0\n1 0 0 0.5 0\n1 1 0 0.5 0.25\n0 1 0 0 0.25\n4 0 1 2 3\n"},
+    };
+    for (const auto& [name, text] : cases) {
+        auto r = readMesh(tempFile("quad.off", text));
+        ASSERT_TRUE(r.ok()) << name << ": " << r.error().message;
+        const ControlMesh& m = r->mesh;
+        EXPECT_EQ(m.numVertices(), 4) << name;
+        ASSERT_EQ(m.numFaces(), 1) << name;
+        EXPECT_EQ(m.faceVerts, (std::vector<int32_t>{0, 1, 2, 3})) << name;
+        EXPECT_EQ(m.positions[2], glm::dvec3(1, 1, 0)) << name;
+        if (std::string(name) == "STOFF") {
+            ASSERT_EQ(m.uvs.size(), 4u);
+            EXPECT_EQ(m.uvs[2], glm::dvec2(0.5, 0.25));
+            EXPECT_EQ(m.faceUVs, m.faceVerts);
+        } else {
+            EXPECT_TRUE(m.uvs.empty()) << name;
+        }
+    }
+    // A short face is an error with its line, not a face read from the next line.
+    auto shortFace = readMesh(tempFile("short.off", "OFF\n4 2 0\n" + quad + "4 0 1 2\n3 0 1 2\n"));
+    ASSERT_FALSE(shortFace.ok());
+    EXPECT_NE(shortFace.error().message.find("short.off:7: face declares 4 vertices but lists 3"), std::string::npos) << shortFace.error().message;
+}
+
+TEST(Ply, ListPropertyOnVerticesIsRefused) {
+    auto r = readMesh(tempFile("vlist.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                            "property float z\nproperty list uchar float extra\nelement face 1\n"
+                                            "property list uchar int vertex_indices\nend_header\n"
+                                            "0 0 0 0\n1 0 0 1 7\n1 1 0 0\n3 0 1 2\n"));
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("a list property on the vertex element is not supported"), std::string::npos)
+        << r.error().message;
+}

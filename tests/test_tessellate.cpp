@@ -385,10 +385,10 @@ TEST(Tessellate, TrianglesAreBfrsForEveryFacesRates) {
     }
 }
 
-// The phase timings are laps of one clock: each is non-negative, and they
-// never add up to more than the whole run. (How close they come, and which
-// run is faster, depend on the machine's load: not asserted.) A re-run with
-// the same rates evaluates nothing.
+// The phase timings are laps of one clock whose last lap ends the run: each
+// is non-negative, and they add up to the whole run (to rounding; a lap not
+// reported among the five would be missing from the sum). A re-run with the
+// same rates evaluates nothing.
 TEST(Tessellator, PhaseTimingsAddUpToTheRun) {
     ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_torus.obj");
     auto sd = test::makeSubdivision(m);
@@ -404,7 +404,7 @@ TEST(Tessellator, PhaseTimingsAddUpToTheRun) {
             EXPECT_GE(x, 0.0);
             sum += x;
         }
-        EXPECT_LE(sum, st->milliseconds + 1e-9);
+        EXPECT_NEAR(sum, st->milliseconds, 1e-9 * (1 + st->milliseconds));
     }
     EXPECT_EQ(first.pointsEvaluated, static_cast<int64_t>(inc.mesh().numVertices()));
     EXPECT_EQ(again.pointsEvaluated, 0);
@@ -649,7 +649,7 @@ TEST(WritePly, FileIsTheRecordsInOrder) {
 }
 
 // Rates whose mesh 32-bit indices cannot hold are an error before anything
-// is allocated for it: uniform 2^10 on the car (1,578 faces) is about 1.65
+// is allocated for it: uniform 2^10 on the car (1,575 faces) is about 1.65
 // G vertices and 3.3 G triangles. (It used to wrap the triangle offsets and
 // write past the index array.) The count is the sum of the faces' own
 // counts, so exactly (rate + 1)^2 points and 2 rate^2 triangles per quad.

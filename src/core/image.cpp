@@ -151,13 +151,14 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (img.width <= 0 || img.height <= 0 || img.channels <= 0)
         return makeError(path, "image has zero size (" + std::to_string(img.width) + "x" +
                                    std::to_string(img.height) + ", " + std::to_string(img.channels) + " channels)");
-    // The decoded texels are 4 bytes a value: 3e8 values (16384 x 16384 in
-    // one channel, 8192 x 8192 RGBA) is 1.2 GB. A small file can declare far
-    // more (a 30000 x 30000 PNG of 875 KB needs 10.8 GB).
-    constexpr double kMaxValues = 3.0e8;
+    // The decoded texels are 4 bytes a value: 5.4e8 values (a 16384 x 8192
+    // RGBA environment, 16384 x 16384 in two channels) is 2.1 GB. A small
+    // file can declare far more (a 30000 x 30000 PNG of 875 KB: 9e8 values
+    // in one channel, 3.6 GB; in RGB 10.8 GB).
+    constexpr double kMaxValues = 16384.0 * 8192.0 * 4.0;
     if (static_cast<double>(img.width) * img.height * img.channels > kMaxValues)
         return makeError(path, "image is too large (" + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                                   ", " + std::to_string(img.channels) + " channels: more than 300 million values)");
+                                   ", " + std::to_string(img.channels) + " channels: more than 16384 x 8192 x 4 values)");
     std::vector<float>& raw = img.texels;
     raw.resize(static_cast<size_t>(img.width) * img.height * img.channels);
     if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::FLOAT, raw.data())) {
@@ -189,6 +190,10 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
 
 Status saveImage(const Image& img, const std::string& path) {
     if (img.empty()) return makeError(path, "cannot write an empty image");
+    // The in-memory target first: the writer, destroyed before it, may still
+    // close through it on an early return.
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
     auto out = OIIO::ImageOutput::create(path);
     if (!out) return makeError(path, "no image writer for this extension");
     std::string ext = std::filesystem::path(path).extension().string();
@@ -197,8 +202,6 @@ Status saveImage(const Image& img, const std::string& path) {
     // Encoded in memory, then written and closed by writeFile, which checks
     // the stream: OIIO's PNG writer reports success when its writes fail
     // (disk full, /dev/full). Writers without I/O proxies write directly.
-    std::vector<unsigned char> encoded;
-    OIIO::Filesystem::IOVecOutput memory(encoded);
     const bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&memory);
     if (inMemory) {
         // open() must not create the file: the proxy takes the bytes.

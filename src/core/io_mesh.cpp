@@ -52,7 +52,7 @@ Status validate(const ControlMesh& m) {
         // Finite but huge (1e308): the surface's derivatives, their cross
         // products and squared lengths would overflow to Inf and NaN.
         if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinate)
-            return makeError(file, "vertex " + std::to_string(v) + " has a coordinate beyond +-1e30");
+            return makeError(file, "vertex " + std::to_string(v) + " (0-based) has a coordinate beyond +-1e30");
     }
     size_t k = 0;
     for (size_t f = 0; f < m.faceSizes.size(); ++f) {
@@ -81,7 +81,7 @@ Status validate(const ControlMesh& m) {
             if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
                 return makeError(file, "texture coordinate is not finite");
             else if (std::max(std::abs(uv.x), std::abs(uv.y)) > kMaxTexCoord)
-                return makeError(file, "texture coordinate beyond +-1e12 (after the scene's UV transform)");
+                return makeError(file, "a texture coordinate is beyond +-1e12 (after any UV transform of the scene)");
     }
     for (const Crease& c : m.creases) {
         if (c.v0 < 0 || c.v1 < 0 || c.v0 >= m.numVertices() || c.v1 >= m.numVertices())
@@ -208,6 +208,7 @@ struct PlyElement {
     long long count = 0;
     int scalars = 0, scalarBytes = 0;  // scalar properties, their bytes
     bool faceList = false;             // a list property (face indices)
+    int otherLists = 0;                // list properties besides the face indices
     int listCountBytes = 0, listIndexBytes = 0;
 };
 
@@ -243,9 +244,12 @@ std::vector<std::string> tokens(const std::string& line) {
 // Checks the data lines [vertices, then faces] of an ASCII file; `line` is
 // the line number of the first data line minus one, `vertexTokens` the exact
 // token count of a vertex line (-1: at least 3), `exactFace` whether a face
-// line holds its indices only.
+// line holds its indices only. With `mesh`, the records are also stored
+// there (positions: a vertex line's first three values; with `texcoords`, its
+// last two are the vertex's UV; faces with their line numbers).
 Status checkAsciiRecords(std::istream& in, const std::string& path, int line, long long nv, long long nf,
-                         int vertexTokens, bool exactFace, const char* commentChars) {
+                         int vertexTokens, bool exactFace, const char* commentChars, ControlMesh* mesh = nullptr,
+                         bool texcoords = false) {
     std::string s;
     long long vertices = 0, faces = 0;
     while (std::getline(in, s)) {
@@ -257,10 +261,18 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
             if (vertexTokens >= 0 ? static_cast<int>(t.size()) != vertexTokens : t.size() < 3)
                 return makeError(path, line, "vertex line has " + std::to_string(t.size()) + " values, expected " +
                                                  (vertexTokens >= 0 ? std::to_string(vertexTokens) : "3 or more"));
-            for (const std::string& w : t) {
-                double x;
-                if (!parseNumber(w, x)) return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
-                if (!std::isfinite(x)) return makeError(path, line, "vertex coordinate is not finite");
+            if (texcoords && t.size() < 5) return makeError(path, line, "vertex line needs x y z ... s t");
+            double x[3], st[2] = {0, 0};
+            for (size_t k = 0; k < t.size(); ++k) {
+                double d;
+                if (!parseNumber(t[k], d)) return makeError(path, line, "unparsable number '" + t[k].substr(0, 40) + "'");
+                if (!std::isfinite(d)) return makeError(path, line, "vertex value " + t[k].substr(0, 40) + " is not finite");
+                if (k < 3) x[k] = d;
+                if (texcoords && k + 2 >= t.size()) st[k + 2 - t.size()] = d;
+            }
+            if (mesh) {
+                mesh->positions.push_back({x[0], x[1], x[2]});
+                if (texcoords) mesh->uvs.push_back({st[0], st[1]});
             }
             ++vertices;
         } else if (faces < nf) {
@@ -279,6 +291,11 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
                 if (v < 0 || v >= nv)
                     return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
                                                      std::to_string(nv) + " vertices)");
+                if (mesh) mesh->faceVerts.push_back(static_cast<int32_t>(v));
+            }
+            if (mesh) {
+                mesh->faceSizes.push_back(static_cast<int32_t>(n));
+                mesh->faceLines.push_back(line);
             }
             ++faces;
         } else {
@@ -317,13 +334,13 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
             PlyElement& e = els.back();
             if (t.size() == 5 && t[1] == "list") {
                 const int cb = plyTypeBytes(t[2]), ib = plyTypeBytes(t[3]);
-                if (!cb || !ib) return makeError(path, line, "unknown property type in '" + s + "'");
+                if (!cb || !ib) return makeError(path, line, "unknown property type '" + (cb ? t[3] : t[2]).substr(0, 40) + "'");
                 if (e.name == "face" && !e.faceList && e.scalars == 0) {
                     e.faceList = true;
                     e.listCountBytes = cb;
                     e.listIndexBytes = ib;
                 } else {
-                    e.scalars += 1000;  // another list: the record's size is unknown
+                    ++e.otherLists;  // the record's size is then unknown
                 }
             } else if (t.size() == 3) {
                 const int b = plyTypeBytes(t[1]);
@@ -331,7 +348,7 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
                 e.scalars += 1;
                 e.scalarBytes += b;
             } else {
-                return makeError(path, line, "bad property line '" + s.substr(0, 60) + "'");
+                return makeError(path, line, "bad property line (expected 'property TYPE NAME' or 'property list TYPE TYPE NAME')");
             }
         } else if (t[0] == "end_header") {
             ended = true;
@@ -348,18 +365,19 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
     if (!vert) return makeError(path, "PLY header declares no vertex element");
     nv = vert->count;
     nf = face ? face->count : 0;
+    if (vert->otherLists) return makeError(path, "a list property on the vertex element is not supported");
     if (format == "ascii") {
         // Only vertex then face elements are checked record by record.
-        if (els.size() > 2 || els[0].name != "vertex" || (face && (!face->faceList || face->scalars >= 1000)))
+        if (els.size() > 2 || els[0].name != "vertex" || vert->otherLists || (face && (!face->faceList || face->otherLists)))
             return okStatus();
         return checkAsciiRecords(in, path, line, vert->count, face ? face->count : 0, vert->scalars,
-                                 face && face->scalars == 0, "");
+                                 face && face->scalars == 0 && !face->otherLists, "");
     }
     // Binary: the smallest record of each element (a face of 3 indices),
     // times its count, must fit in the file.
     double need = 0;
     for (const PlyElement& e : els)
-        need += static_cast<double>(e.count) * ((e.scalars >= 1000 ? 1 : e.scalarBytes) +
+        need += static_cast<double>(e.count) * ((e.otherLists ? 1 : e.scalarBytes) +
                                                 (e.faceList ? e.listCountBytes + 3 * e.listIndexBytes : 0));
     if (need > static_cast<double>(fileSize))
         return makeError(path, "header declares " + std::to_string(vert->count) + " vertices and " +
@@ -368,10 +386,15 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
     return okStatus();
 }
 
-Status checkOff(const std::string& path, long long& nvOut, long long& nfOut) {
+// ASCII OFF, read here in full (OpenMesh's reader takes no comments, no
+// counts on the OFF line and no face colours in plain OFF, and misreads
+// them silently): "[ST][C][N]OFF", "VERTICES FACES [EDGES]", vertex lines of
+// x y z [normal] [colour] [s t], face lines of n i0 .. i(n-1) [colour].
+Status readOffFile(const std::string& path, ControlMesh& mesh) {
     std::ifstream in(path, std::ios::binary);
     std::string s;
     int line = 0;
+    bool texcoords = false;
     while (std::getline(in, s)) {
         ++line;
         if (size_t h = s.find('#'); h != std::string::npos) s.resize(h);
@@ -383,6 +406,7 @@ Status checkOff(const std::string& path, long long& nvOut, long long& nfOut) {
                 return makeError(path, line, "binary OFF is not supported (use ASCII OFF, PLY or OBJ)");
             if (t[0].find("4") != std::string::npos || t[0].find("n") == 0)
                 return makeError(path, line, "'" + t[0] + "' (higher-dimensional OFF) is not supported");
+            texcoords = t[0].rfind("ST", 0) == 0;
             k = 1;
             if (t.size() == 1) continue;  // the counts on a line of their own
         }
@@ -390,35 +414,21 @@ Status checkOff(const std::string& path, long long& nvOut, long long& nfOut) {
         if (t.size() - k < 2 || !parseIndex(t[k], nv) || !parseIndex(t[k + 1], nf) ||
             (t.size() - k > 2 && !parseIndex(t[k + 2], ne)) || nv < 0 || nf < 0)
             return makeError(path, line, "expected the counts 'VERTICES FACES [EDGES]' (non-negative integers)");
-        nvOut = nv;
-        nfOut = nf;
-        return checkAsciiRecords(in, path, line, nv, nf, -1, false, "#");
+        return checkAsciiRecords(in, path, line, nv, nf, -1, false, "#", &mesh, texcoords);
     }
     return makeError(path, "empty OFF file");
 }
 
-}  // namespace
-
-Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& opts) {
-    {
-        std::ifstream probe(path, std::ios::binary);
-        if (!probe) return makeError(path, "cannot open file (" + std::string(std::strerror(errno)) + ")");
-    }
-    LoadedMesh out;
-    out.mesh.scheme = opts.scheme;
-    out.mesh.sourcePath = path;
-    out.mesh.boundary = BoundaryInterp::EdgeAndCorner;
-    VerbatimImporter imp(out.mesh);
+// PLY through OpenMesh (its readers handle the properties, binary and
+// ASCII), after checkPly; the UVs per face corner or per vertex.
+Status readPly(const std::string& path, ControlMesh& mesh) {
+    VerbatimImporter imp(mesh);
     OpenMesh::IO::Options ropt = OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::FaceTexCoord;
     std::error_code ec;
     const uint64_t fileSize = std::filesystem::file_size(path, ec);
     if (ec) return makeError(path, "cannot read file size");
-    const bool ply = lowerExt(path) == ".ply";
     long long declaredVertices = -1, declaredFaces = -1;
-    if (Status s = ply ? checkPly(path, fileSize, declaredVertices, declaredFaces)
-                       : checkOff(path, declaredVertices, declaredFaces);
-        !s)
-        return s.error();
+    if (Status s = checkPly(path, fileSize, declaredVertices, declaredFaces); !s) return s.error();
     // OpenMesh prints its complaints on std::cerr and omerr: they are
     // caught, and the first one ends our message instead.
     std::ostringstream said;
@@ -436,26 +446,46 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
     if (!ok) {
         std::string why = said.str();
         why = why.substr(0, why.find('\n'));
-        return makeError(path, "OpenMesh could not parse the file as " + lowerExt(path).substr(1) +
+        return makeError(path, "OpenMesh could not parse the file as ply" +
                                    (why.empty() ? " (truncated or malformed data)" : ": " + why));
     }
-    if (out.mesh.numVertices() != declaredVertices || out.mesh.numFaces() != declaredFaces)
+    if (mesh.numVertices() != declaredVertices || mesh.numFaces() != declaredFaces)
         return makeError(path, "header declares " + std::to_string(declaredVertices) + " vertices and " +
                                    std::to_string(declaredFaces) + " faces but " +
-                                   std::to_string(out.mesh.numVertices()) + " and " +
-                                   std::to_string(out.mesh.numFaces()) + " were read (truncated or malformed file)");
+                                   std::to_string(mesh.numVertices()) + " and " +
+                                   std::to_string(mesh.numFaces()) + " were read (truncated or malformed file)");
     if (imp.haveFaceUV) {
         for (size_t f = 0; f < imp.faceUV.size(); ++f)
-            if (imp.faceUV[f].size() != static_cast<size_t>(out.mesh.faceSizes[f]))
+            if (imp.faceUV[f].size() != static_cast<size_t>(mesh.faceSizes[f]))
                 return makeError(path, "face " + std::to_string(f) + " has texture coordinates for only some corners");
         for (size_t f = 0; f < imp.faceUV.size(); ++f)
             for (const glm::dvec2& t : imp.faceUV[f]) {
-                out.mesh.faceUVs.push_back(static_cast<int32_t>(out.mesh.uvs.size()));
-                out.mesh.uvs.push_back(t);
+                mesh.faceUVs.push_back(static_cast<int32_t>(mesh.uvs.size()));
+                mesh.uvs.push_back(t);
             }
     } else if (imp.haveVertexUV) {
-        out.mesh.uvs = imp.vertexUV;
-        out.mesh.faceUVs = out.mesh.faceVerts;
+        mesh.uvs = imp.vertexUV;
+        mesh.faceUVs = mesh.faceVerts;
+    }
+    return okStatus();
+}
+
+}  // namespace
+
+Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& opts) {
+    {
+        std::ifstream probe(path, std::ios::binary);
+        if (!probe) return makeError(path, "cannot open file (" + std::string(std::strerror(errno)) + ")");
+    }
+    LoadedMesh out;
+    out.mesh.scheme = opts.scheme;
+    out.mesh.sourcePath = path;
+    out.mesh.boundary = BoundaryInterp::EdgeAndCorner;
+    if (lowerExt(path) == ".off") {
+        if (Status st = readOffFile(path, out.mesh); !st) return st.error();
+        if (!out.mesh.uvs.empty()) out.mesh.faceUVs = out.mesh.faceVerts;  // STOFF: per-vertex UVs
+    } else if (Status st = readPly(path, out.mesh); !st) {
+        return st.error();
     }
     if (out.mesh.faceSizes.empty())
         return makeError(path, out.mesh.positions.empty() ? "empty mesh (no vertices, no faces)" : "mesh has no faces");

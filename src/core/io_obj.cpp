@@ -156,6 +156,7 @@ private:
             if (t.empty()) return fail(lineNo, "vertex needs 3 coordinates");
             if (!parseDouble(t, x[k])) return fail(lineNo, "unparsable number " + quoted(t));
             if (!std::isfinite(x[k])) return fail(lineNo, "vertex coordinate is not finite (" + std::string(t) + ")");
+            if (std::abs(x[k]) > kMaxCoordinate) return fail(lineNo, "vertex coordinate " + std::string(t) + " is beyond +-1e30");
         }
         // Optional w or r g b colour: parsed for syntax only.
         while (!c.atEnd()) {
@@ -176,6 +177,7 @@ private:
             double d;
             if (!parseDouble(t, d)) return fail(lineNo, "unparsable number " + quoted(t));
             if (!std::isfinite(d)) return fail(lineNo, "texture coordinate is not finite (" + std::string(t) + ")");
+            if (std::abs(d) > kMaxTexCoord) return fail(lineNo, "texture coordinate " + std::string(t) + " is beyond +-1e12");
             if (n < 2) x[n] = d;
             ++n;
         }

@@ -7,6 +7,8 @@ namespace subdisp {
 Result<PreparedScene> prepareScene(const Scene& scene) {
     PreparedScene ps;
     ps.scene = scene;
+    if (scene.mesh.empty())
+        return makeError(scene.path, "no mesh: the scene's 'mesh' is empty (give it, or --mesh FILE)");
     MeshReadOptions ro;
     ro.scheme = scene.scheme == "loop" ? Scheme::Loop : scene.scheme == "bilinear" ? Scheme::Bilinear : Scheme::Catmark;
     auto loaded = readMesh(scene.mesh, ro);

@@ -138,8 +138,7 @@ Result<Scene> loadScene(const std::string& path) {
                         "render", "description"}))
         return done();
     if (!j.contains("mesh")) return makeError(path, "scene has no 'mesh'");
-    r.pathOf(j, "mesh", s.mesh, "");
-    if (s.mesh.empty() && !r.err) r.fail("'mesh' is empty");
+    r.pathOf(j, "mesh", s.mesh, "");  // may be empty when --mesh gives it (prepareScene checks)
     r.string(j, "scheme", s.scheme, "");
     if (s.scheme != "catmark" && s.scheme != "loop" && s.scheme != "bilinear")
         r.fail("'scheme' must be catmark, loop or bilinear");
@@ -150,8 +149,8 @@ Result<Scene> loadScene(const std::string& path) {
     if (j.contains("height") && r.keys(j["height"], "height", {"map", "scale", "midlevel", "wrap", "filter"})) {
         const json& h = j["height"];
         r.pathOf(h, "map", s.height.map, "height.");
-        r.number(h, "scale", s.height.scale, "height.", -1e6, 1e6);
-        r.number(h, "midlevel", s.height.midlevel, "height.", -1e6, 1e6);
+        r.number(h, "scale", s.height.scale, "height.", -kMaxHeightScale, kMaxHeightScale);
+        r.number(h, "midlevel", s.height.midlevel, "height.", -kMaxHeightScale, kMaxHeightScale);
         std::string w = "repeat";
         r.string(h, "wrap", w, "height.");
         if (w != "repeat" && w != "clamp") r.fail("'height.wrap' must be repeat or clamp");

@@ -38,6 +38,10 @@
 
 namespace subdisp {
 
+// The largest |height.scale| and |height.midlevel| (and --height-scale,
+// --midlevel): larger offsets overflow what the bounds and cameras handle.
+constexpr double kMaxHeightScale = 1e6;
+
 struct SceneHeight {
     std::string map;  // absolute path; empty = no displacement
     double scale = 0.0, midlevel = 0.0;

@@ -545,6 +545,15 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     }
     if (vertexBound > kMaxTessVertices || triangleSum > kMaxTessVertices)
         throw TessellationTooLarge(vertexBound, triangleSum);
+    // The cache's pools have 32-bit offsets: what this run may place there
+    // (at most every point and facet anew) must fit too, checked before the
+    // first place() so that a throw leaves the pools as they were.
+    if (!I.oneShot &&
+        (I.points.used + static_cast<uint64_t>(vertexBound) > UINT32_MAX ||
+         I.facetPool.used + 3 * static_cast<uint64_t>(triangleSum) > UINT32_MAX))
+        throw TessellationTooLarge("tessellation too large for the incremental cache: about " +
+                                   std::to_string(vertexBound) + " points and " + std::to_string(triangleSum) +
+                                   " triangles on top of what it holds exceed its 2^32 items (lower the rates)");
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;
         auto fe = L.GetFaceEdges(f);
@@ -584,10 +593,12 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     };
 
     // Phase timings (TessStats): lap(x) sets x to the time since the last lap.
-    auto lap = [last = t0](double& ms) mutable {
+    // The run's time is that of the last lap, so the laps add up to it.
+    Clock::time_point lastLap = t0;
+    auto lap = [&lastLap](double& ms) {
         const auto now = Clock::now();
-        ms = std::chrono::duration<double, std::milli>(now - last).count();
-        last = now;
+        ms = std::chrono::duration<double, std::milli>(now - lastLap).count();
+        lastLap = now;
     };
     lap(st.msPrepare);
     // Every face with work is bound first (in parallel), so that the counts
@@ -933,7 +944,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     }
     lap(st.msWrite);
     lastEvaluated_ = st.pointsEvaluated;
-    st.milliseconds = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    st.milliseconds = std::chrono::duration<double, std::milli>(lastLap - t0).count();
     if (stats) *stats = st;
     return mesh_;
 }

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -109,6 +110,7 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
 constexpr int64_t kMaxTessVertices = INT32_MAX;
 struct TessellationTooLarge : std::length_error {
     TessellationTooLarge(int64_t vertices, int64_t triangles);
+    explicit TessellationTooLarge(const std::string& what) : std::length_error(what) {}
 };
 
 class Tessellator {

@@ -30,6 +30,10 @@ Result<gl::Texture> textureBuffer(const gl::Buffer& b, GLenum format) {
 Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOptions& opts) {
     if (opts.isolation < 1 || opts.isolation > 10)
         return Error{"GPU patches: isolation level " + std::to_string(opts.isolation) + " is outside 1..10"};
+    if (sd.mesh().scheme != Scheme::Catmark)
+        return Error{std::string("GPU patches: the ") + schemeName(sd.mesh().scheme) +
+                     " scheme's patches are not drawn (the GPU backend draws Catmull-Clark B-spline patches; use "
+                     "the CPU backend)"};
     auto made = createRefiner(sd.mesh());
     if (!made) return made.error();
     Far::TopologyRefiner& refiner = *made.value();
@@ -81,9 +85,6 @@ Result<GpuPatches> GpuPatches::create(const Subdivision& sd, const GpuPatchesOpt
     std::vector<int32_t> params;
     for (int a = 0; a < table->GetNumPatchArrays(); ++a) {
         const Far::PatchDescriptor d = table->GetPatchArrayDescriptor(a);
-        if (d.GetType() == Far::PatchDescriptor::LOOP || d.GetType() == Far::PatchDescriptor::TRIANGLES)
-            return Error{"GPU patches: the Loop scheme's triangle patches are not drawn (the GPU backend draws "
-                         "Catmull-Clark B-spline patches; use the CPU backend)"};
         if (d.GetType() != Far::PatchDescriptor::REGULAR)
             return Error{"GPU patches: patch type " + std::to_string(static_cast<int>(d.GetType())) +
                          " is not drawn (only 16-point B-spline patches are)"};

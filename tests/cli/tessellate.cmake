@@ -80,7 +80,7 @@ add_test(NAME cli.uniform_ignores_rule_flags
          COMMAND ${EXPECT} 0 "subdisp: warning: --cull applies to the adaptive rule: ignored with --uniform"
                  -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 1 --cull drop --no-measure)
 # Finite but huge coordinates would overflow the surface's derivatives to Inf.
-subdisp_cli_error(huge_coordinate "huge_coordinate\\.obj: vertex 2 has a coordinate beyond \\+-1e30$"
+subdisp_cli_error(huge_coordinate "huge_coordinate\\.obj:3: vertex coordinate 1e308 is beyond \\+-1e30$"
                   ${SUBDISP_CLI} tessellate --mesh ${BAD}/huge_coordinate.obj --uniform 1)
 subdisp_cli_error(all_holes "all_holes\\.obj: no face has a limit surface" ${SUBDISP_CLI} tessellate --mesh ${BAD}/all_holes.obj --uniform 1)
-subdisp_cli_error(scene_empty_mesh "scene_empty_mesh\\.json: 'mesh' is empty$" ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_empty_mesh.json)
+subdisp_cli_error(scene_empty_mesh "scene_empty_mesh\\.json: no mesh: the scene's 'mesh' is empty" ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_empty_mesh.json)

@@ -44,10 +44,11 @@ int main(int argc, char** argv) {
     if (std::optional<int> code = subdisp::cli::parseCommandLine(app, argc, argv, fail)) return *code;
     for (auto& [sub, run] : commands)
         if (sub->parsed()) {
+            const std::string command = sub->get_name();  // (clang 14 cannot capture a structured binding)
             // Failures that travel as exceptions (allocation, a tessellation
             // too large to index, a library's own): one line naming the
             // input, exit code 1 -- never std::terminate's abort.
-            auto prefix = [&] { return (currentInput().empty() ? sub->get_name() : currentInput()) + ": "; };
+            auto prefix = [&command] { return (currentInput().empty() ? command : currentInput()) + ": "; };
             try {
                 return run();
             } catch (const std::bad_alloc&) {

@@ -69,9 +69,11 @@ void addSceneOptions(CLI::App& app, SceneArgs& a) {
     app.add_option("--height", a.height,
                    "Height map (PNG 8/16-bit, JPEG, TIFF, EXR, HDR, PFM). 1-2 channels: first channel; "
                    "3+: Rec.709 luminance of RGB. t = 0 is the bottom row");
+    // The ranges of the scene's height.scale and height.midlevel.
     app.add_option("--height-scale", a.heightScale, "Displacement per unit of height, in object units")
-        ->check(finiteNumber());
-    app.add_option("--midlevel", a.midlevel, "Height value that means no displacement (default 0)")->check(finiteNumber());
+        ->check(finiteRange(-kMaxHeightScale, kMaxHeightScale));
+    app.add_option("--midlevel", a.midlevel, "Height value that means no displacement (default 0)")
+        ->check(finiteRange(-kMaxHeightScale, kMaxHeightScale));
     app.add_option("--wrap", a.wrap, "Height map wrap mode")->check(CLI::IsMember({"repeat", "clamp"}));
     app.add_option("--height-filter", a.filter,
                    "Height function from the texels: bilinear (C0, default) or catmull-rom (C1 bicubic)")
