@@ -50,6 +50,7 @@ int replay(const std::string& target, void (*body)(const uint8_t*, size_t)) {
 TEST(FuzzCorpus, Obj) { EXPECT_GE(replay("obj", fuzz::obj), 30); }
 TEST(FuzzCorpus, Scene) { EXPECT_GE(replay("scene", fuzz::scene), 10); }
 TEST(FuzzCorpus, Image) { EXPECT_GE(replay("image", fuzz::image), 15); }
+TEST(FuzzCorpus, Mesh) { EXPECT_GE(replay("mesh", fuzz::mesh), 20); }
 
 // fuzz_scene: a number beyond double (1e999 and the like) made nlohmann throw
 // out_of_range, not parse_error, and loadScene() let it escape: std::terminate,

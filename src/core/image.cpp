@@ -17,6 +17,9 @@
 namespace subdisp {
 namespace {
 
+// The most texel values an image may have (see loadImage).
+constexpr double kMaxImageValues = 16384.0 * 8192.0 * 4.0;
+
 // libpng prints "libpng error: ..." on stderr before OIIO turns the failure
 // into its error string (OIIO's handler records the message and returns;
 // libpng then calls its default handler, which prints). Our Error already
@@ -96,7 +99,7 @@ Status checkImageHeader(const std::string& path) {
     // (readString fails at the end of the file and past 255 bytes alike.)
     const char* const kBadName = "malformed OpenEXR header: an attribute name is cut off or longer than 255 bytes";
     std::string name, type;
-    int attrs = 0;
+    int attrs = 0, dataWindows = 0;
     for (int header = 0;; ++header) {
         if (!readString(name)) return makeError(path, kBadName);
         if (name.empty()) {
@@ -117,10 +120,54 @@ Status checkImageHeader(const std::string& path) {
                 return makeError(path, "malformed OpenEXR header: attribute '" + name + "' declares " +
                                            std::to_string(size) + " bytes, the file has " +
                                            std::to_string(fileSize - pos) + " left");
-            in.seekg(size, std::ios::cur);
+            // The values OpenEXR sizes its buffers by: the data window and the
+            // channels (a malformed channel list made it allocate 2 GB for a
+            // 511-byte file; found by fuzz_image).
+            if (name == "dataWindow" && type == "box2i" && size == 16) {
+                int32_t w[4];
+                unsigned char b[16];
+                if (!in.read(reinterpret_cast<char*>(b), 16)) return makeError(path, "malformed OpenEXR header: dataWindow is cut off");
+                for (int i = 0; i < 4; ++i)
+                    w[i] = static_cast<int32_t>(static_cast<uint32_t>(b[4 * i]) | (static_cast<uint32_t>(b[4 * i + 1]) << 8) |
+                                                (static_cast<uint32_t>(b[4 * i + 2]) << 16) |
+                                                (static_cast<uint32_t>(b[4 * i + 3]) << 24));
+                const double width = double(w[2]) - w[0] + 1, height = double(w[3]) - w[1] + 1;
+                if (!(width >= 1 && height >= 1) || width * height > kMaxImageValues)
+                    return makeError(path, "OpenEXR dataWindow of " + std::to_string(static_cast<long long>(width)) + " x " +
+                                               std::to_string(static_cast<long long>(height)) + " pixels is empty or too large");
+                dataWindows++;
+            } else if (name == "channels" && type == "chlist") {
+                // Entries: name\0, int32 pixel type, uchar pLinear, 3 reserved,
+                // int32 xSampling, int32 ySampling; an empty name ends the list.
+                std::string list(static_cast<size_t>(size), '\0');
+                if (!in.read(list.data(), size)) return makeError(path, "malformed OpenEXR header: channels are cut off");
+                size_t p = 0;
+                int channels = 0;
+                while (p < list.size() && list[p] != '\0') {
+                    const size_t end = list.find('\0', p);
+                    if (end == std::string::npos || end + 17 > list.size())
+                        return makeError(path, "malformed OpenEXR header: a channel entry is cut off");
+                    auto i32 = [&](size_t at) {
+                        return static_cast<int32_t>(static_cast<uint32_t>(static_cast<unsigned char>(list[at])) |
+                                                    (static_cast<uint32_t>(static_cast<unsigned char>(list[at + 1])) << 8) |
+                                                    (static_cast<uint32_t>(static_cast<unsigned char>(list[at + 2])) << 16) |
+                                                    (static_cast<uint32_t>(static_cast<unsigned char>(list[at + 3])) << 24));
+                    };
+                    const int32_t pixelType = i32(end + 1), xs = i32(end + 9), ys = i32(end + 13);
+                    if (pixelType < 0 || pixelType > 2 || xs < 1 || ys < 1 || xs > 1 << 16 || ys > 1 << 16)
+                        return makeError(path, "malformed OpenEXR header: channel '" + list.substr(p, std::min<size_t>(end - p, 40)) +
+                                                   "' has pixel type " + std::to_string(pixelType) + " and sampling " +
+                                                   std::to_string(xs) + " x " + std::to_string(ys));
+                    if (++channels > 1024) return makeError(path, "malformed OpenEXR header: more than 1024 channels");
+                    p = end + 17;
+                }
+            } else {
+                in.seekg(size, std::ios::cur);
+            }
             pos += static_cast<uint64_t>(size);
             if (!readString(name)) return makeError(path, kBadName);
         } while (!name.empty());  // an empty name ends the header
+        if (dataWindows < header + 1) return makeError(path, "malformed OpenEXR header: no dataWindow");
         if (!multipart) break;
     }
     return okStatus();
@@ -155,8 +202,7 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     // RGBA environment, 16384 x 16384 in two channels) is 2.1 GB. A small
     // file can declare far more (a 30000 x 30000 PNG of 875 KB: 9e8 values
     // in one channel, 3.6 GB; in RGB 10.8 GB).
-    constexpr double kMaxValues = 16384.0 * 8192.0 * 4.0;
-    if (static_cast<double>(img.width) * img.height * img.channels > kMaxValues)
+    if (static_cast<double>(img.width) * img.height * img.channels > kMaxImageValues)
         return makeError(path, "image is too large (" + std::to_string(img.width) + "x" + std::to_string(img.height) +
                                    ", " + std::to_string(img.channels) + " channels: more than 16384 x 8192 x 4 values)");
     std::vector<float>& raw = img.texels;

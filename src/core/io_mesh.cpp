@@ -321,9 +321,20 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
     bool ended = false;
     while (std::getline(in, s)) {
         ++line;
+        // Header lines are printable text (OpenMesh's header parser never
+        // returned on one with a NUL byte; found by fuzz_mesh).
+        for (unsigned char c : s)
+            if ((c < 0x20 && c != '\t' && c != '\r') || c > 0x7e)
+                return makeError(path, line, "PLY header line holds a byte that is not printable text");
         std::vector<std::string> t = tokens(s);
         if (t.empty()) continue;
-        if (t[0] == "format" && t.size() >= 2) format = t[1];
+        if (t[0] == "format") {
+            if (!format.empty() || !els.empty()) return makeError(path, line, "the format line must come once, before the elements");
+            if (t.size() != 3 || t[2] != "1.0" ||
+                (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian"))
+                return makeError(path, line, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+            format = t[1];
+        }
         else if (t[0] == "element") {
             long long n;
             if (t.size() != 3 || !parseIndex(t[2], n) || n < 0)
@@ -353,12 +364,20 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
         } else if (t[0] == "end_header") {
             ended = true;
             break;
+        } else if (t[0] != "comment" && t[0] != "obj_info") {
+            return makeError(path, line, "unknown PLY header line '" + t[0].substr(0, 40) + "'");
         }
     }
     if (!ended) return makeError(path, "PLY header has no end_header");
+    if (format.empty()) return makeError(path, "PLY header has no format line");
     const PlyElement* vert = nullptr;
     const PlyElement* face = nullptr;
     for (const PlyElement& e : els) {
+        // One of each, vertices first (OpenMesh loops forever on a second
+        // face element before the vertices; found by fuzz_mesh).
+        if ((e.name == "vertex" && vert) || (e.name == "face" && face))
+            return makeError(path, "PLY header declares a second '" + e.name + "' element");
+        if (e.name == "face" && !vert) return makeError(path, "PLY header declares the faces before the vertices");
         if (e.name == "vertex") vert = &e;
         if (e.name == "face") face = &e;
     }

@@ -12,7 +12,7 @@ endif()
 # Coverage feedback from our own code (the libraries below are not
 # instrumented; their crashes are still caught).
 target_compile_options(subdisp_core PRIVATE -fsanitize=fuzzer-no-link)
-foreach(t obj scene image)
+foreach(t obj scene image mesh)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE subdisp_core subdisp_warnings)
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)

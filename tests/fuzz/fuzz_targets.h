@@ -70,6 +70,25 @@ inline void obj(const uint8_t* data, size_t size) {
     for (uint32_t i : tm.indices) require(i < tm.P.size(), "index out of range");
 }
 
+// A PLY or OFF file (the first byte picks which), through readMesh: the
+// checks before OpenMesh (records, counts against the file size), OpenMesh's
+// readers, validate(), then a rate-2 tessellation of small meshes.
+inline void mesh(const uint8_t* data, size_t size) {
+    if (size == 0) return;
+    const std::string path = scratch(data[0] % 2 ? ".off" : ".ply");
+    writeFile(path, data + 1, size - 1);
+    auto r = readMesh(path);
+    std::remove(path.c_str());
+    if (!r.ok()) return oneLine(r.error());
+    const ControlMesh& m = r->mesh;
+    require(validate(m).ok(), "readMesh returned a mesh validate() rejects");
+    if (m.numFaces() > 64 || m.faceVerts.size() > 512) return;
+    auto sd = Subdivision::create(m);
+    if (!sd.ok()) return oneLine(sd.error());
+    TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), 2), Displacement{});
+    for (uint32_t i : tm.indices) require(i < tm.P.size(), "index out of range");
+}
+
 // A scene file (JSON).
 inline void scene(const uint8_t* data, size_t size) {
     const std::string path = scratch(".json");

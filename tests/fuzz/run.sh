@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Bounded libFuzzer run of the loaders (issue 8):
 #   tests/fuzz/run.sh [TOTAL_SECONDS=60] [BUILD_DIR=build-asan]
-# Builds fuzz_obj, fuzz_scene and fuzz_image with clang + ASan/UBSan in
-# BUILD_DIR (the `./quickstart.sh sanitize` build; configured here if it is
-# not), then runs each for TOTAL_SECONDS/3 on a scratch copy of the seed
+# Builds fuzz_obj, fuzz_scene, fuzz_image and fuzz_mesh (PLY/OFF) with clang +
+# ASan/UBSan in BUILD_DIR (the `./quickstart.sh sanitize` build; configured
+# here if it is not), then runs each for TOTAL_SECONDS/4 on a scratch copy of the seed
 # corpus (tests/fuzz/corpus/<target>; the checked-in corpus is not touched).
 # Exit 1 when a fuzzer found a crash, leak, timeout or OOM: the input is in
 # BUILD_DIR/fuzz/<target>/, and belongs in tests/fuzz/regressions/<target>/
@@ -16,14 +16,14 @@ source scripts/setup.sh
 if ! grep -q "SUBDISP_BUILD_FUZZERS:BOOL=ON" "$build/CMakeCache.txt" 2>/dev/null; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja $SUBDISP_SANITIZE_CMAKE_ARGS >/dev/null || exit 1
 fi
-cmake --build "$build" --target fuzz_obj fuzz_scene fuzz_image -j"$(nproc)" >/dev/null || exit 1
+cmake --build "$build" --target fuzz_obj fuzz_scene fuzz_image fuzz_mesh -j"$(nproc)" >/dev/null || exit 1
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-each=$(( total / 3 > 1 ? total / 3 : 1 ))
+each=$(( total / 4 > 1 ? total / 4 : 1 ))
 status=0
-for t in obj scene image; do
+for t in obj scene image mesh; do
   work="$build/fuzz/$t"
   rm -rf "$work" && mkdir -p "$work/corpus"
   cp tests/fuzz/corpus/$t/* "$work/corpus/"
