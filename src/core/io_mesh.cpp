@@ -193,15 +193,18 @@ std::string lowerExt(const std::string& path) {
     return e;
 }
 
-// PLY and OFF files are checked here before OpenMesh reads them: its
-// readers trust the header (a count of 1e9 reserves gigabytes), stop
-// silently at a face line with extra or missing indices, take "abc" for
-// 0, and repeat the last record at the end of a short file. So:
-//   ASCII (both): every data line parses -- a vertex line as finite
-//     numbers, a face line as its count then that many indices in
+// OpenMesh's PLY and OFF readers trust the header (a count of 1e9 reserves
+// gigabytes), stop silently at a face line with extra or missing indices,
+// take "abc" for 0, repeat the last record at the end of a short file, and
+// hang on some malformed headers (fuzz_mesh). So:
+//   OFF (ASCII) is read here, record by record (readOffFile); binary OFF is
+//     not supported;
+//   PLY is checked before OpenMesh reads it (checkPly): a strict header
+//     (printable lines, one format line, one vertex element then at most
+//     one face element); ASCII: every data line parses -- a vertex line as
+//     finite numbers, a face line as its count then that many indices in
 //     [0, vertices) -- and the file has exactly the declared records;
-//   binary PLY: the declared records fit in the file (at their smallest);
-//   binary OFF: not supported.
+//     binary: the declared records fit in the file (at their smallest).
 // The first problem, with its line, is the error.
 struct PlyElement {
     std::string name;
