@@ -20,6 +20,12 @@ namespace {
 // The most texel values an image may have (see loadImage).
 constexpr double kMaxImageValues = 16384.0 * 8192.0 * 4.0;
 
+// A little-endian int32 (OpenEXR's byte order).
+int32_t le32(const unsigned char* b) {
+    return static_cast<int32_t>(static_cast<uint32_t>(b[0]) | (static_cast<uint32_t>(b[1]) << 8) |
+                                (static_cast<uint32_t>(b[2]) << 16) | (static_cast<uint32_t>(b[3]) << 24));
+}
+
 // libpng prints "libpng error: ..." on stderr before OIIO turns the failure
 // into its error string (OIIO's handler records the message and returns;
 // libpng then calls its default handler, which prints). Our Error already
@@ -113,9 +119,7 @@ Status checkImageHeader(const std::string& path) {
                 return makeError(path, "malformed OpenEXR header: attribute '" + name +
                                            "': its type is cut off or longer than 255 bytes, or its size is cut off");
             pos += 4;
-            const int32_t size = static_cast<int32_t>(static_cast<uint32_t>(sz[0]) | (static_cast<uint32_t>(sz[1]) << 8) |
-                                                      (static_cast<uint32_t>(sz[2]) << 16) |
-                                                      (static_cast<uint32_t>(sz[3]) << 24));
+            const int32_t size = le32(sz);
             if (size < 0 || static_cast<uint64_t>(size) > fileSize - pos)
                 return makeError(path, "malformed OpenEXR header: attribute '" + name + "' declares " +
                                            std::to_string(size) + " bytes, the file has " +
@@ -127,10 +131,7 @@ Status checkImageHeader(const std::string& path) {
                 int32_t w[4];
                 unsigned char b[16];
                 if (!in.read(reinterpret_cast<char*>(b), 16)) return makeError(path, "malformed OpenEXR header: dataWindow is cut off");
-                for (int i = 0; i < 4; ++i)
-                    w[i] = static_cast<int32_t>(static_cast<uint32_t>(b[4 * i]) | (static_cast<uint32_t>(b[4 * i + 1]) << 8) |
-                                                (static_cast<uint32_t>(b[4 * i + 2]) << 16) |
-                                                (static_cast<uint32_t>(b[4 * i + 3]) << 24));
+                for (int i = 0; i < 4; ++i) w[i] = le32(b + 4 * i);
                 const double width = double(w[2]) - w[0] + 1, height = double(w[3]) - w[1] + 1;
                 if (!(width >= 1 && height >= 1) || width * height > kMaxImageValues)
                     return makeError(path, "OpenEXR dataWindow of " + std::to_string(static_cast<long long>(width)) + " x " +
@@ -147,12 +148,7 @@ Status checkImageHeader(const std::string& path) {
                     const size_t end = list.find('\0', p);
                     if (end == std::string::npos || end + 17 > list.size())
                         return makeError(path, "malformed OpenEXR header: a channel entry is cut off");
-                    auto i32 = [&](size_t at) {
-                        return static_cast<int32_t>(static_cast<uint32_t>(static_cast<unsigned char>(list[at])) |
-                                                    (static_cast<uint32_t>(static_cast<unsigned char>(list[at + 1])) << 8) |
-                                                    (static_cast<uint32_t>(static_cast<unsigned char>(list[at + 2])) << 16) |
-                                                    (static_cast<uint32_t>(static_cast<unsigned char>(list[at + 3])) << 24));
-                    };
+                    auto i32 = [&](size_t at) { return le32(reinterpret_cast<const unsigned char*>(list.data()) + at); };
                     const int32_t pixelType = i32(end + 1), xs = i32(end + 9), ys = i32(end + 13);
                     if (pixelType < 0 || pixelType > 2 || xs < 1 || ys < 1 || xs > 1 << 16 || ys > 1 << 16)
                         return makeError(path, "malformed OpenEXR header: channel '" + list.substr(p, std::min<size_t>(end - p, 40)) +
