@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cassert>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <variant>
@@ -32,6 +33,13 @@ inline std::string escapeControls(const std::string& s) {
         }
     }
     return out;
+}
+
+// A number as messages quote it (%g: 1e+39, 0.05).
+inline std::string formatNumber(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
 }
 
 // Builds "file:line: what" (or "file: what" when line <= 0), one line.

@@ -1,5 +1,5 @@
 #include "core/scene.h"
-#include "core/input_file.h"
+#include "core/json_reader.h"
 
 #include <filesystem>
 #include <fstream>
@@ -17,117 +17,13 @@ namespace fs = std::filesystem;
 // The largest colour, reflectance or light intensity a scene may give.
 constexpr double kBright = 1e4;
 
-struct Reader {
-    std::string file;
-    fs::path dir;
-    std::optional<Error> err;
-
-    bool fail(const std::string& what) {
-        if (!err) err = makeError(file, what);
-        return false;
-    }
-    bool keys(const json& obj, const std::string& where, std::initializer_list<const char*> allowed) {
-        if (!obj.is_object()) return fail((where.empty() ? std::string("a scene file") : "'" + where + "'") + " must be an object");
-        std::set<std::string> ok(allowed.begin(), allowed.end());
-        for (auto it = obj.begin(); it != obj.end(); ++it)
-            if (!ok.count(it.key())) return fail("unknown key '" + where + (where.empty() ? "" : ".") + it.key() + "'");
-        return true;
-    }
-    bool number(const json& obj, const char* key, double& out, const std::string& where) {
-        if (!obj.contains(key)) return true;
-        const json& v = obj[key];
-        if (!v.is_number()) return fail("'" + where + key + "' must be a number");
-        out = v.get<double>();
-        if (!std::isfinite(out)) return fail("'" + where + key + "' is not finite");
-        return true;
-    }
-    // The same within [lo, hi]: shading inputs beyond the float range (a
-    // light of 1e39) would reach the image as Inf and NaN.
-    bool number(const json& obj, const char* key, double& out, const std::string& where, double lo, double hi) {
-        if (!number(obj, key, out, where)) return false;
-        if (obj.contains(key) && (out < lo || out > hi))
-            return fail("'" + where + key + "' is " + shortNumber(out) + ", outside [" + shortNumber(lo) + ", " +
-                        shortNumber(hi) + "]");
-        return true;
-    }
-    // An integer within [lo, hi] (read as 64 bits: 4294967297 is not 1).
-    bool integer(const json& obj, const char* key, int& out, const std::string& where, int lo, int hi) {
-        if (!obj.contains(key)) return true;
-        const json& v = obj[key];
-        if (!v.is_number_integer()) return fail("'" + where + key + "' must be an integer");
-        const int64_t x = v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX) ? INT64_MAX : v.get<int64_t>();
-        if (x < lo || x > hi)
-            return fail("'" + where + key + "' is " + std::to_string(x) + ", outside [" + std::to_string(lo) + ", " +
-                        std::to_string(hi) + "]");
-        out = static_cast<int>(x);
-        return true;
-    }
-    static std::string shortNumber(double x) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%g", x);
-        return buf;
-    }
-    bool boolean(const json& obj, const char* key, bool& out, const std::string& where) {
-        if (!obj.contains(key)) return true;
-        if (!obj[key].is_boolean()) return fail("'" + where + key + "' must be true or false");
-        out = obj[key].get<bool>();
-        return true;
-    }
-    bool string(const json& obj, const char* key, std::string& out, const std::string& where) {
-        if (!obj.contains(key)) return true;
-        if (!obj[key].is_string()) return fail("'" + where + key + "' must be a string");
-        out = obj[key].get<std::string>();
-        return true;
-    }
-    bool pathOf(const json& obj, const char* key, std::string& out, const std::string& where) {
-        std::string s;
-        if (!string(obj, key, s, where)) return false;
-        if (obj.contains(key)) out = s.empty() ? "" : (fs::path(s).is_absolute() ? s : (dir / s).lexically_normal().string());
-        return true;
-    }
-    template <int N>
-    bool vec(const json& obj, const char* key, glm::vec<N, double>& out, const std::string& where, double lo, double hi) {
-        if (!vec<N>(obj, key, out, where)) return false;
-        for (int i = 0; obj.contains(key) && i < N; ++i)
-            if (out[i] < lo || out[i] > hi)
-                return fail("'" + where + key + "' has " + shortNumber(out[i]) + ", outside [" + shortNumber(lo) +
-                            ", " + shortNumber(hi) + "]");
-        return true;
-    }
-    template <int N>
-    bool vec(const json& obj, const char* key, glm::vec<N, double>& out, const std::string& where) {
-        if (!obj.contains(key)) return true;
-        const json& v = obj[key];
-        if (!v.is_array() || v.size() != N) return fail("'" + where + key + "' must be an array of " + std::to_string(N) + " numbers");
-        for (int i = 0; i < N; ++i) {
-            if (!v[i].is_number()) return fail("'" + where + key + "' must be an array of numbers");
-            out[i] = v[i].get<double>();
-            if (!std::isfinite(out[i])) return fail("'" + where + key + "' is not finite");
-        }
-        return true;
-    }
-};
-
 }  // namespace
 
 Result<Scene> loadScene(const std::string& path) {
-    if (Status s = checkInputFile(path); !s) return s.error();
-    std::ifstream in(path);
-    if (!in) return makeError(path, fs::exists(path) ? "cannot open scene file" : "no such file");
-    json j;
-    try {
-        j = json::parse(in, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::exception& e) {
-        // nlohmann gives "[json.exception.parse_error.101] parse error at line L, column C: ..."
-        // or, for a number beyond double (1e999), "[json.exception.out_of_range.406] number
-        // overflow parsing '1e999'" -- not a parse_error (found by tests/fuzz/fuzz_scene).
-        std::string w = e.what();
-        size_t p = w.find("] ");
-        return makeError(path, "invalid JSON: " + (p == std::string::npos ? w : w.substr(p + 2)));
-    }
-    std::error_code ec;  // absolute() throws when the working directory is gone
-    fs::path abs = fs::absolute(path, ec);
-    Reader r{path, (ec ? fs::path(path) : abs).parent_path(), std::nullopt};
+    auto parsed = parseJsonFile(path);
+    if (!parsed) return parsed.error();
+    const json& j = parsed.value();
+    JsonReader r{path, directoryOf(path), std::nullopt};
     Scene s;
     s.path = path;
     auto done = [&]() -> Result<Scene> {
@@ -143,8 +39,8 @@ Result<Scene> loadScene(const std::string& path) {
     if (s.scheme != "catmark" && s.scheme != "loop" && s.scheme != "bilinear")
         r.fail("'scheme' must be catmark, loop or bilinear");
     if (j.contains("uv_transform") && r.keys(j["uv_transform"], "uv_transform", {"scale", "offset"})) {
-        r.vec<2>(j["uv_transform"], "scale", s.uvScale, "uv_transform.", -1e6, 1e6);  // as --uv-scale
-        r.vec<2>(j["uv_transform"], "offset", s.uvOffset, "uv_transform.", -1e6, 1e6);
+        r.vec<2>(j["uv_transform"], "scale", s.uvScale, "uv_transform.", -kMaxUVTransform, kMaxUVTransform);
+        r.vec<2>(j["uv_transform"], "offset", s.uvOffset, "uv_transform.", -kMaxUVTransform, kMaxUVTransform);
     }
     if (j.contains("height") && r.keys(j["height"], "height", {"map", "scale", "midlevel", "wrap", "filter"})) {
         const json& h = j["height"];
@@ -235,8 +131,8 @@ Result<Scene> loadScene(const std::string& path) {
     if (j.contains("camera") && r.keys(j["camera"], "camera", {"eye", "target", "up", "fov"})) {
         const json& c = j["camera"];
         s.camera.given = true;
-        r.vec<3>(c, "eye", s.camera.eye, "camera.", -1e15, 1e15);  // as --eye and --target
-        r.vec<3>(c, "target", s.camera.target, "camera.", -1e15, 1e15);
+        r.vec<3>(c, "eye", s.camera.eye, "camera.", -kMaxCameraCoordinate, kMaxCameraCoordinate);
+        r.vec<3>(c, "target", s.camera.target, "camera.", -kMaxCameraCoordinate, kMaxCameraCoordinate);
         r.vec<3>(c, "up", s.camera.up, "camera.");
         r.number(c, "fov", s.camera.fov, "camera.");
     }

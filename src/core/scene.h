@@ -41,6 +41,9 @@ namespace subdisp {
 // The largest |height.scale| and |height.midlevel| (and --height-scale,
 // --midlevel): larger offsets overflow what the bounds and cameras handle.
 constexpr double kMaxHeightScale = 1e6;
+// The same for uv_transform (and --uv-scale), and for the camera's eye and
+// target (and --eye, --target).
+constexpr double kMaxUVTransform = 1e6, kMaxCameraCoordinate = 1e15;
 
 struct SceneHeight {
     std::string map;  // absolute path; empty = no displacement

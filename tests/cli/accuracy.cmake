@@ -14,7 +14,7 @@ subdisp_cli_error(accuracy_suite_fov_string "suite_fov_string\\.json: 'scenes\\[
                   ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_fov_string.json)
 subdisp_cli_error(accuracy_suite_unknown_key "suite_unknown_key\\.json: unknown key 'scenes\\[0\\]\\.views\\[0\\]\\.eyes'"
                   ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_unknown_key.json)
-subdisp_cli_error(accuracy_suite_view_number "suite_view_number\\.json: scenes\\[0\\]\\.views\\[0\\] must be an object"
+subdisp_cli_error(accuracy_suite_view_number "suite_view_number\\.json: 'scenes\\[0\\]\\.views\\[0\\]' must be an object"
                   ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_view_number.json)
 subdisp_cli_error(accuracy_suite_directory "^subdisp: .*bad: is a directory, not a file$" ${SUBDISP_CLI} accuracy --suite ${BAD})
 subdisp_cli_error(accuracy_tolerance_nan "^subdisp: --tolerances: 'nan' is not a finite number"

@@ -26,10 +26,12 @@ std::unique_ptr<Subdivision> cube() {
     return std::move(sd.value());
 }
 
-double nearestDistance(const glm::dvec3& p, std::span<const glm::dvec3> pts) {
-    double best = 1e300;
-    for (const auto& q : pts) best = std::min(best, glm::length(p - q));
-    return best;
+// The point of `pts` nearest to p (pts not empty).
+glm::dvec3 nearestPoint(const glm::dvec3& p, std::span<const glm::dvec3> pts) {
+    size_t best = 0;
+    for (size_t i = 1; i < pts.size(); ++i)
+        if (glm::length(pts[i] - p) < glm::length(pts[best] - p)) best = i;
+    return pts[best];
 }
 
 TEST(OverlayGeometry, HeatRampEndsAndClamps) {
@@ -113,13 +115,7 @@ TEST(OverlayGeometry, EdgeCurvesEndOnTheTessellationCorners) {
         TessMesh corners = tessellate(*sd, uniformRates(*sd, 1), d);
         // The corner of the tessellation nearest to a control vertex is that
         // vertex's limit point (the cube's symmetry).
-        auto cornerOf = [&](int v) {
-            const glm::dvec3 c = sd->mesh().positions[v];
-            size_t best = 0;
-            for (size_t i = 1; i < corners.P.size(); ++i)
-                if (glm::length(corners.P[i] - c) < glm::length(corners.P[best] - c)) best = i;
-            return corners.P[best];
-        };
+        auto cornerOf = [&](int v) { return nearestPoint(sd->mesh().positions[v], corners.P); };
         for (int e = 0; e < sd->numEdges(); ++e) {
             const glm::dvec3* p = &s.points[static_cast<size_t>(e) * segments * 2];
             const auto ev = sd->base().GetEdgeVertices(e);

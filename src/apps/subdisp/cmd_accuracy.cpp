@@ -20,8 +20,8 @@
 #include "core/accuracy.h"
 #include "core/baselines.h"
 #include "core/hausdorff.h"
-#include "core/input_file.h"
 #include "core/io_write.h"
+#include "core/json_reader.h"
 #include "core/lod.h"
 #include "core/pipeline.h"
 #include "options.h"
@@ -88,82 +88,44 @@ size_t meshBytes(const TessMesh& m) {
 }
 
 Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
-    if (Status s = checkInputFile(path); !s) return s.error();
-    std::ifstream in(path);
-    if (!in) return makeError(path, "cannot open suite file");
-    json j;
-    try {
-        j = json::parse(in, nullptr, true, true);
-    } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-        std::string w = e.what();
-        size_t p = w.find("] ");
-        return makeError(path, "invalid JSON: " + (p == std::string::npos ? w : w.substr(p + 2)));
-    }
+    auto parsed = parseJsonFile(path);
+    if (!parsed) return parsed.error();
+    const json& j = parsed.value();
     // Every field by its type, and no unknown key (a misspelt "eyes" would
     // otherwise fall back to the default camera without a word).
-    auto keys = [&](const json& o, const std::string& where, std::initializer_list<const char*> allowed) -> Status {
-        if (!o.is_object()) return makeError(path, where + " must be an object");
-        for (auto it = o.begin(); it != o.end(); ++it)
-            if (std::find_if(allowed.begin(), allowed.end(), [&](const char* k) { return it.key() == k; }) ==
-                allowed.end())
-                return makeError(path, "unknown key '" + where + "." + it.key() + "'");
-        return okStatus();
-    };
-    auto str = [&](const json& o, const char* key, std::string& out, const std::string& where) -> Status {
-        if (!o.contains(key)) return okStatus();
-        if (!o[key].is_string()) return makeError(path, "'" + where + "." + key + "' must be a string");
-        out = o[key].get<std::string>();
-        return okStatus();
-    };
-    auto v3 = [&](const json& o, const char* key, glm::dvec3& out, const std::string& where) -> Status {
-        const json& a = o[key];
-        if (!a.is_array() || a.size() != 3) return makeError(path, "'" + where + "." + key + "' must be [x, y, z]");
-        for (int i = 0; i < 3; ++i) {
-            if (!a[i].is_number()) return makeError(path, "'" + where + "." + key + "' must be [x, y, z]");
-            out[i] = a[i].get<double>();
-            if (!std::isfinite(out[i])) return makeError(path, "'" + where + "." + key + "' is not finite");
-        }
-        return okStatus();
-    };
-    if (Status s = keys(j, "suite", {"scenes", "description"}); !s) return s.error();
+    JsonReader r{path, directoryOf(path), std::nullopt, "suite"};
+    if (!r.keys(j, "", {"scenes", "description"})) return *r.err;
     if (!j.contains("scenes") || !j["scenes"].is_array() || j["scenes"].empty())
         return makeError(path, "suite needs a non-empty 'scenes' array");
-    std::error_code ec;  // absolute() throws when the working directory is gone
-    fs::path abs = fs::absolute(path, ec);
-    fs::path dir = (ec ? fs::path(path) : abs).parent_path();
     std::vector<SceneSpec> out;
     for (size_t si = 0; si < j["scenes"].size(); ++si) {
         const json& s = j["scenes"][si];
         const std::string where = "scenes[" + std::to_string(si) + "]";
-        if (Status st = keys(s, where, {"name", "scene", "views"}); !st) return st.error();
+        if (!r.keys(s, where, {"name", "scene", "views"})) return *r.err;
         SceneSpec sc;
         if (!s.contains("scene") || !s["scene"].is_string()) return makeError(path, where + " needs a 'scene' path");
-        sc.path = (dir / s["scene"].get<std::string>()).lexically_normal().string();
+        r.pathOf(s, "scene", sc.path, where + ".");
         sc.name = fs::path(sc.path).stem().string();
-        if (Status st = str(s, "name", sc.name, where); !st) return st.error();
+        if (!r.string(s, "name", sc.name, where + ".")) return *r.err;
         if (!s.contains("views") || !s["views"].is_array() || s["views"].empty())
             return makeError(path, "scene '" + sc.name + "' needs a non-empty 'views' array");
         for (size_t vi = 0; vi < s["views"].size(); ++vi) {
             const json& v = s["views"][vi];
             const std::string vw = where + ".views[" + std::to_string(vi) + "]";
-            if (Status st = keys(v, vw, {"name", "eye", "target", "up", "fov"}); !st) return st.error();
+            if (!r.keys(v, vw, {"name", "eye", "target", "up", "fov"})) return *r.err;
             ViewSpec vs;
             vs.name = "view" + std::to_string(sc.views.size());
-            if (Status st = str(v, "name", vs.name, vw); !st) return st.error();
+            if (!r.string(v, "name", vs.name, vw + ".")) return *r.err;
             if (v.contains("eye") || v.contains("target")) {
                 if (!v.contains("eye") || !v.contains("target"))
                     return makeError(path, "view '" + vs.name + "' needs both 'eye' and 'target'");
-                if (Status st = v3(v, "eye", vs.eye, vw); !st) return st.error();
-                if (Status st = v3(v, "target", vs.target, vw); !st) return st.error();
-                if (v.contains("up"))
-                    if (Status st = v3(v, "up", vs.up, vw); !st) return st.error();
+                if (!r.vec<3>(v, "eye", vs.eye, vw + ".") || !r.vec<3>(v, "target", vs.target, vw + ".") ||
+                    !r.vec<3>(v, "up", vs.up, vw + "."))
+                    return *r.err;
                 vs.hasCamera = true;
             }
-            if (v.contains("fov")) {
-                if (!v["fov"].is_number()) return makeError(path, "'" + vw + ".fov' must be a number");
-                vs.fov = v["fov"].get<double>();
-                if (!(vs.fov > 0 && vs.fov < 180)) return makeError(path, "'" + vw + ".fov' is outside (0, 180) degrees");
-            }
+            if (!r.number(v, "fov", vs.fov, vw + ".")) return *r.err;
+            if (!(vs.fov > 0 && vs.fov < 180)) return makeError(path, "'" + vw + ".fov' is outside (0, 180) degrees");
             sc.views.push_back(vs);
         }
         out.push_back(sc);

@@ -23,11 +23,6 @@ std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv,
 }
 
 namespace {
-std::string shortNumber(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    return buf;
-}
 // A validator over the value as a double: `check` returns "" or what is wrong.
 CLI::Validator doubleValidator(std::string description, std::function<std::string(double)> check) {
     return CLI::Validator(
@@ -45,15 +40,15 @@ CLI::Validator finiteNumber() {
     return doubleValidator("FINITE", [](double) { return std::string(); });
 }
 CLI::Validator finiteRange(double lo, double hi) {
-    return doubleValidator("in [" + shortNumber(lo) + ", " + shortNumber(hi) + "]", [lo, hi](double x) {
-        return x < lo || x > hi ? shortNumber(x) + " is outside [" + shortNumber(lo) + ", " + shortNumber(hi) + "]"
+    return doubleValidator("in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]", [lo, hi](double x) {
+        return x < lo || x > hi ? formatNumber(x) + " is outside [" + formatNumber(lo) + ", " + formatNumber(hi) + "]"
                                 : std::string();
     });
 }
 CLI::Validator finitePositive(double hi) {
     return doubleValidator("POSITIVE", [hi](double x) {
-        if (x <= 0) return shortNumber(x) + " is not > 0";
-        if (x > hi) return shortNumber(x) + " is above " + shortNumber(hi);
+        if (x <= 0) return formatNumber(x) + " is not > 0";
+        if (x > hi) return formatNumber(x) + " is above " + formatNumber(hi);
         return std::string();
     });
 }
@@ -83,12 +78,15 @@ void addSceneOptions(CLI::App& app, SceneArgs& a) {
     app.add_option("--uv-scale", a.uvScale, "Scale applied to the mesh UVs: S,T (texture tiling)")
         ->delimiter(',')
         ->expected(2)
-        ->check(finiteRange(-1e6, 1e6));
+        ->check(finiteRange(-kMaxUVTransform, kMaxUVTransform));
 }
 
 void addCameraOptions(CLI::App& app, CameraArgs& a) {
-    app.add_option("--eye", a.eye, "Camera position x,y,z")->delimiter(',')->expected(3)->check(finiteRange(-1e15, 1e15));
-    app.add_option("--target", a.target, "Point looked at x,y,z")->delimiter(',')->expected(3)->check(finiteRange(-1e15, 1e15));
+    app.add_option("--eye", a.eye, "Camera position x,y,z")->delimiter(',')->expected(3)->check(finiteRange(-kMaxCameraCoordinate, kMaxCameraCoordinate));
+    app.add_option("--target", a.target, "Point looked at x,y,z")
+        ->delimiter(',')
+        ->expected(3)
+        ->check(finiteRange(-kMaxCameraCoordinate, kMaxCameraCoordinate));
     app.add_option("--up", a.up, "Up direction x,y,z (default 0,1,0)")->delimiter(',')->expected(3)->check(finiteNumber());
     app.add_option("--fov", a.fov, "Vertical field of view in degrees (default 40)")->check(finiteNumber());
     app.add_option("--size", a.size, "Image size WxH in pixels (default 1280x720)");
