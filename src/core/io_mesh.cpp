@@ -1,5 +1,6 @@
 #include "core/io_mesh.h"
 #include "core/input_file.h"
+#include "core/parse_number.h"
 
 #include <algorithm>
 #include <cctype>
@@ -223,20 +224,6 @@ int plyTypeBytes(const std::string& t) {
     return 0;
 }
 
-bool parseNumber(const std::string& tok, double& x) {
-    const char* b = tok.c_str();
-    char* e = nullptr;
-    x = std::strtod(b, &e);
-    return e != b && *e == '\0';
-}
-bool parseIndex(const std::string& tok, long long& x) {
-    const char* b = tok.c_str();
-    char* e = nullptr;
-    errno = 0;
-    x = std::strtoll(b, &e, 10);
-    return e != b && *e == '\0' && errno == 0;
-}
-
 std::vector<std::string> tokens(const std::string& line) {
     std::vector<std::string> t;
     std::istringstream ls(line);
@@ -268,7 +255,7 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
             double x[3], st[2] = {0, 0};
             for (size_t k = 0; k < t.size(); ++k) {
                 double d;
-                if (!parseNumber(t[k], d)) return makeError(path, line, "unparsable number '" + t[k].substr(0, 40) + "'");
+                if (!parseDouble(t[k], d)) return makeError(path, line, "unparsable number '" + t[k].substr(0, 40) + "'");
                 if (!std::isfinite(d)) return makeError(path, line, "vertex value " + t[k].substr(0, 40) + " is not finite");
                 if (k < 3) x[k] = d;
                 if (texcoords && k + 2 >= t.size()) st[k + 2 - t.size()] = d;
@@ -280,7 +267,7 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
             ++vertices;
         } else if (faces < nf) {
             long long n;
-            if (!parseIndex(t[0], n) || n < 0)
+            if (!parseInt(t[0], n) || n < 0)
                 return makeError(path, line, "face vertex count '" + t[0].substr(0, 40) + "' is not a count");
             if (static_cast<long long>(t.size()) - 1 < n)
                 return makeError(path, line, "face declares " + std::to_string(n) + " vertices but lists " +
@@ -290,7 +277,7 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
                                                  std::to_string(t.size() - 1 - n) + " more values");
             for (long long k = 1; k <= n; ++k) {
                 long long v;
-                if (!parseIndex(t[k], v)) return makeError(path, line, "vertex index '" + t[k].substr(0, 40) + "' is not an integer");
+                if (!parseInt(t[k], v)) return makeError(path, line, "vertex index '" + t[k].substr(0, 40) + "' is not an integer");
                 if (v < 0 || v >= nv)
                     return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
                                                      std::to_string(nv) + " vertices)");
@@ -340,7 +327,7 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
         }
         else if (t[0] == "element") {
             long long n;
-            if (t.size() != 3 || !parseIndex(t[2], n) || n < 0)
+            if (t.size() != 3 || !parseInt(t[2], n) || n < 0)
                 return makeError(path, line, "bad element line (expected 'element NAME COUNT', COUNT >= 0)");
             els.push_back({t[1], n});
         } else if (t[0] == "property") {
@@ -433,8 +420,8 @@ Status readOffFile(const std::string& path, ControlMesh& mesh) {
             if (t.size() == 1) continue;  // the counts on a line of their own
         }
         long long nv, nf, ne = 0;
-        if (t.size() - k < 2 || !parseIndex(t[k], nv) || !parseIndex(t[k + 1], nf) ||
-            (t.size() - k > 2 && !parseIndex(t[k + 2], ne)) || nv < 0 || nf < 0)
+        if (t.size() - k < 2 || !parseInt(t[k], nv) || !parseInt(t[k + 1], nf) ||
+            (t.size() - k > 2 && !parseInt(t[k + 2], ne)) || nv < 0 || nf < 0)
             return makeError(path, line, "expected the counts 'VERTICES FACES [EDGES]' (non-negative integers)");
         return checkAsciiRecords(in, path, line, nv, nf, -1, false, "#", &mesh, texcoords);
     }

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/io_mesh.h"
+#include "core/parse_number.h"
 
 namespace subdisp {
 namespace {
@@ -32,31 +33,6 @@ struct Cursor {
         return s.substr(b, i - b);
     }
 };
-
-bool parseDouble(std::string_view t, double& out) {
-    if (t.empty()) return false;
-    const char* b = t.data();
-    const char* e = b + t.size();
-    if (*b == '+') ++b;  // from_chars rejects a leading '+'
-    auto r = std::from_chars(b, e, out);
-    if (r.ptr != e) return false;
-    // A number beyond double's range is still a number: 1e-400 is 0 (or a
-    // subnormal), 1e999 is infinite (which validate() reports as such).
-    if (r.ec == std::errc::result_out_of_range) {
-        out = std::strtod(std::string(b, e).c_str(), nullptr);
-        return true;
-    }
-    return r.ec == std::errc();
-}
-
-bool parseInt(std::string_view t, long long& out) {
-    if (t.empty()) return false;
-    const char* b = t.data();
-    const char* e = b + t.size();
-    if (*b == '+') ++b;
-    auto r = std::from_chars(b, e, out);
-    return r.ec == std::errc() && r.ptr == e;
-}
 
 // Sharpness as Sdc stores it: a float, where 10 and above mean infinitely
 // sharp. Clamped first, because a double beyond float's range (1e300) has no
