@@ -20,6 +20,7 @@ int mipLevels(int w, int h) {
 struct Layout {
     GLenum internalFormat = GL_RGBA8, format = GL_RGBA;
     int channels = 4;
+    bool half = false;  // half-float storage
 };
 
 Layout layoutFor(const Image& img, const TextureOptions& o) {
@@ -33,7 +34,10 @@ Layout layoutFor(const Image& img, const TextureOptions& o) {
     int c = L.channels - 1;
     L.format = formats[c];
     if (o.floatStorage) L.internalFormat = full[c];
-    else if (img.isFloat || o.srgb || img.bitsPerChannel > 16) L.internalFormat = half[c];
+    else if (img.isFloat || o.srgb || img.bitsPerChannel > 16) {
+        L.internalFormat = half[c];
+        L.half = true;
+    }
     else if (img.bitsPerChannel > 8) L.internalFormat = unorm16[c];
     else L.internalFormat = unorm8[c];
     return L;
@@ -92,9 +96,7 @@ Result<gl::Texture> uploadTexture2D(const Image& img, const TextureOptions& o) {
     if (!tex) return tex.error();
     GLuint t = tex->id();
     glTextureStorage2D(t, o.mipmaps ? mipLevels(img.width, img.height) : 1, L.internalFormat, img.width, img.height);
-    const bool half = L.internalFormat == GL_R16F || L.internalFormat == GL_RG16F || L.internalFormat == GL_RGB16F ||
-                      L.internalFormat == GL_RGBA16F;
-    std::vector<float> data = texelsFor(img, L.channels, o.srgb, half);
+    std::vector<float> data = texelsFor(img, L.channels, o.srgb, L.half);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTextureSubImage2D(t, 0, 0, 0, img.width, img.height, L.format, GL_FLOAT, data.data());
     if (o.mipmaps) glGenerateTextureMipmap(t);
