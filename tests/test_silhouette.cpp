@@ -100,3 +100,28 @@ TEST(Silhouette, ColourDifferenceAndPsnr) {
     EXPECT_NEAR(m.meanAbsColor, 0.1, 1e-6);
     EXPECT_NEAR(m.psnrDb, 20.0, 1e-4);  // MSE 0.01
 }
+
+// Colour metrics are undefined, not zero, where the masks share no pixel
+// (and without colour images): NaN, which the reports write as null.
+TEST(Silhouette, ColourMetricsOfDisjointMasksAreUndefined) {
+    Mask a = disc(50, 50, 12, 12, 8), b = disc(50, 50, 38, 38, 8);
+    Image ca, cb;
+    ca.width = cb.width = 50;
+    ca.height = cb.height = 50;
+    ca.channels = cb.channels = 3;
+    ca.texels.assign(50 * 50 * 3, 0.5f);
+    cb.texels.assign(50 * 50 * 3, 0.5f);
+    SilhouetteMetrics m = compareSilhouettes(a, b, &ca, &cb);
+    EXPECT_EQ(m.commonPixels, 0);
+    EXPECT_EQ(m.iou, 0.0);
+    EXPECT_TRUE(std::isnan(m.meanAbsColor));
+    EXPECT_TRUE(std::isnan(m.psnrDb));
+    // Identical colours on a common mask: an exact 0 and +inf.
+    SilhouetteMetrics same = compareSilhouettes(a, a, &ca, &cb);
+    EXPECT_EQ(same.meanAbsColor, 0.0);
+    EXPECT_TRUE(std::isinf(same.psnrDb));
+    // No colour images: undefined too.
+    SilhouetteMetrics masksOnly = compareSilhouettes(a, a);
+    EXPECT_TRUE(std::isnan(masksOnly.psnrDb));
+    EXPECT_EQ(masksOnly.iou, 1.0);
+}

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -38,8 +39,11 @@ struct SilhouetteMetrics {
     double hausdorffMaxPx = 0;      // symmetric, over contour pixels
     double hausdorff95Px = 0;       // 95th percentile of both directed distance sets
     int64_t commonPixels = 0;
-    double meanAbsColor = 0;        // mean |a - b| over RGB in [0,1], inside A and B
-    double psnrDb = 0;              // 10 log10(1 / MSE) inside A and B (inf if identical)
+    // Colour differences inside A and B: NaN where they are undefined (no
+    // pixel in both masks, or no colour images given), not a number that
+    // could pass for a measurement.
+    double meanAbsColor = std::numeric_limits<double>::quiet_NaN();  // mean |a - b| over RGB in [0,1]
+    double psnrDb = std::numeric_limits<double>::quiet_NaN();        // 10 log10(1 / MSE) (inf if identical)
 };
 
 // `colorA`/`colorB` (may be null) are display-referred RGB(A) images in

@@ -125,6 +125,13 @@ std::string fmt(double v, int prec = 4) {
     return o.str();
 }
 
+// A colour metric for the reports: null where it is undefined (NaN: the
+// masks share no pixel), 999 for identical colours (PSNR +inf).
+json measured(double v) { return std::isnan(v) ? json(nullptr) : json(std::isfinite(v) ? v : 999.0); }
+std::string csvMeasured(double v, int prec) {
+    return std::isnan(v) ? std::string() : fmt(std::isfinite(v) ? v : 999.0, prec);
+}
+
 }  // namespace
 
 Runner addSilhouette(CLI::App& app) {
@@ -146,6 +153,8 @@ Runner addSilhouette(CLI::App& app) {
         "                 uncovered 4-neighbour), exact Euclidean distance transform; hausdorff95_px: the\n"
         "                 95th percentile of both directed distance sets\n"
         "  color_mae      mean |a - b| of display sRGB in [0,1] inside both masks; psnr_db: 10 log10(1/MSE)\n"
+        "                 (999 for identical colours; null in JSON, empty in CSV, n/a in the table where\n"
+        "                 the masks share no pixel)\n"
         "  vertices, triangles, tessellate_ms, draw_ms\n\n"
         "Views: a turntable of --views N views around the scene camera's target (same elevation and\n"
         "distance), plus a grazing view (8 degrees above the target's horizon) and a close-up (half the\n"
@@ -350,8 +359,8 @@ Runner addSilhouette(CLI::App& app) {
                           {"sym_diff_px", sm.symmetricDifference},
                           {"hausdorff_px", sm.hausdorffMaxPx},
                           {"hausdorff95_px", sm.hausdorff95Px},
-                          {"color_mae", sm.meanAbsColor},
-                          {"psnr_db", std::isfinite(sm.psnrDb) ? sm.psnrDb : 999.0},
+                          {"color_mae", measured(sm.meanAbsColor)},
+                          {"psnr_db", measured(sm.psnrDb)},
                           {"vertices", img->vertices},
                           {"triangles", img->triangles},
                           {"tessellate_ms", img->tessMs},
@@ -359,8 +368,8 @@ Runner addSilhouette(CLI::App& app) {
                 if (m.displacedGeometry) r["max_error_px"] = geo.result.error.maxPx;
                 mrows.push_back(r);
                 csv += view.name + "," + m.name + "," + fmt(sm.iou, 6) + "," + std::to_string(sm.symmetricDifference) +
-                       "," + fmt(sm.hausdorffMaxPx, 3) + "," + fmt(sm.hausdorff95Px, 3) + "," + fmt(sm.meanAbsColor, 5) +
-                       "," + fmt(std::isfinite(sm.psnrDb) ? sm.psnrDb : 999.0, 2) + "," + std::to_string(img->vertices) +
+                       "," + fmt(sm.hausdorffMaxPx, 3) + "," + fmt(sm.hausdorff95Px, 3) + "," + csvMeasured(sm.meanAbsColor, 5) +
+                       "," + csvMeasured(sm.psnrDb, 2) + "," + std::to_string(img->vertices) +
                        "," + std::to_string(img->triangles) + "," + fmt(img->tessMs, 1) + "," + fmt(img->drawMs, 1) +
                        "," + (m.displacedGeometry ? fmt(geo.result.error.maxPx, 4) : "") + "\n";
                 images[m.name] = std::move(img.value());
@@ -420,11 +429,13 @@ Runner addSilhouette(CLI::App& app) {
         std::printf("%-10s %-10s %9s %9s %9s %9s %9s %10s\n", "view", "method", "IoU", "symdiff", "haus px", "haus95",
                     "PSNR dB", "vertices");
         for (const json& v : rows)
-            for (const json& m : v["methods"])
-                std::printf("%-10s %-10s %9.5f %9lld %9.2f %9.2f %9.2f %10zu\n", v["view"].get<std::string>().c_str(),
+            for (const json& m : v["methods"]) {
+                const std::string psnr = m["psnr_db"].is_null() ? "n/a" : fmt(m["psnr_db"].get<double>(), 2);
+                std::printf("%-10s %-10s %9.5f %9lld %9.2f %9.2f %9s %10zu\n", v["view"].get<std::string>().c_str(),
                             m["method"].get<std::string>().c_str(), m["iou"].get<double>(),
                             static_cast<long long>(m["sym_diff_px"].get<int64_t>()), m["hausdorff_px"].get<double>(),
-                            m["hausdorff95_px"].get<double>(), m["psnr_db"].get<double>(), m["vertices"].get<size_t>());
+                            m["hausdorff95_px"].get<double>(), psnr.c_str(), m["vertices"].get<size_t>());
+            }
         std::printf("subdisp: wrote %s/report.json, report.csv and %zu side-by-side pictures (%.1f s)\n", a->out.c_str(),
                     views.size(), msSince(t0) / 1000.0);
         return 0;
