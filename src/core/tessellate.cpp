@@ -20,8 +20,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "core/simd_dispatch.h"
-
 namespace subdisp {
 
 TessRates uniformRates(const Subdivision& sd, int rate) {
@@ -57,7 +55,7 @@ Bfr::Tessellation::Options tessOptions() {
 
 // A UV scale (positive, finite in double) as a positive, finite float: an
 // absurdly small or large mesh keeps a usable scale instead of 0 or inf.
-SUBDISP_ALWAYS_INLINE float toScale(double s) {
+inline float toScale(double s) {
     return static_cast<float>(std::clamp(s, double(std::numeric_limits<float>::min()),
                                          double(std::numeric_limits<float>::max())));
 }
@@ -156,34 +154,6 @@ private:
     T* data_ = nullptr;
     size_t size_ = 0;
 };
-
-// Tessellator::Impl::store(OutVertex) for points [0, n) of a batch, one
-// stream at a time (the same conversions, so the same bits; the vector
-// copies convert and interleave 8 or 16 lanes at a time).
-SUBDISP_BATCH_KERNEL
-void writeStreams(const SurfaceBatch& b, const double* u, const double* v, int n, int f, glm::dvec3* __restrict P,
-                  glm::vec3* __restrict N, glm::vec4* __restrict T, glm::vec2* __restrict UV,
-                  glm::vec2* __restrict uvScale, int32_t* __restrict face, glm::vec2* __restrict param,
-                  float* __restrict offset, int32_t* __restrict pos, int32_t firstPos) {
-    for (int k = 0; k < n; ++k) P[k] = {b.P[0][k], b.P[1][k], b.P[2][k]};
-    for (int k = 0; k < n; ++k)
-        N[k] = {static_cast<float>(b.N[0][k]), static_cast<float>(b.N[1][k]), static_cast<float>(b.N[2][k])};
-    for (int k = 0; k < n; ++k)
-        T[k] = {static_cast<float>(b.T[0][k]), static_cast<float>(b.T[1][k]), static_cast<float>(b.T[2][k]),
-                static_cast<float>(b.T[3][k])};
-    for (int k = 0; k < n; ++k) UV[k] = {static_cast<float>(b.uv[0][k]), static_cast<float>(b.uv[1][k])};
-    for (int k = 0; k < n; ++k) uvScale[k] = {toScale(b.uvScale[0][k]), toScale(b.uvScale[1][k])};
-    for (int k = 0; k < n; ++k) param[k] = {static_cast<float>(u[k]), static_cast<float>(v[k])};
-    for (int k = 0; k < n; ++k) offset[k] = static_cast<float>(b.offset[k]);
-    for (int k = 0; k < n; ++k) face[k] = f;
-    for (int k = 0; k < n; ++k) pos[k] = firstPos + k;
-}
-
-// dst[k] = map[facets[k]] for k < n (dst may be facets itself).
-SUBDISP_BATCH_KERNEL
-void remapIndices(const int32_t* facets, const int32_t* __restrict map, int32_t* dst, int n) {
-    for (int k = 0; k < n; ++k) dst[k] = map[facets[k]];
-}
 
 // Bfr lists a quad's interior points ring by ring, so consecutive points
 // rarely share v. For an interior that is a grid of (ru-1) x (rv-1) points
@@ -430,6 +400,33 @@ struct Tessellator::Impl {
         o.s->pos[o.idx] = o.pos;
     }
 
+    // Impl::store(OutVertex) for points [0, n) of a batch, one stream at a time
+    // (the same conversions, so the same bits).
+    static void writeStreams(const SurfaceBatch& b, const double* u, const double* v, int n, int f, const Streams& s,
+                             int32_t first, int32_t firstPos) {
+        glm::dvec3* __restrict P = s.P + first;
+        glm::vec3* __restrict N = s.N + first;
+        glm::vec4* __restrict T = s.T + first;
+        glm::vec2* __restrict UV = s.UV + first;
+        glm::vec2* __restrict uvScale = s.uvScale + first;
+        int32_t* __restrict face = s.face + first;
+        glm::vec2* __restrict param = s.param + first;
+        float* __restrict offset = s.offset + first;
+        int32_t* __restrict pos = s.pos + first;
+        for (int k = 0; k < n; ++k) P[k] = {b.P[0][k], b.P[1][k], b.P[2][k]};
+        for (int k = 0; k < n; ++k)
+            N[k] = {static_cast<float>(b.N[0][k]), static_cast<float>(b.N[1][k]), static_cast<float>(b.N[2][k])};
+        for (int k = 0; k < n; ++k)
+            T[k] = {static_cast<float>(b.T[0][k]), static_cast<float>(b.T[1][k]), static_cast<float>(b.T[2][k]),
+                    static_cast<float>(b.T[3][k])};
+        for (int k = 0; k < n; ++k) UV[k] = {static_cast<float>(b.uv[0][k]), static_cast<float>(b.uv[1][k])};
+        for (int k = 0; k < n; ++k) uvScale[k] = {toScale(b.uvScale[0][k]), toScale(b.uvScale[1][k])};
+        for (int k = 0; k < n; ++k) param[k] = {static_cast<float>(u[k]), static_cast<float>(v[k])};
+        for (int k = 0; k < n; ++k) offset[k] = static_cast<float>(b.offset[k]);
+        for (int k = 0; k < n; ++k) face[k] = f;
+        for (int k = 0; k < n; ++k) pos[k] = firstPos + k;
+    }
+
     // evalPoints into consecutive output vertices first, first + 1, ...
     // (position ids firstPos, ...): the same values, written stream by
     // stream from the batch (loops the compiler vectorises, consecutive
@@ -443,9 +440,7 @@ struct Tessellator::Impl {
             return;
         }
         forEachBatch(ev, coords, count, disp, [&](const SurfaceBatch& b, const double* u, const double* v, int n, int i0) {
-            writeStreams(b, u, v, n, f, s.P + first + i0, s.N + first + i0, s.T + first + i0, s.UV + first + i0,
-                         s.uvScale + first + i0, s.face + first + i0, s.param + first + i0, s.offset + first + i0,
-                         s.pos + first + i0, firstPos + i0);
+            writeStreams(b, u, v, n, f, s, first + i0, firstPos + i0);
         });
     }
 
@@ -588,7 +583,6 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     tbb::enumerable_thread_specific<std::vector<int>> orderBuf;
     tbb::enumerable_thread_specific<std::vector<int32_t>> slotBuf;
     tbb::enumerable_thread_specific<std::vector<double>> sortedBuf;
-    tbb::enumerable_thread_specific<std::vector<int>> facetBuf;
 
     // Boundary coordinates of face f at its current rates (ring order).
     auto boundaryRing = [&](int f, const FaceEvaluator& ev, std::vector<double>& coords, int& nb) {
@@ -810,9 +804,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             // (One-shot: Bfr writes them into the output's index block,
             // which is remapped in place; int and unsigned int may alias.)
             uint32_t* const dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
-            std::vector<int>& facetTmp = facetBuf.local();
-            if (I.oneShot) facetTmp.resize(3 * static_cast<size_t>(fc.nt));
-            int* const facets = I.oneShot ? facetTmp.data() : I.facetPool.at(I.facetBlocks[f]);
+            int* const facets = I.oneShot ? reinterpret_cast<int*>(dst) : I.facetPool.at(I.facetBlocks[f]);
             tess.GetFacets(facets);
             std::vector<int32_t>& map = slotBuf.local();
             map.resize(static_cast<size_t>(nb) + fc.ni);
@@ -825,8 +817,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             else
                 for (int c = 0; c < fc.ni; ++c) map[nb + c] = base + c;
             const int nidx = 3 * fc.nt;
-            if (I.oneShot) remapIndices(facets, map.data(), reinterpret_cast<int32_t*>(dst), nidx);
-            else remapIndices(facets, map.data(), facets, nidx);
+            if (I.oneShot)
+                for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[facets[k]]);
+            else
+                for (int k = 0; k < nidx; ++k) facets[k] = map[facets[k]];
             count += fc.ni;
             fc.valid = true;
         }
