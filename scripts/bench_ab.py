@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A/B of two (or more) builds of subdisp_bench on this noisy VM.
 
-usage: bench_ab.py [--rounds N] [--concurrent] [--counters a,b] FILTER BIN_A BIN_B ...
+usage: bench_ab.py [--rounds N] [--concurrent | --pinned] [--counters a,b] FILTER BIN_A BIN_B ...
 
 Alternating (default): each round runs every binary in turn with
 --benchmark_repetitions=3; per benchmark and binary it prints the minimum and
@@ -10,6 +10,14 @@ state within minutes, so the minimum is the steadier estimate).
 --concurrent: every binary of a round runs at the same time (one core each
 on this 2-core machine), so all of them see the same machine state; use it
 with single-threaded benchmarks only.
+--pinned: like --concurrent, but each binary pinned to a core of its own
+(taskset) and the cores rotated every round, so that neither build keeps the
+busier core. Put a benchmark that is the same code in both builds in the
+filter (BfrEvaluateNaive) as the control, and read a ratio against the
+control's: in two runs of 8 rounds the control's ratio was 1.006 and 0.974,
+and that of an unchanged tessellation followed it within 0.5%, where the
+alternating runs' minima drift by 5-10%. Single-threaded benchmarks, at most
+one binary per core. It also prints each binary's median over the first's.
 --counters: user counters to report besides real_time (e.g. ms_evaluate).
 
 Builds to compare: e.g. a `git worktree add /tmp/wt-base <commit>` built with
@@ -18,13 +26,15 @@ and the working tree's build/benchmarks/subdisp_bench."""
 import argparse
 import collections
 import json
+import os
 import statistics
 import subprocess
 import sys
 
 
-def run(binary, flt):
-    return subprocess.Popen([binary, f"--benchmark_filter={flt}", "--benchmark_repetitions=3",
+def run(binary, flt, core=None):
+    pin = ["taskset", "-c", str(core)] if core is not None else []
+    return subprocess.Popen(pin + [binary, f"--benchmark_filter={flt}", "--benchmark_repetitions=3",
                              "--benchmark_format=json"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
 
 
@@ -34,15 +44,22 @@ def main():
     ap.add_argument("binaries", nargs="+")
     ap.add_argument("--rounds", type=int, default=4)
     ap.add_argument("--concurrent", action="store_true")
+    ap.add_argument("--pinned", action="store_true")
     ap.add_argument("--counters", default="")
     a = ap.parse_args()
     if len(a.binaries) < 2:
         sys.exit("bench_ab.py: give at least two binaries to compare")
+    cores = len(os.sched_getaffinity(0))
+    if a.pinned and len(a.binaries) > cores:
+        sys.exit(f"bench_ab.py: --pinned runs one binary per core: {len(a.binaries)} binaries, {cores} cores")
     keys = ["real_time"] + [c for c in a.counters.split(",") if c]
     res = collections.defaultdict(list)
     for r in range(a.rounds):
         print(f"round {r + 1} of {a.rounds}", file=sys.stderr)
-        if a.concurrent:
+        if a.pinned:
+            procs = [(b, run(b, a.filter, (i + r) % cores)) for i, b in enumerate(a.binaries)]
+            outs = [(b, p.communicate()[0], p.returncode) for b, p in procs]
+        elif a.concurrent:
             procs = [(b, run(b, a.filter)) for b in a.binaries]
             outs = [(b, p.communicate()[0], p.returncode) for b, p in procs]
         else:
@@ -64,6 +81,10 @@ def main():
                      for b in a.binaries if res[(name, k, b)]]
             if cells:
                 print(f"{name} {k}  " + "  ".join(cells))
+            if a.pinned and all(res[(name, k, b)] for b in a.binaries):
+                base = statistics.median(res[(name, k, a.binaries[0])])
+                print(f"{name} {k}  median / first's: " + "  ".join(
+                    f"{statistics.median(res[(name, k, b)]) / base:.3f}" for b in a.binaries[1:]))
 
 
 if __name__ == "__main__":
