@@ -15,7 +15,8 @@ with single-threaded benchmarks only.
 busier core. Put a benchmark that is the same code in both builds in the
 filter (BfrEvaluateNaive) as the control, and read a ratio against the
 control's: in two runs of 8 rounds the control's ratio was 1.006 and 0.974,
-and that of an unchanged tessellation followed it within 0.5%, where the
+and that of TessellateDisplace/1 (a change under test) followed it within
+0.5% both times, where the
 alternating runs' minima drift by 5-10%. Single-threaded benchmarks, at most
 one binary per core. It also prints each binary's median over the first's.
 --counters: user counters to report besides real_time (e.g. ms_evaluate).
