@@ -7,7 +7,10 @@
 //                          (PerPoint: without the batch path; BfrOnly:
 //                          without subdisp's patch kernels; NoFit: boundary
 //                          patches on Bfr, as before they were fitted;
-//                          Cached: through Tessellator::run, which caches)
+//                          Cached: through Tessellator::run, which caches;
+//                          NoPatterns: a tessellation pattern per face)
+//   Paired...            - two TessOptions alternating in one loop (A/B at
+//                          the same machine state; Control: equal options)
 //   TessellateLimit      - the same rates, limit surface only (no displacement)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   SurfaceBatchKernel   - evalSurfaceBatch alone on bound faces (the floor)
@@ -31,6 +34,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -170,6 +174,55 @@ std::unique_ptr<Subdivision> withSwitchOff(void (Subdivision::*set)(bool)) {
     return std::move(s.value());
 }
 
+// Before/after sharing the tessellation patterns among the faces with the
+// same rates: each face's Bfr::Tessellation, coordinates, row order and
+// facets made for it, as before.
+void TessellateDisplaceNoPatterns(benchmark::State& state) {
+    TessOptions to;
+    to.threads = static_cast<int>(state.range(0));
+    to.patterns = false;
+    tessellateLoop(state, *fixture().sd, to);
+}
+BENCHMARK(TessellateDisplaceNoPatterns)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A/B of two TessOptions in one process, one tessellation of each in turn
+// every iteration, so both sides see the same machine state (this VM's speed
+// drifts by up to 25% within minutes, and separate benchmarks, even
+// interleaved, sample it half a second apart): the counters are each side's
+// mean time and their ratio b / a. The control pairs equal options.
+void pairedLoop(benchmark::State& state, const TessOptions& a, const TessOptions& b) {
+    Fixture& fx = fixture();
+    const Displacement disp = fx.ps.displacement();
+    double ms[2] = {0, 0};
+    size_t nv = 0;
+    for (auto _ : state)
+        for (int side = 0; side < 2; ++side) {
+            const auto t0 = std::chrono::steady_clock::now();
+            TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, disp, side ? b : a);
+            benchmark::DoNotOptimize(m.P.data());
+            ms[side] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            nv = m.numVertices();
+        }
+    const double it = static_cast<double>(state.iterations());
+    state.counters["ms_a"] = ms[0] / it;
+    state.counters["ms_b"] = ms[1] / it;
+    state.counters["ratio"] = ms[1] / ms[0];
+    state.SetItemsProcessed(state.iterations() * 2 * static_cast<int64_t>(nv));
+}
+void PairedControl(benchmark::State& state) {
+    TessOptions to;
+    to.threads = 1;
+    pairedLoop(state, to, to);
+}
+BENCHMARK(PairedControl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4);
+void PairedPatterns(benchmark::State& state) {
+    TessOptions before, after;
+    before.threads = after.threads = 1;
+    before.patterns = false;
+    pairedLoop(state, before, after);
+}
+BENCHMARK(PairedPatterns)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4);
+
 // Before/after the regular-patch kernels: the per-point tessellation with
 // every point through Bfr's general evaluation.
 void TessellateDisplaceBfrOnly(benchmark::State& state) {
@@ -211,7 +264,8 @@ BENCHMARK(TessellateDisplaceNoFit)->Arg(1)->Unit(benchmark::kMillisecond)->UseRe
 // A small orbit step (1 degree about the target): the incremental
 // Tessellator re-evaluates only faces whose rates changed; compare with a
 // full tessellation of the same rates (TessellateDisplace).
-void OrbitStepIncremental(benchmark::State& state) {
+// The fixture's rates after a 1-degree orbit of the camera about its target.
+const TessRates& orbitStepRates() {
     Fixture& fx = fixture();
     static TessRates stepped = [&] {
         Camera c = fx.cam;
@@ -223,8 +277,15 @@ void OrbitStepIncremental(benchmark::State& state) {
         lo.maxRate = fx.ps.scene.maxRate;
         return tessellateAdaptive(*fx.sd, fx.ps.displacement(), c, lo).rates;
     }();
+    return stepped;
+}
+
+void OrbitStepIncremental(benchmark::State& state) {
+    Fixture& fx = fixture();
+    const TessRates& stepped = orbitStepRates();
     TessOptions to;
     to.threads = static_cast<int>(state.range(0));
+    to.patterns = state.range(1) != 0;
     Tessellator t(*fx.sd, fx.ps.displacement());
     int64_t evaluated = 0;
     size_t nv = 0;
@@ -239,7 +300,33 @@ void OrbitStepIncremental(benchmark::State& state) {
     state.counters["points_evaluated"] = static_cast<double>(evaluated);
     state.counters["vertices"] = static_cast<double>(nv);
 }
-BENCHMARK(OrbitStepIncremental)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(OrbitStepIncremental)->Args({1, 1})->Args({2, 1})->Args({1, 0})->Args({2, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The orbit step's A/B of the tessellation patterns, paired as pairedLoop:
+// two Tessellators (a: one pattern per face and run, b: shared patterns
+// kept across runs) take the step in turn. Arg: threads.
+void PairedOrbitPatterns(benchmark::State& state) {
+    Fixture& fx = fixture();
+    const TessRates& stepped = orbitStepRates();
+    TessOptions opt[2];
+    opt[0].threads = opt[1].threads = static_cast<int>(state.range(0));
+    opt[0].patterns = false;
+    Tessellator t0(*fx.sd, fx.ps.displacement()), t1(*fx.sd, fx.ps.displacement());
+    Tessellator* t[2] = {&t0, &t1};
+    double ms[2] = {0, 0};
+    for (auto _ : state)
+        for (int side = 0; side < 2; ++side) {
+            t[side]->run(fx.adaptive.rates, opt[side]);  // the view before the step
+            const auto a = std::chrono::steady_clock::now();
+            benchmark::DoNotOptimize(t[side]->run(stepped, opt[side]).P.data());
+            ms[side] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
+        }
+    const double it = static_cast<double>(state.iterations());
+    state.counters["ms_a"] = ms[0] / it;
+    state.counters["ms_b"] = ms[1] / it;
+    state.counters["ratio"] = ms[1] / ms[0];
+}
+BENCHMARK(PairedOrbitPatterns)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4);
 
 // The evaluation kernels alone: evalSurfaceBatch over the fixture's points
 // in their output order (each face's interior in rows), 64 at a time, on

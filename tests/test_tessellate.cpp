@@ -681,3 +681,68 @@ TEST(Tessellate, RatesTooLargeToIndexThrowBeforeAllocating) {
     EXPECT_EQ(ok.indices, fresh.indices);
     EXPECT_EQ(0, std::memcmp(ok.P.data(), fresh.P.data(), ok.P.size() * sizeof(ok.P[0])));
 }
+
+// Shared tessellation patterns (one per parameterization and set of rates,
+// kept across runs) give the bits of one pattern per face: for any sequence
+// of rates, with every new pattern kept, with a budget that only some fit
+// (the other faces make their own), and without patterns. Faces with equal
+// rates share: a uniform level of an all-quad mesh is one pattern.
+TEST(Tessellator, SharedPatternsGiveThePerFaceMesh) {
+    for (const char* p : {"/opensubdiv/catmark_cube.obj", "/opensubdiv/catmark_nonquads.obj", "/spot/spot_control_mesh.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + p);
+        auto sd = test::makeSubdivision(m);
+        Tessellator shared(*sd, Displacement{}), budget(*sd, Displacement{}), own(*sd, Displacement{});
+        TessOptions sharedOpts, budgetOpts, ownOpts;
+        budgetOpts.patternBudgetBytes = 6000;  // a few small patterns
+        ownOpts.patterns = false;
+        TessRates r = uniformRates(*sd, 3);
+        std::vector<TessRates> sequence = {r};
+        for (int step = 1; step < 5; ++step) {
+            for (int e = step; e < sd->numEdges(); e += 3) r.edge[e] = 1 + (e * step) % 7;
+            for (int f = step; f < sd->numFaces(); f += 2) r.inner[2 * f] = 1 + (f + step) % 6;
+            sequence.push_back(r);
+        }
+        sequence.push_back(sequence[1]);  // rates met before: their patterns are kept
+        size_t budgetKept = 0;
+        bool budgetShort = false;
+        for (size_t step = 0; step < sequence.size(); ++step) {
+            const TessMesh& a = shared.run(sequence[step], sharedOpts);
+            const TessMesh& b = budget.run(sequence[step], budgetOpts);
+            const TessMesh& c = own.run(sequence[step], ownOpts);
+            for (const TessMesh* x : {&b, &c}) {
+                ASSERT_EQ(a.numVertices(), x->numVertices()) << p << " step " << step;
+                EXPECT_EQ(0, std::memcmp(a.P.data(), x->P.data(), a.P.size() * sizeof(a.P[0]))) << p << " step " << step;
+                EXPECT_EQ(0, std::memcmp(a.N.data(), x->N.data(), a.N.size() * sizeof(a.N[0])));
+                EXPECT_EQ(0, std::memcmp(a.UV.data(), x->UV.data(), a.UV.size() * sizeof(a.UV[0])));
+                EXPECT_EQ(0, std::memcmp(a.param.data(), x->param.data(), a.param.size() * sizeof(a.param[0])));
+                EXPECT_EQ(a.indices, x->indices) << p << " step " << step;
+                EXPECT_EQ(a.posId, x->posId);
+            }
+            if (step == 0) {
+                // Uniform rates: one pattern per kind of face (quads; each n-gon size).
+                std::set<int> kinds;
+                for (int f = 0; f < sd->numFaces(); ++f) kinds.insert(sd->base().GetFaceVertices(f).size());
+                EXPECT_EQ(shared.cachedPatterns(), kinds.size()) << p;
+            }
+            EXPECT_GT(shared.cachedPatterns(), 0u);
+            EXPECT_LE(shared.cachedPatterns(), static_cast<size_t>(sd->numFaces()) * (step + 1));
+            EXPECT_LE(budget.cachedPatternBytes(), budgetOpts.patternBudgetBytes);
+            EXPECT_EQ(own.cachedPatterns(), 0u);
+            budgetKept = std::max(budgetKept, budget.cachedPatterns());
+            budgetShort = budgetShort || budget.cachedPatterns() < shared.cachedPatterns();
+        }
+        EXPECT_GT(budgetKept, 0u) << p;  // the budget held some patterns
+        EXPECT_TRUE(budgetShort) << p;   // and not all
+        // The revisited rates made no new pattern.
+        const size_t before = shared.cachedPatterns();
+        shared.run(sequence[2], sharedOpts);
+        EXPECT_EQ(shared.cachedPatterns(), before) << p;
+        // A one-shot tessellate() shares none (tested above: its mesh is the
+        // per-face one), and a budget of 0 keeps none.
+        Tessellator none(*sd, Displacement{});
+        TessOptions zero;
+        zero.patternBudgetBytes = 0;
+        none.run(sequence[3], zero);
+        EXPECT_EQ(none.cachedPatterns(), 0u);
+    }
+}

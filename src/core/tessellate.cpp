@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -12,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 #include <opensubdiv/bfr/tessellation.h>
@@ -181,6 +183,58 @@ bool rowOrder(const double* coords, int n, std::vector<int>& order) {
     return true;
 }
 
+// A face's tessellation pattern: what Bfr::Tessellation gives for one
+// parameterization and set of rates, in the order the tessellator uses it.
+// It depends on nothing else, so faces with the same rates share one.
+struct Pattern {
+    int nb = 0, ni = 0, nt = 0;
+    // The boundary ring (Bfr's order: corner i, then edge i's points), then
+    // the interior: row by row where it is a grid (rowOrder), else Bfr's order.
+    std::vector<double> coords;
+    // 3 per triangle: a ring point as its ring index c < nb, an interior
+    // point as nb + its place in coords' interior.
+    std::vector<int> facets;
+};
+size_t patternBytes(int nb, int ni, int nt) {
+    return sizeof(Pattern) + 2 * sizeof(double) * (static_cast<size_t>(nb) + ni) + 3 * sizeof(int) * static_cast<size_t>(nt);
+}
+
+struct PatternScratch {
+    std::vector<int> order, slotOf;
+    std::vector<double> bfrOrder;
+};
+
+// Bfr's tessellation of (p, rates) into `out` (its vectors reused).
+void makePattern(const Bfr::Parameterization& p, int numRates, const int* rates,
+                 const Bfr::Tessellation::Options& topts, Pattern& out, PatternScratch& scratch) {
+    Bfr::Tessellation tess(p, numRates, rates, topts);
+    const int nb = tess.GetNumBoundaryCoords(), nc = tess.GetNumCoords(), ni = nc - nb;
+    out.nb = nb;
+    out.ni = ni;
+    out.nt = tess.GetNumFacets();
+    out.coords.resize(2 * static_cast<size_t>(nc));
+    tess.GetCoords(out.coords.data());
+    out.facets.resize(3 * static_cast<size_t>(out.nt));
+    tess.GetFacets(out.facets.data());
+    double* interior = out.coords.data() + 2 * nb;
+    std::vector<int>& order = scratch.order;
+    if (!rowOrder(interior, ni, order)) return;
+    // order[slot] = Bfr's interior index at that slot: the coordinates
+    // permuted into slots, and each facet's interior index c into the slot
+    // that holds it.
+    std::vector<double>& bfrOrder = scratch.bfrOrder;
+    bfrOrder.assign(interior, interior + 2 * static_cast<size_t>(ni));
+    std::vector<int>& slotOf = scratch.slotOf;
+    slotOf.resize(ni);
+    for (int slot = 0; slot < ni; ++slot) {
+        interior[2 * slot] = bfrOrder[2 * order[slot]];
+        interior[2 * slot + 1] = bfrOrder[2 * order[slot] + 1];
+        slotOf[order[slot]] = slot;
+    }
+    for (int& c : out.facets)
+        if (c >= nb) c = nb + slotOf[c - nb];
+}
+
 }  // namespace
 
 // ---- Tessellator --------------------------------------------------------
@@ -232,6 +286,16 @@ struct Tessellator::Impl {
     std::vector<int> cachedSig;   // the rates the face's interior was evaluated at
     std::vector<int32_t> sigLen;  // per face, 0 = none
     size_t sigOff(int f) const { return cornerOff[f] + 2 * static_cast<size_t>(f); }
+
+    // The tessellation patterns met so far, by parameterization and rates
+    // (the key: parameterization type, face size, rates), kept across runs:
+    // a camera move meets most sets of rates again. facePattern[f] is face
+    // f's in this run (-1: none, or the face makes its own). Cleared when
+    // they outgrow TessOptions::patternBudgetBytes.
+    std::vector<Pattern> patterns;
+    std::unordered_map<std::string, int32_t> patternIndex;
+    std::vector<int32_t> facePattern;
+    size_t patternBytes = 0;
 
     struct FaceCache {
         int nb = 0, ni = 0, nt = 0;
@@ -467,6 +531,8 @@ Tessellator::Tessellator(const Subdivision& sd, const Displacement& disp) : impl
 Tessellator::~Tessellator() = default;
 
 size_t Tessellator::cachedPoints() const { return impl_->points.size(); }
+size_t Tessellator::cachedPatterns() const { return impl_->patterns.size(); }
+size_t Tessellator::cachedPatternBytes() const { return impl_->patternBytes; }
 
 void Tessellator::clearCache() {
     Impl& I = *impl_;
@@ -528,9 +594,43 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     // (2^31 vertices or triangles: uniform 2^10 on the car) are an error,
     // thrown before anything is placed or allocated, so the Tessellator is
     // left as it was (an overflowed size would have been writes past the end).
+    // Shared patterns (opts.patterns, in a Tessellator that is run again:
+    // a one-shot run meets each set of rates on about two faces, and its
+    // patterns would be fresh memory, dearer than Bfr's work per face): a
+    // face that phase A or B visits looks its pattern up (its counts are the
+    // pattern's); new ones are made after the size check, in parallel (Bfr's
+    // counts until then). Faces whose new pattern would take the kept ones
+    // past opts.patternBudgetBytes make their own, as without opts.patterns.
+    const bool usePatterns = opts.patterns && !I.oneShot;
+    if (!usePatterns || I.patternBytes > opts.patternBudgetBytes) {
+        I.patterns.clear();
+        I.patternIndex.clear();
+        I.patternBytes = 0;
+    }
+    I.facePattern.assign(nF, -1);
+    std::vector<std::string> pendingKey(usePatterns ? nF : 0);
+    std::vector<int> pending;
+    std::string key;
     int64_t vertexBound = 0, triangleSum = 0;
     for (int f = 0; f < nF; ++f) {
-        if (interiorWork[f]) {
+        bool known = false, isNew = false;
+        if (usePatterns && sd.faceHasLimit(f) && (work[f] || sideWork[f])) {
+            const Bfr::Parameterization p = sd.factory().GetFaceParameterization(f);
+            const int head[3] = {static_cast<int>(p.GetType()), p.GetFaceSize(), newLen[f]};
+            key.assign(reinterpret_cast<const char*>(head), sizeof head);
+            key.append(reinterpret_cast<const char*>(newSig.data() + I.sigOff(f)), sizeof(int) * newLen[f]);
+            if (auto it = I.patternIndex.find(key); it != I.patternIndex.end()) {
+                I.facePattern[f] = it->second;
+                const Pattern& pat = I.patterns[it->second];
+                counts[f] = {pat.nb, pat.ni, pat.nt};
+                known = true;
+            } else {
+                pendingKey[f] = key;
+                pending.push_back(f);
+                isNew = true;
+            }
+        }
+        if ((interiorWork[f] || isNew) && !known) {  // (a new pattern's size is checked below)
             Bfr::Tessellation tess(sd.factory().GetFaceParameterization(f), newLen[f], newSig.data() + I.sigOff(f),
                                    topts);
             Counts& c = counts[f];
@@ -554,6 +654,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         throw TessellationTooLarge("tessellation too large for the incremental cache: about " +
                                    std::to_string(vertexBound) + " points and " + std::to_string(triangleSum) +
                                    " triangles on top of what it holds exceed its 2^32 items (lower the rates)");
+    // The patterns this run meets for the first time (a few dozen sets of
+    // rates for an adaptive scene, one for a uniform level).
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;
         auto fe = L.GetFaceEdges(f);
@@ -578,18 +680,18 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
 
     int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
-    tbb::enumerable_thread_specific<std::vector<double>> coordBuf;
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
-    tbb::enumerable_thread_specific<std::vector<int>> orderBuf;
+    tbb::enumerable_thread_specific<PatternScratch> patternScratch;
     tbb::enumerable_thread_specific<std::vector<int32_t>> slotBuf;
-    tbb::enumerable_thread_specific<std::vector<double>> sortedBuf;
 
-    // Boundary coordinates of face f at its current rates (ring order).
-    auto boundaryRing = [&](int f, const FaceEvaluator& ev, std::vector<double>& coords, int& nb) {
-        Bfr::Tessellation tess(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts);
-        nb = tess.GetNumBoundaryCoords();
-        coords.resize(2 * static_cast<size_t>(tess.GetNumCoords()));
-        tess.GetCoords(coords.data());
+    // Face f's pattern at its current rates: the shared one, or (without
+    // opts.patterns, the "before" of the benchmarks) made for the face.
+    tbb::enumerable_thread_specific<Pattern> ownPattern;
+    auto patternOf = [&](int f, const FaceEvaluator& ev) -> const Pattern& {
+        if (I.facePattern[f] >= 0) return I.patterns[I.facePattern[f]];
+        Pattern& pat = ownPattern.local();
+        makePattern(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts, pat, patternScratch.local());
+        return pat;
     };
 
     // Phase timings (TessStats): lap(x) sets x to the time since the last lap.
@@ -600,6 +702,40 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         ms = std::chrono::duration<double, std::milli>(now - lastLap).count();
         lastLap = now;
     };
+    // The new patterns: numbered in face order, made in parallel.
+    std::vector<int> maker;  // per new pattern, the face it is made from
+    const size_t firstNew = I.patterns.size();
+    size_t keptBytes = I.patternBytes;
+    try {
+        for (int f : pending) {
+            auto it = I.patternIndex.find(pendingKey[f]);
+            if (it == I.patternIndex.end()) {
+                const Counts& c = counts[f];
+                const size_t bytes = patternBytes(c.nb, c.ni, c.nt);
+                if (keptBytes + bytes > opts.patternBudgetBytes) continue;  // the face makes its own
+                keptBytes += bytes;
+                it = I.patternIndex.emplace(std::move(pendingKey[f]), static_cast<int32_t>(firstNew + maker.size())).first;
+                maker.push_back(f);
+            }
+            I.facePattern[f] = it->second;
+        }
+        I.patterns.resize(firstNew + maker.size());
+        if (!maker.empty())
+            arena.execute([&] {
+                tbb::parallel_for(tbb::blocked_range<size_t>(0, maker.size(), 4), [&](const tbb::blocked_range<size_t>& r) {
+                    for (size_t i = r.begin(); i != r.end(); ++i) {
+                        const int f = maker[i];
+                        makePattern(sd.factory().GetFaceParameterization(f), newLen[f], newSig.data() + I.sigOff(f),
+                                    topts, I.patterns[firstNew + i], patternScratch.local());
+                    }
+                });
+            });
+    } catch (...) {  // (out of memory) no half-made pattern stays
+        std::erase_if(I.patternIndex, [&](const auto& kv) { return static_cast<size_t>(kv.second) >= firstNew; });
+        I.patterns.resize(firstNew);
+        throw;
+    }
+    I.patternBytes = keptBytes;
     lap(st.msPrepare);
     // Every face with work is bound first (in parallel), so that the counts
     // of the faces whose interior changes are known, as the numbering needs
@@ -737,16 +873,14 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     auto phaseA = [&](int f) {
         FaceEvaluator* ev = I.evaluator(f);
         if (!ev) return;
-        std::vector<double>& coords = coordBuf.local();
         int64_t& count = evaluated.local();
         auto fe = L.GetFaceEdges(f);
         auto fv = L.GetFaceVertices(f);
         const int n = fe.size();
         const int* sig = newSig.data() + I.sigOff(f);
-        Bfr::Tessellation tess(ev->parameterization(), newLen[f], sig, topts);
-        const int nb = tess.GetNumBoundaryCoords(), nc = tess.GetNumCoords();
-        coords.resize(2 * static_cast<size_t>(nc));
-        tess.GetCoords(coords.data());
+        const Pattern& pat = patternOf(f, *ev);
+        const int nb = pat.nb;
+        const double* coords = pat.coords.data();
         int b = 0;
         for (int i = 0; i < n; ++i) {
             int32_t k = I.faceKey[I.cornerOff[f] + i];
@@ -758,7 +892,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             if (I.edgeOwner[e] == f && I.ownerRate[e] != r) {
                 VertexData* pts = I.points.at(I.ownerPts[e]);
                 const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
-                Impl::evalPoints(*ev, f, coords.data() + 2 * (b + 1), r - 1, I.disp, opts.batch, [&](int j) -> VertexData& {
+                Impl::evalPoints(*ev, f, coords + 2 * (b + 1), r - 1, I.disp, opts.batch, [&](int j) -> VertexData& {
                     return pts[forward ? j : r - 2 - j];  // point j + 1 of the ring side, kk - 1 of the edge
                 });
                 count += r - 1;
@@ -769,58 +903,39 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         if (interiorWork[f]) {
             std::copy(sig, sig + newLen[f], I.cachedSig.data() + I.sigOff(f));
             I.sigLen[f] = newLen[f];
-            assert(fc.nb == nb && fc.ni == nc - nb && fc.nt == tess.GetNumFacets());
+            assert(fc.nb == nb && fc.ni == pat.ni && fc.nt == pat.nt);
             VertexData* interior = I.oneShot ? nullptr : I.points.at(I.interiorPts[f]);
             // Cached, or (one-shot) straight into the output.
             // A quad's interior grid is numbered row by row (constant v, u
-            // increasing), not in Bfr's ring order: the batch kernels compute
-            // a row's v-pass once, and the points are written to consecutive
-            // slots. The order depends only on the rates, so every path
-            // (batch or not, cached or one-shot) numbers alike.
-            std::vector<int>& order = orderBuf.local();
-            std::vector<double>& sorted = sortedBuf.local();
-            const bool rows = rowOrder(coords.data() + 2 * nb, fc.ni, order);
-            const double* pts = coords.data() + 2 * nb;
-            if (rows) {
-                sorted.resize(2 * static_cast<size_t>(fc.ni));
-                for (int c = 0; c < fc.ni; ++c) {
-                    sorted[2 * c] = pts[2 * order[c]];
-                    sorted[2 * c + 1] = pts[2 * order[c] + 1];
-                }
-                pts = sorted.data();
-            }
+            // increasing), not in Bfr's ring order (the pattern's order): the
+            // batch kernels compute a row's v-pass once, and the points are
+            // written to consecutive slots. The order depends only on the
+            // rates, so every path (batch or not, cached or one-shot)
+            // numbers alike.
+            const double* pts = coords + 2 * nb;
             if (I.oneShot)
                 Impl::evalPointsToStreams(*ev, f, pts, fc.ni, I.disp, opts.batch, streams, interiorStart[f],
                                           interiorPos[f]);
             else
                 Impl::evalPoints(*ev, f, pts, fc.ni, I.disp, opts.batch,
                                  [&](int c) -> VertexData& { return interior[c]; });
-            // Facets, from Bfr's point numbering (boundary ring, then the
-            // interior in ring order) to the stored one through one table
-            // per face: c -> row-order slot (cached) or straight to the
-            // output's vertex indices (one-shot: phase D then has nothing
-            // to do for this face's triangles). A table lookup per index,
-            // not a branch on boundary vs interior.
-            // (One-shot: Bfr writes them into the output's index block,
-            // which is remapped in place; int and unsigned int may alias.)
-            uint32_t* const dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
-            int* const facets = I.oneShot ? reinterpret_cast<int*>(dst) : I.facetPool.at(I.facetBlocks[f]);
-            tess.GetFacets(facets);
-            std::vector<int32_t>& map = slotBuf.local();
-            map.resize(static_cast<size_t>(nb) + fc.ni);
-            const int32_t base = I.oneShot ? interiorStart[f] : nb;
-            if (I.oneShot) boundaryMap(f, map.data());
-            else
-                for (int c = 0; c < nb; ++c) map[c] = c;
-            if (rows)
-                for (int c = 0; c < fc.ni; ++c) map[nb + order[c]] = base + c;
-            else
-                for (int c = 0; c < fc.ni; ++c) map[nb + c] = base + c;
+            // Facets: the pattern's (ring index, or nb + interior slot) are
+            // the cached numbering as they are; a one-shot run maps them
+            // straight to the output's vertex indices through one table per
+            // face (phase D then has nothing to do for this face's
+            // triangles): a lookup per index, not a branch on boundary vs
+            // interior.
             const int nidx = 3 * fc.nt;
-            if (I.oneShot)
-                for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[facets[k]]);
-            else
-                for (int k = 0; k < nidx; ++k) facets[k] = map[facets[k]];
+            if (I.oneShot) {
+                std::vector<int32_t>& map = slotBuf.local();
+                map.resize(static_cast<size_t>(nb) + fc.ni);
+                boundaryMap(f, map.data());
+                for (int c = 0; c < fc.ni; ++c) map[nb + c] = interiorStart[f] + c;
+                uint32_t* const dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
+                for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[pat.facets[k]]);
+            } else {
+                std::copy(pat.facets.begin(), pat.facets.begin() + nidx, I.facetPool.at(I.facetBlocks[f]));
+            }
             count += fc.ni;
             fc.valid = true;
         }
@@ -829,10 +944,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     auto phaseB = [&](int f) {
         FaceEvaluator* ev = I.evaluator(f);
         if (!ev) return;
-        std::vector<double>& coords = coordBuf.local();
         int64_t& count = evaluated.local();
-        int nb = 0;
-        boundaryRing(f, *ev, coords, nb);
+        const double* coords = patternOf(f, *ev).coords.data();
         auto fe = L.GetFaceEdges(f);
         auto fv = L.GetFaceVertices(f);
         const int n = fe.size();

@@ -19,6 +19,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <cstddef>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -76,6 +77,14 @@ struct TessOptions {
     // of the benchmarks. The same mesh either way, its values equal to
     // rounding (the batch kernels fuse multiply-adds where the CPU can).
     bool batch = true;
+    // A Tessellator that is run again keeps the tessellation patterns it
+    // met (Bfr::Tessellation's coordinates and facets, the interior's row
+    // order, per parameterization and rates), shared by the faces with the
+    // same rates, up to patternBudgetBytes (then cleared); false: one per
+    // face and run, the "before" of the benchmarks, and what a one-shot
+    // tessellate() does. The same mesh either way.
+    bool patterns = true;
+    size_t patternBudgetBytes = size_t(16) << 20;
 };
 
 struct TessStats {
@@ -128,6 +137,10 @@ public:
     // Points the cache's pool holds (live blocks and space abandoned by
     // blocks that grew, which a run compacts once it is more than a third).
     size_t cachedPoints() const;
+    // The tessellation patterns kept (TessOptions::patterns) and their size
+    // in bytes as the budget counts them.
+    size_t cachedPatterns() const;
+    size_t cachedPatternBytes() const;
     void clearCache();
 
 private:
