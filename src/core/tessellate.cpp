@@ -683,6 +683,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
     tbb::enumerable_thread_specific<PatternScratch> patternScratch;
     tbb::enumerable_thread_specific<std::vector<int32_t>> slotBuf;
+    tbb::enumerable_thread_specific<std::vector<double>> ringCoords;
+    tbb::enumerable_thread_specific<std::vector<VertexData*>> ringDst;
 
     // Face f's pattern at its current rates: the shared one, or (without
     // opts.patterns, the "before" of the benchmarks) made for the face.
@@ -882,23 +884,32 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         const int nb = pat.nb;
         const double* coords = pat.coords.data();
         int b = 0;
+        // The primary corners and owned edge points this face evaluates, in
+        // ring order, as one batch (corners share their v with the edges
+        // along u: the row cache's v-passes).
+        std::vector<double>& rc = ringCoords.local();
+        std::vector<VertexData*>& rd = ringDst.local();
+        rc.clear();
+        rd.clear();
         for (int i = 0; i < n; ++i) {
             int32_t k = I.faceKey[I.cornerOff[f] + i];
             if (!I.keyValid[k] && I.keys[k].face == f && I.keys[k].primary == k) {
-                Impl::evalPoint(*ev, f, coords[2 * b], coords[2 * b + 1], I.disp, I.keyData[k]);
-                ++count;
+                rc.push_back(coords[2 * b]);
+                rc.push_back(coords[2 * b + 1]);
+                rd.push_back(&I.keyData[k]);
             }
             const int e = fe[i], r = sig[i];
             if (I.edgeOwner[e] == f && I.ownerRate[e] != r) {
                 VertexData* pts = I.points.at(I.ownerPts[e]);
                 const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
-                Impl::evalPoints(*ev, f, coords + 2 * (b + 1), r - 1, I.disp, opts.batch, [&](int j) -> VertexData& {
-                    return pts[forward ? j : r - 2 - j];  // point j + 1 of the ring side, kk - 1 of the edge
-                });
-                count += r - 1;
+                rc.insert(rc.end(), coords + 2 * (b + 1), coords + 2 * (b + r));
+                for (int j = 0; j < r - 1; ++j) rd.push_back(&pts[forward ? j : r - 2 - j]);
             }
             b += r;
         }
+        Impl::evalPoints(*ev, f, rc.data(), static_cast<int>(rd.size()), I.disp, opts.batch,
+                         [&](int j) -> VertexData& { return *rd[j]; });
+        count += static_cast<int64_t>(rd.size());
         Impl::FaceCache& fc = I.faces[f];
         if (interiorWork[f]) {
             std::copy(sig, sig + newLen[f], I.cachedSig.data() + I.sigOff(f));
