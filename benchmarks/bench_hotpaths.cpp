@@ -9,8 +9,9 @@
 //                          patches on Bfr, as before they were fitted;
 //                          Cached: through Tessellator::run, which caches;
 //                          NoPatterns: a tessellation pattern per face)
-//   Paired...            - two TessOptions alternating in one loop (A/B at
-//                          the same machine state; Control: equal options)
+//   Paired...            - two options alternating in one loop (A/B at the
+//                          same machine state; Control: equal options;
+//                          OrbitPatterns: the orbit step, patterns on/off)
 //   TessellateLimit      - the same rates, limit surface only (no displacement)
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   SurfaceBatchKernel   - evalSurfaceBatch alone on bound faces (the floor)
@@ -215,13 +216,6 @@ void PairedControl(benchmark::State& state) {
     pairedLoop(state, to, to);
 }
 BENCHMARK(PairedControl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4);
-void PairedPatterns(benchmark::State& state) {
-    TessOptions before, after;
-    before.threads = after.threads = 1;
-    before.patterns = false;
-    pairedLoop(state, before, after);
-}
-BENCHMARK(PairedPatterns)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4);
 
 // Before/after the regular-patch kernels: the per-point tessellation with
 // every point through Bfr's general evaluation.
@@ -261,9 +255,6 @@ void TessellateDisplaceNoFit(benchmark::State& state) {
 }
 BENCHMARK(TessellateDisplaceNoFit)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// A small orbit step (1 degree about the target): the incremental
-// Tessellator re-evaluates only faces whose rates changed; compare with a
-// full tessellation of the same rates (TessellateDisplace).
 // The fixture's rates after a 1-degree orbit of the camera about its target.
 const TessRates& orbitStepRates() {
     Fixture& fx = fixture();
@@ -280,6 +271,10 @@ const TessRates& orbitStepRates() {
     return stepped;
 }
 
+// A small orbit step (1 degree about the target): the incremental
+// Tessellator re-evaluates only faces whose rates changed; compare with a
+// full tessellation of the same rates (TessellateDisplace). Args: threads,
+// and shared tessellation patterns (TessOptions::patterns) 1 or 0.
 void OrbitStepIncremental(benchmark::State& state) {
     Fixture& fx = fixture();
     const TessRates& stepped = orbitStepRates();

@@ -17,7 +17,8 @@ for x in d["benchmarks"]:
 
 # Names of runs made before a benchmark took arguments.
 RENAMED = {"AdaptiveRule/1/iterations:2/real_time": "AdaptiveRule/iterations:2/real_time",
-           "MeasureError/1/iterations:2/real_time": "MeasureError/iterations:2/real_time"}
+           "MeasureError/1/iterations:2/real_time": "MeasureError/iterations:2/real_time",
+           "OrbitStepIncremental/2/1/real_time": "OrbitStepIncremental/2/real_time"}
 for new, old in RENAMED.items():
     if new not in b and old in b:
         b[new] = b[old]
@@ -37,9 +38,9 @@ cached1 = get("TessellateDisplaceCached/1/real_time", "items_per_second")
 bw_t2 = get("TessellateDisplace/2/real_time", "bytes_per_second")
 memcpy = get("Memcpy/real_time", "bytes_per_second")
 full2_ms = get("TessellateDisplace/2/real_time", "real_time")
-orbit2_ms = get("OrbitStepIncremental/2/real_time", "real_time")
-orbit_pts = get("OrbitStepIncremental/2/real_time", "points_evaluated")
-orbit_v = get("OrbitStepIncremental/2/real_time", "vertices")
+orbit2_ms = get("OrbitStepIncremental/2/1/real_time", "real_time")
+orbit_pts = get("OrbitStepIncremental/2/1/real_time", "points_evaluated")
+orbit_v = get("OrbitStepIncremental/2/1/real_time", "vertices")
 ctx = d.get("context", {})
 # (context.library_build_type is Google Benchmark's own library: Debian ships
 # it as "debug"; subdisp itself is built RelWithDebInfo, -O2.)
@@ -83,6 +84,12 @@ for a in (0, 1):
     print(f"| Tessellator re-run, {what}, 1 / 2 threads | {r1:.1f} / {r2:.1f} ms | |")
 print(f"| 1-degree orbit step, incremental vs full tessellation (2 threads) | {orbit2_ms:.1f} ms vs {full2_ms:.1f} ms ({orbit2_ms / full2_ms:.2f}); "
       f"{orbit_pts:.0f} of {orbit_v:.0f} points re-evaluated | |")
+# Paired A/Bs (two options alternating in one loop): time ratio b / a.
+for name, what in (("PairedControl/min_time:4.000/real_time", "paired control (equal options: the method's noise)"),
+                   ("PairedOrbitPatterns/1/min_time:4.000/real_time", "1-degree orbit step, one pattern per face -> shared and kept, 1 thread"),
+                   ("PairedOrbitPatterns/2/min_time:4.000/real_time", "the same, 2 threads")):
+    if name in b:
+        print(f"| {what} | {get(name, 'ms_a'):.2f} -> {get(name, 'ms_b'):.2f} ms ({get(name, 'ratio'):.3f}x the time) | |")
 k0 = get("RegularKernelRows/0/real_time", "items_per_second")
 k1 = get("RegularKernelRows/1/real_time", "items_per_second")
 print(f"| bicubic kernel (P, Du, Dv, UV) per point: v-pass every point -> row cache, 1 thread | {k0 / 1e6:.1f} -> {k1 / 1e6:.1f} M points/s ({k1 / k0:.2f}x) | |")
