@@ -744,5 +744,27 @@ TEST(Tessellator, SharedPatternsGiveThePerFaceMesh) {
         zero.patternBudgetBytes = 0;
         none.run(sequence[3], zero);
         EXPECT_EQ(none.cachedPatterns(), 0u);
+        // A full budget is not kept for ever: after a run that found no room
+        // for some faces' patterns, the next run starts afresh, so the new
+        // view's patterns are kept, not the old view's.
+        const TessRates small = uniformRates(*sd, 2);
+        Tessellator probe(*sd, Displacement{});
+        probe.run(small);
+        TessOptions fits;  // room for exactly the small view's patterns
+        fits.patternBudgetBytes = probe.cachedPatternBytes();
+        Tessellator cycle(*sd, Displacement{});
+        TessStats st;
+        cycle.run(sequence[4], fits, &st);
+        ASSERT_GT(st.facesWithOwnPattern, 0) << p;  // the budget overflowed
+        cycle.run(small, fits, &st);
+        EXPECT_GT(st.patternsMade, 0) << p;
+        cycle.run(small, fits, &st);
+        EXPECT_EQ(st.patternsMade, 0) << p;
+        EXPECT_EQ(st.facesWithOwnPattern, 0) << p;  // every face shares a kept pattern
+        // (and a one-shot run makes its own for every face it tessellates)
+        TessStats one;
+        tessellate(*sd, small, Displacement{}, {}, &one);
+        EXPECT_EQ(one.patternsMade, 0);
+        EXPECT_GT(one.facesWithOwnPattern, 0);
     }
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -296,6 +295,7 @@ struct Tessellator::Impl {
     std::unordered_map<std::string, int32_t> patternIndex;
     std::vector<int32_t> facePattern;
     size_t patternBytes = 0;
+    bool patternsFull = false;  // a face of the last run found no room
 
     struct FaceCache {
         int nb = 0, ni = 0, nt = 0;
@@ -600,12 +600,15 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     // face that phase A or B visits looks its pattern up (its counts are the
     // pattern's); new ones are made after the size check, in parallel (Bfr's
     // counts until then). Faces whose new pattern would take the kept ones
-    // past opts.patternBudgetBytes make their own, as without opts.patterns.
+    // past opts.patternBudgetBytes make their own, as without opts.patterns,
+    // and the next run starts afresh (the kept ones are then those of a view
+    // the camera has left).
     const bool usePatterns = opts.patterns && !I.oneShot;
-    if (!usePatterns || I.patternBytes > opts.patternBudgetBytes) {
+    if (!usePatterns || I.patternsFull || I.patternBytes > opts.patternBudgetBytes) {
         I.patterns.clear();
         I.patternIndex.clear();
         I.patternBytes = 0;
+        I.patternsFull = false;
     }
     I.facePattern.assign(nF, -1);
     std::vector<std::string> pendingKey(usePatterns ? nF : 0);
@@ -654,8 +657,6 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         throw TessellationTooLarge("tessellation too large for the incremental cache: about " +
                                    std::to_string(vertexBound) + " points and " + std::to_string(triangleSum) +
                                    " triangles on top of what it holds exceed its 2^32 items (lower the rates)");
-    // The patterns this run meets for the first time (a few dozen sets of
-    // rates for an adaptive scene, one for a uniform level).
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;
         auto fe = L.GetFaceEdges(f);
@@ -714,7 +715,10 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             if (it == I.patternIndex.end()) {
                 const Counts& c = counts[f];
                 const size_t bytes = patternBytes(c.nb, c.ni, c.nt);
-                if (keptBytes + bytes > opts.patternBudgetBytes) continue;  // the face makes its own
+                if (keptBytes + bytes > opts.patternBudgetBytes) {  // the face makes its own
+                    I.patternsFull = true;
+                    continue;
+                }
                 keptBytes += bytes;
                 it = I.patternIndex.emplace(std::move(pendingKey[f]), static_cast<int32_t>(firstNew + maker.size())).first;
                 maker.push_back(f);
@@ -738,6 +742,9 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         throw;
     }
     I.patternBytes = keptBytes;
+    st.patternsMade = static_cast<int>(maker.size());
+    for (int f = 0; f < nF; ++f)
+        st.facesWithOwnPattern += I.facePattern[f] < 0 && sd.faceHasLimit(f) && (work[f] || sideWork[f]);
     lap(st.msPrepare);
     // Every face with work is bound first (in parallel), so that the counts
     // of the faces whose interior changes are known, as the numbering needs

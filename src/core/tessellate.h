@@ -91,6 +91,10 @@ struct TessStats {
     int facesTessellated = 0, facesDropped = 0, facesWithoutLimit = 0;
     int facesEvaluated = 0;    // faces whose interior points were (re)evaluated
     int64_t pointsEvaluated = 0;  // surface evaluations done (the rest were cached)
+    // Tessellation patterns (TessOptions::patterns) made and kept by this
+    // run, and the faces it visited that made their own (a one-shot run,
+    // patterns off, or no room in the budget).
+    int patternsMade = 0, facesWithOwnPattern = 0;
     double milliseconds = 0;
     // Where run()'s time went (wall clock, milliseconds): change detection
     // and block placement; binding faces (Bfr surfaces, patch points);
