@@ -88,14 +88,21 @@ TEST(Silhouette, ImageBorderIsNotAContour) {
     EXPECT_TRUE(contourPixels(full).empty());
 }
 
+namespace {
+// A w x h RGB image of one grey.
+Image flatImage(int w, int h, float grey) {
+    Image im;
+    im.width = w;
+    im.height = h;
+    im.channels = 3;
+    im.texels.assign(static_cast<size_t>(w) * h * 3, grey);
+    return im;
+}
+}  // namespace
+
 TEST(Silhouette, ColourDifferenceAndPsnr) {
     Mask a = disc(50, 50, 25, 25, 20);
-    Image ca, cb;
-    ca.width = cb.width = 50;
-    ca.height = cb.height = 50;
-    ca.channels = cb.channels = 3;
-    ca.texels.assign(50 * 50 * 3, 0.5f);
-    cb.texels.assign(50 * 50 * 3, 0.6f);
+    Image ca = flatImage(50, 50, 0.5f), cb = flatImage(50, 50, 0.6f);
     SilhouetteMetrics m = compareSilhouettes(a, a, &ca, &cb);
     EXPECT_NEAR(m.meanAbsColor, 0.1, 1e-6);
     EXPECT_NEAR(m.psnrDb, 20.0, 1e-4);  // MSE 0.01
@@ -105,12 +112,7 @@ TEST(Silhouette, ColourDifferenceAndPsnr) {
 // (and without colour images): NaN, which the reports write as null.
 TEST(Silhouette, ColourMetricsOfDisjointMasksAreUndefined) {
     Mask a = disc(50, 50, 12, 12, 8), b = disc(50, 50, 38, 38, 8);
-    Image ca, cb;
-    ca.width = cb.width = 50;
-    ca.height = cb.height = 50;
-    ca.channels = cb.channels = 3;
-    ca.texels.assign(50 * 50 * 3, 0.5f);
-    cb.texels.assign(50 * 50 * 3, 0.5f);
+    Image ca = flatImage(50, 50, 0.5f), cb = flatImage(50, 50, 0.5f);
     SilhouetteMetrics m = compareSilhouettes(a, b, &ca, &cb);
     EXPECT_EQ(m.commonPixels, 0);
     EXPECT_EQ(m.iou, 0.0);
