@@ -50,15 +50,15 @@ def main():
     a = ap.parse_args()
     if len(a.binaries) < 2:
         sys.exit("bench_ab.py: give at least two binaries to compare")
-    cores = len(os.sched_getaffinity(0))
-    if a.pinned and len(a.binaries) > cores:
-        sys.exit(f"bench_ab.py: --pinned runs one binary per core: {len(a.binaries)} binaries, {cores} cores")
+    cores = sorted(os.sched_getaffinity(0))  # the CPU ids this process may use
+    if a.pinned and len(a.binaries) > len(cores):
+        sys.exit(f"bench_ab.py: --pinned runs one binary per core: {len(a.binaries)} binaries, {len(cores)} cores")
     keys = ["real_time"] + [c for c in a.counters.split(",") if c]
     res = collections.defaultdict(list)
     for r in range(a.rounds):
         print(f"round {r + 1} of {a.rounds}", file=sys.stderr)
         if a.pinned:
-            procs = [(b, run(b, a.filter, (i + r) % cores)) for i, b in enumerate(a.binaries)]
+            procs = [(b, run(b, a.filter, cores[(i + r) % len(cores)])) for i, b in enumerate(a.binaries)]
             outs = [(b, p.communicate()[0], p.returncode) for b, p in procs]
         elif a.concurrent:
             procs = [(b, run(b, a.filter)) for b in a.binaries]
