@@ -203,16 +203,22 @@ struct PatternScratch {
     std::vector<double> bfrOrder;
 };
 
+// Bfr's coordinates of tess (boundary ring, then interior, Bfr's order)
+// into coords; returns the ring's size.
+int bfrCoords(const Bfr::Tessellation& tess, std::vector<double>& coords) {
+    coords.resize(2 * static_cast<size_t>(tess.GetNumCoords()));
+    tess.GetCoords(coords.data());
+    return tess.GetNumBoundaryCoords();
+}
+
 // Bfr's tessellation of (p, rates) into `out` (its vectors reused).
 void makePattern(const Bfr::Parameterization& p, int numRates, const int* rates,
                  const Bfr::Tessellation::Options& topts, Pattern& out, PatternScratch& scratch) {
     Bfr::Tessellation tess(p, numRates, rates, topts);
-    const int nb = tess.GetNumBoundaryCoords(), nc = tess.GetNumCoords(), ni = nc - nb;
+    const int nb = bfrCoords(tess, out.coords), ni = tess.GetNumCoords() - nb;
     out.nb = nb;
     out.ni = ni;
     out.nt = tess.GetNumFacets();
-    out.coords.resize(2 * static_cast<size_t>(nc));
-    tess.GetCoords(out.coords.data());
     out.facets.resize(3 * static_cast<size_t>(out.nt));
     tess.GetFacets(out.facets.data());
     double* interior = out.coords.data() + 2 * nb;
@@ -696,6 +702,15 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         makePattern(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts, pat, patternScratch.local());
         return pat;
     };
+    // Its boundary ring's coordinates only (phase B): a face without a
+    // shared pattern needs none of the facets or the row order for them.
+    tbb::enumerable_thread_specific<std::vector<double>> ownRing;
+    auto ringOf = [&](int f, const FaceEvaluator& ev) -> const double* {
+        if (I.facePattern[f] >= 0) return I.patterns[I.facePattern[f]].coords.data();
+        std::vector<double>& coords = ownRing.local();
+        bfrCoords(Bfr::Tessellation(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts), coords);
+        return coords.data();
+    };
 
     // Phase timings (TessStats): lap(x) sets x to the time since the last lap.
     // The run's time is that of the last lap, so the laps add up to it.
@@ -963,7 +978,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         FaceEvaluator* ev = I.evaluator(f);
         if (!ev) return;
         int64_t& count = evaluated.local();
-        const double* coords = patternOf(f, *ev).coords.data();
+        const double* coords = ringOf(f, *ev);
         auto fe = L.GetFaceEdges(f);
         auto fv = L.GetFaceVertices(f);
         const int n = fe.size();
