@@ -186,34 +186,42 @@ void TessellateDisplaceNoPatterns(benchmark::State& state) {
 }
 BENCHMARK(TessellateDisplaceNoPatterns)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// A/B of two TessOptions in one process, one tessellation of each in turn
-// every iteration, so both sides see the same machine state (this VM's speed
-// drifts by up to 25% within minutes, and separate benchmarks, even
-// interleaved, sample it half a second apart): the counters are each side's
-// mean time and their ratio b / a. The control pairs equal options.
-void pairedLoop(benchmark::State& state, const TessOptions& a, const TessOptions& b) {
-    Fixture& fx = fixture();
-    const Displacement disp = fx.ps.displacement();
+// A/B in one process: every iteration runs side 0 and side 1 in turn,
+// setup(side) untimed, then timed(side) timed, so both sides see the same
+// machine state (this VM's speed drifts by up to 25% within minutes, and
+// separate benchmarks, even interleaved, sample it half a second apart):
+// the counters are each side's mean time and their ratio b / a.
+template <class Setup, class Timed>
+void pairedLoop(benchmark::State& state, Setup&& setup, Timed&& timed) {
     double ms[2] = {0, 0};
-    size_t nv = 0;
     for (auto _ : state)
         for (int side = 0; side < 2; ++side) {
+            setup(side);
             const auto t0 = std::chrono::steady_clock::now();
-            TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, disp, side ? b : a);
-            benchmark::DoNotOptimize(m.P.data());
+            timed(side);
             ms[side] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-            nv = m.numVertices();
         }
     const double it = static_cast<double>(state.iterations());
     state.counters["ms_a"] = ms[0] / it;
     state.counters["ms_b"] = ms[1] / it;
     state.counters["ratio"] = ms[1] / ms[0];
+}
+// Two TessOptions, a fresh tessellation each. The control pairs equal options.
+void pairedTessellations(benchmark::State& state, const TessOptions& a, const TessOptions& b) {
+    Fixture& fx = fixture();
+    const Displacement disp = fx.ps.displacement();
+    size_t nv = 0;
+    pairedLoop(state, [](int) {}, [&](int side) {
+        TessMesh m = tessellate(*fx.sd, fx.adaptive.rates, disp, side ? b : a);
+        benchmark::DoNotOptimize(m.P.data());
+        nv = m.numVertices();
+    });
     state.SetItemsProcessed(state.iterations() * 2 * static_cast<int64_t>(nv));
 }
 void PairedControl(benchmark::State& state) {
     TessOptions to;
     to.threads = 1;
-    pairedLoop(state, to, to);
+    pairedTessellations(state, to, to);
 }
 BENCHMARK(PairedControl)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4);
 
@@ -297,7 +305,7 @@ void OrbitStepIncremental(benchmark::State& state) {
 }
 BENCHMARK(OrbitStepIncremental)->Args({1, 1})->Args({2, 1})->Args({1, 0})->Args({2, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The orbit step's A/B of the tessellation patterns, paired as pairedLoop:
+// The orbit step's A/B of the tessellation patterns, by pairedLoop:
 // two Tessellators (a: one pattern per face and run, b: shared patterns
 // kept across runs) take the step in turn. Arg: threads.
 void PairedOrbitPatterns(benchmark::State& state) {
@@ -308,18 +316,8 @@ void PairedOrbitPatterns(benchmark::State& state) {
     opt[0].patterns = false;
     Tessellator t0(*fx.sd, fx.ps.displacement()), t1(*fx.sd, fx.ps.displacement());
     Tessellator* t[2] = {&t0, &t1};
-    double ms[2] = {0, 0};
-    for (auto _ : state)
-        for (int side = 0; side < 2; ++side) {
-            t[side]->run(fx.adaptive.rates, opt[side]);  // the view before the step
-            const auto a = std::chrono::steady_clock::now();
-            benchmark::DoNotOptimize(t[side]->run(stepped, opt[side]).P.data());
-            ms[side] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
-        }
-    const double it = static_cast<double>(state.iterations());
-    state.counters["ms_a"] = ms[0] / it;
-    state.counters["ms_b"] = ms[1] / it;
-    state.counters["ratio"] = ms[1] / ms[0];
+    pairedLoop(state, [&](int side) { t[side]->run(fx.adaptive.rates, opt[side]); },  // the view before the step
+               [&](int side) { benchmark::DoNotOptimize(t[side]->run(stepped, opt[side]).P.data()); });
 }
 BENCHMARK(PairedOrbitPatterns)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4);
 
