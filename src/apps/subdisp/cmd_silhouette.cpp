@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -125,12 +126,14 @@ std::string fmt(double v, int prec = 4) {
     return o.str();
 }
 
-// A colour metric for the reports: null where it is undefined (NaN: the
-// masks share no pixel), 999 for identical colours (PSNR +inf).
-json measured(double v) { return std::isnan(v) ? json(nullptr) : json(std::isfinite(v) ? v : 999.0); }
-std::string csvMeasured(double v, int prec) {
-    return std::isnan(v) ? std::string() : fmt(std::isfinite(v) ? v : 999.0, prec);
+// A colour metric as the reports give it: none where it is undefined (NaN:
+// the masks share no pixel), 999 for identical colours (PSNR +inf).
+std::optional<double> reported(double v) {
+    if (std::isnan(v)) return std::nullopt;
+    return std::isfinite(v) ? v : 999.0;
 }
+json measured(double v) { return reported(v) ? json(*reported(v)) : json(nullptr); }
+std::string csvMeasured(double v, int prec) { return reported(v) ? fmt(*reported(v), prec) : std::string(); }
 
 }  // namespace
 
