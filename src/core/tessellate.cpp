@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -211,33 +212,42 @@ int bfrCoords(const Bfr::Tessellation& tess, std::vector<double>& coords) {
     return tess.GetNumBoundaryCoords();
 }
 
-// Bfr's tessellation of (p, rates) into `out` (its vectors reused).
-void makePattern(const Bfr::Parameterization& p, int numRates, const int* rates,
-                 const Bfr::Tessellation::Options& topts, Pattern& out, PatternScratch& scratch) {
-    Bfr::Tessellation tess(p, numRates, rates, topts);
+// The coordinates of tess into out.coords: the boundary ring (Bfr's order),
+// then the interior, row by row where it is a grid (rowOrder), else in
+// Bfr's order; out's counts set. Returns whether the interior was reordered,
+// with scratch.order[slot] = Bfr's interior index at that slot.
+bool patternCoords(const Bfr::Tessellation& tess, Pattern& out, PatternScratch& scratch) {
     const int nb = bfrCoords(tess, out.coords), ni = tess.GetNumCoords() - nb;
     out.nb = nb;
     out.ni = ni;
     out.nt = tess.GetNumFacets();
-    out.facets.resize(3 * static_cast<size_t>(out.nt));
-    tess.GetFacets(out.facets.data());
     double* interior = out.coords.data() + 2 * nb;
-    std::vector<int>& order = scratch.order;
-    if (!rowOrder(interior, ni, order)) return;
-    // order[slot] = Bfr's interior index at that slot: the coordinates
-    // permuted into slots, and each facet's interior index c into the slot
-    // that holds it.
+    const std::vector<int>& order = scratch.order;
+    if (!rowOrder(interior, ni, scratch.order)) return false;
     std::vector<double>& bfrOrder = scratch.bfrOrder;
     bfrOrder.assign(interior, interior + 2 * static_cast<size_t>(ni));
-    std::vector<int>& slotOf = scratch.slotOf;
-    slotOf.resize(ni);
     for (int slot = 0; slot < ni; ++slot) {
         interior[2 * slot] = bfrOrder[2 * order[slot]];
         interior[2 * slot + 1] = bfrOrder[2 * order[slot] + 1];
-        slotOf[order[slot]] = slot;
     }
-    for (int& c : out.facets)
-        if (c >= nb) c = nb + slotOf[c - nb];
+    return true;
+}
+
+// Bfr's tessellation of (p, rates) into `out` (its vectors reused): its
+// coordinates (patternCoords) and its facets, an interior index renumbered
+// into the slot that holds it (one table lookup per index, no branch).
+void makePattern(const Bfr::Parameterization& p, int numRates, const int* rates,
+                 const Bfr::Tessellation::Options& topts, Pattern& out, PatternScratch& scratch) {
+    Bfr::Tessellation tess(p, numRates, rates, topts);
+    const bool reordered = patternCoords(tess, out, scratch);
+    out.facets.resize(3 * static_cast<size_t>(out.nt));
+    tess.GetFacets(out.facets.data());
+    if (!reordered) return;
+    std::vector<int>& slotOf = scratch.slotOf;
+    slotOf.resize(static_cast<size_t>(out.nb) + out.ni);
+    for (int c = 0; c < out.nb; ++c) slotOf[c] = c;
+    for (int slot = 0; slot < out.ni; ++slot) slotOf[out.nb + scratch.order[slot]] = out.nb + slot;
+    for (int& c : out.facets) c = slotOf[c];
 }
 
 }  // namespace
@@ -902,7 +912,22 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         auto fv = L.GetFaceVertices(f);
         const int n = fe.size();
         const int* sig = newSig.data() + I.sigOff(f);
-        const Pattern& pat = patternOf(f, *ev);
+        // A one-shot run (which shares no patterns) makes the face's
+        // coordinates here and has Bfr write its facets straight into the
+        // output later (oneShotTess).
+        std::optional<Bfr::Tessellation> oneShotTess;
+        bool reordered = false;
+        const Pattern* patp;
+        if (I.oneShot) {
+            assert(I.facePattern[f] < 0);
+            oneShotTess.emplace(ev->parameterization(), newLen[f], sig, topts);
+            Pattern& own = ownPattern.local();
+            reordered = patternCoords(*oneShotTess, own, patternScratch.local());
+            patp = &own;
+        } else {
+            patp = &patternOf(f, *ev);
+        }
+        const Pattern& pat = *patp;
         const int nb = pat.nb;
         const double* coords = pat.coords.data();
         int b = 0;
@@ -953,19 +978,27 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 Impl::evalPoints(*ev, f, pts, fc.ni, I.disp, opts.batch,
                                  [&](int c) -> VertexData& { return interior[c]; });
             // Facets: the pattern's (ring index, or nb + interior slot) are
-            // the cached numbering as they are; a one-shot run maps them
-            // straight to the output's vertex indices through one table per
-            // face (phase D then has nothing to do for this face's
-            // triangles): a lookup per index, not a branch on boundary vs
-            // interior.
+            // the cached numbering as they are; a one-shot run, which made
+            // no facets for its pattern, maps Bfr's straight to the output's
+            // vertex indices through one table per face (phase D then has
+            // nothing to do for this face's triangles): a lookup per index,
+            // not a branch on boundary vs interior.
             const int nidx = 3 * fc.nt;
             if (I.oneShot) {
+                // Bfr's facets (ring index, or nb + Bfr's interior index)
+                // written into the output and renumbered there.
                 std::vector<int32_t>& map = slotBuf.local();
                 map.resize(static_cast<size_t>(nb) + fc.ni);
                 boundaryMap(f, map.data());
-                for (int c = 0; c < fc.ni; ++c) map[nb + c] = interiorStart[f] + c;
+                const std::vector<int>& order = patternScratch.local().order;
+                if (reordered)
+                    for (int slot = 0; slot < fc.ni; ++slot) map[nb + order[slot]] = interiorStart[f] + slot;
+                else
+                    for (int c = 0; c < fc.ni; ++c) map[nb + c] = interiorStart[f] + c;
                 uint32_t* const dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
-                for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[pat.facets[k]]);
+                int* const idx = reinterpret_cast<int*>(dst);  // (int and uint32_t may alias)
+                oneShotTess->GetFacets(idx);
+                for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[idx[k]]);
             } else {
                 std::copy(pat.facets.begin(), pat.facets.begin() + nidx, I.facetPool.at(I.facetBlocks[f]));
             }
