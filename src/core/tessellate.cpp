@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <deque>
 #include <limits>
 #include <memory>
 #include <new>
@@ -252,6 +251,40 @@ void makePattern(const Bfr::Parameterization& p, int numRates, const int* rates,
 
 }  // namespace
 
+// The faces' evaluators (about 2.3 KB each: the inline patch points, power
+// forms and row cache) in one block: a std::deque gave each its own node,
+// so a tessellation of the default scene allocated and freed 2,048 of them
+// (the one-shot run 0.975x the time with one block, paired).
+class EvaluatorArray {
+public:
+    EvaluatorArray() = default;
+    EvaluatorArray(const EvaluatorArray&) = delete;
+    EvaluatorArray& operator=(const EvaluatorArray&) = delete;
+    ~EvaluatorArray() {
+        std::destroy_n(data_, n_);
+        std::allocator<FaceEvaluator>().deallocate(data_, n_);
+    }
+    void init(const Subdivision& sd, size_t n) {  // once, on an empty array
+        assert(!data_ && n_ == 0);
+        FaceEvaluator* p = std::allocator<FaceEvaluator>().allocate(n);
+        size_t made = 0;
+        try {
+            for (; made < n; ++made) std::construct_at(p + made, sd);
+        } catch (...) {
+            std::destroy_n(p, made);
+            std::allocator<FaceEvaluator>().deallocate(p, n);
+            throw;
+        }
+        data_ = p;
+        n_ = n;
+    }
+    FaceEvaluator& operator[](size_t i) { return data_[i]; }
+
+private:
+    FaceEvaluator* data_ = nullptr;
+    size_t n_ = 0;
+};
+
 // ---- Tessellator --------------------------------------------------------
 //
 // Static topology (built once): every face corner maps to a corner KEY
@@ -318,7 +351,7 @@ struct Tessellator::Impl {
         bool valid = false;
     };
     std::vector<FaceCache> faces;
-    std::deque<FaceEvaluator> evals;  // one per face, bound on first use
+    EvaluatorArray evals;  // one per face, bound on first use
     std::vector<uint8_t> evalBound;
 
     Impl(const Subdivision& s, const Displacement& d) : sd(s), disp(d) { buildTopology(); }
@@ -393,7 +426,7 @@ struct Tessellator::Impl {
         cachedSig.assign(cornerOff[nF] + 2 * static_cast<size_t>(nF), 0);
         sigLen.assign(nF, 0);
         faces.assign(nF, {});
-        for (int f = 0; f < nF; ++f) evals.emplace_back(sd);
+        evals.init(sd, nF);
         evalBound.assign(nF, 0);
     }
 
