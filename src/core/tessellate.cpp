@@ -191,7 +191,8 @@ struct Pattern {
     // the interior: row by row where it is a grid (rowOrder), else Bfr's order.
     std::vector<double> coords;
     // 3 per triangle: a ring point as its ring index c < nb, an interior
-    // point as nb + its place in coords' interior.
+    // point as nb + its place in coords' interior. (Empty in a one-shot
+    // run's own pattern, whose facets Bfr writes into the output.)
     std::vector<int> facets;
 };
 size_t patternBytes(int nb, int ni, int nt) {
@@ -261,6 +262,7 @@ public:
     EvaluatorArray(const EvaluatorArray&) = delete;
     EvaluatorArray& operator=(const EvaluatorArray&) = delete;
     ~EvaluatorArray() {
+        if (!data_) return;
         std::destroy_n(data_, n_);
         std::allocator<FaceEvaluator>().deallocate(data_, n_);
     }
@@ -1029,6 +1031,11 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 else
                     for (int c = 0; c < fc.ni; ++c) map[nb + c] = interiorStart[f] + c;
                 uint32_t* const dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
+                // The block was sized by the counts; Bfr writes its own.
+                if (oneShotTess->GetNumFacets() != fc.nt)
+                    throw std::logic_error("tessellate: face " + std::to_string(f) + " has " +
+                                           std::to_string(oneShotTess->GetNumFacets()) + " triangles, " +
+                                           std::to_string(fc.nt) + " counted");
                 int* const idx = reinterpret_cast<int*>(dst);  // (int and uint32_t may alias)
                 oneShotTess->GetFacets(idx);
                 for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[idx[k]]);
