@@ -7,8 +7,7 @@
 //                          (PerPoint: without the batch path; BfrOnly:
 //                          without subdisp's patch kernels; NoFit: boundary
 //                          patches on Bfr, as before they were fitted;
-//                          Cached: through Tessellator::run, which caches;
-//                          NoPatterns: a tessellation pattern per face)
+//                          Cached: through Tessellator::run, which caches)
 //   Paired...            - two options alternating in one loop (A/B at the
 //                          same machine state; Control: equal options;
 //                          OrbitPatterns: the orbit step, patterns on/off)
@@ -174,17 +173,6 @@ std::unique_ptr<Subdivision> withSwitchOff(void (Subdivision::*set)(bool)) {
     (s.value().get()->*set)(false);
     return std::move(s.value());
 }
-
-// Before/after sharing the tessellation patterns among the faces with the
-// same rates: each face's Bfr::Tessellation, coordinates, row order and
-// facets made for it, as before.
-void TessellateDisplaceNoPatterns(benchmark::State& state) {
-    TessOptions to;
-    to.threads = static_cast<int>(state.range(0));
-    to.patterns = false;
-    tessellateLoop(state, *fixture().sd, to);
-}
-BENCHMARK(TessellateDisplaceNoPatterns)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A/B in one process: every iteration runs side 0 and side 1 in turn,
 // setup(side) untimed, then timed(side) timed, so both sides see the same
