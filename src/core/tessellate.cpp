@@ -753,7 +753,9 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     auto ringOf = [&](int f, const FaceEvaluator& ev) -> const double* {
         if (I.facePattern[f] >= 0) return I.patterns[I.facePattern[f]].coords.data();
         std::vector<double>& coords = ownRing.local();
-        bfrCoords(Bfr::Tessellation(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts), coords);
+        const Bfr::Tessellation tess(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts);
+        coords.resize(2 * static_cast<size_t>(tess.GetNumBoundaryCoords()));
+        tess.GetBoundaryCoords(coords.data());
         return coords.data();
     };
 

@@ -15,11 +15,11 @@
 // * Output order and values do not depend on the number of threads.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <cstddef>
 #include <vector>
 
 #include <glm/vec2.hpp>
