@@ -176,6 +176,53 @@ TEST(FuzzRegressions, AValence2FanInANonManifoldVertexIsRefused) {
     EXPECT_GT(tm.numTriangles(), 0u);
 }
 
+// Found by fuzz_mesh (libFuzzer: timeout, 27 s under ASan): an ASCII PLY
+// whose header declares, besides its vertices, an unknown element 'fac/' of
+// 2,030,971,788 records in a 345-byte file. Only vertex-then-face files had
+// their records checked, so OpenMesh's reader looped over the missing
+// records. Every ASCII element's count is now bounded by the file's size
+// (a property is at least a token and a separator): one error line.
+TEST(FuzzRegressions, AnAsciiPlyCannotDeclareMoreRecordsThanTheFileHolds) {
+    std::vector<uint8_t> b = bytes(kFuzzDir + "/regressions/mesh/ply_ascii_unknown_element_huge_count_slow.ply");
+    ASSERT_GT(b.size(), 1u);
+    ASSERT_EQ(b[0] % 2, 0);  // the fuzz target's extension byte: .ply
+    const std::string path = (fs::temp_directory_path() / "subdisp_ply_huge_element.ply").string();
+    auto write = [&](const char* data, size_t n) {
+        std::ofstream out(path, std::ios::binary);
+        out.write(data, static_cast<std::streamsize>(n));
+    };
+    write(reinterpret_cast<const char*>(b.data()) + 1, b.size() - 1);
+    auto r = readMesh(path);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("subdisp_ply_huge_element.ply: header declares 2030971788 'fac/' records, more "
+                                     "than the file's 345 bytes can hold"),
+              std::string::npos)
+        << r.error().message;
+    EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
+    // The bound is one no real file breaks: the tightest ASCII records (one
+    // character a value, one separator, no newline at the end) read, and one
+    // record more than the file holds does not.
+    const std::string header = "ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\nproperty float y\n"
+                               "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const std::string records = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2";
+    char h[256];
+    std::snprintf(h, sizeof h, header.c_str(), 3);
+    const std::string tight = h + records;
+    write(tight.data(), tight.size());
+    auto ok = readMesh(path);
+    ASSERT_TRUE(ok.ok()) << ok.error().message;
+    EXPECT_EQ(ok->mesh.numVertices(), 3);
+    EXPECT_EQ(ok->mesh.numFaces(), 1);
+    std::snprintf(h, sizeof h, header.c_str(), static_cast<int>(tight.size()));  // 6 bytes a record claimed
+    const std::string claims = h + records;
+    write(claims.data(), claims.size());
+    auto bad = readMesh(path);
+    std::remove(path.c_str());
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().message.find("'vertex' records, more than the file's"), std::string::npos)
+        << bad.error().message;
+}
+
 // Found by fuzz_image (libFuzzer: out-of-memory, 2.2 GB): 631 bytes of
 // OpenEXR whose header declares a string attribute of 1.9 GB. OpenEXR 3.1
 // allocates a string attribute's declared size before reading it, inside

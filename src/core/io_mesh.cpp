@@ -376,6 +376,19 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
     nf = face ? face->count : 0;
     if (vert->otherLists) return makeError(path, "a list property on the vertex element is not supported");
     if (format == "ascii") {
+        // Each record's properties are at least a token and a separator (2
+        // bytes; a record without properties its line's end): an element
+        // whose count the file cannot hold is an error, not a loop over
+        // records that are not there (fuzz_mesh: an unknown element of
+        // 2,030,971,788 records in a 345-byte file kept OpenMesh's reader
+        // busy for 27 s under ASan).
+        for (const PlyElement& e : els) {
+            const int props = e.scalars + (e.faceList ? 1 : 0) + e.otherLists;
+            if (static_cast<double>(e.count) * (props ? 2 * props : 1) - 1 > static_cast<double>(fileSize))
+                return makeError(path, "header declares " + std::to_string(e.count) + " '" + e.name.substr(0, 40) +
+                                           "' records, more than the file's " + std::to_string(fileSize) +
+                                           " bytes can hold");
+        }
         // Only vertex then face elements are checked record by record.
         if (els.size() > 2 || els[0].name != "vertex" || vert->otherLists || (face && (!face->faceList || face->otherLists)))
             return okStatus();
