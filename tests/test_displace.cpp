@@ -382,8 +382,8 @@ TEST(Displacement, ClosedMeshesStayWatertightAndZeroScaleIsTheLimit) {
 // The batch paths (FaceEvaluator::evaluateBatch, HeightMap::sampleGradBatch,
 // evalSurfaceBatch) are the tessellator's hot loop; they must give what the
 // per-point functions give, fallbacks (poles, degenerate UVs, meshes without
-// UVs, Bfr's general path) included. Points come in rows of equal v (the
-// kernels' run case), in Bfr's ring order and on the face borders (where the
+// UVs, Bfr's general path) included. Points come in rows of equal v (a
+// tessellation's grid), in an irregular order and on the face borders (where the
 // degenerate cases are). Not bit for bit: the batch kernels' AVX2 and
 // AVX-512 copies fuse multiply-adds (the scalar code rounds each product),
 // so the two agree to rounding: positions, UVs and offsets within 1e-12 of
@@ -487,10 +487,11 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
 }
 
 // A FaceEvaluator's row cache (the v-pass of the last v) serves its scalar
-// and its batch code, whose rows differ in their last bits where the batch
-// copies fuse multiply-adds. Each must get its own rows whatever ran before
-// at the same v, or a batch's output would depend on the history of the
-// evaluator (an incremental tessellation would then differ from a fresh one).
+// code; the batch kernels, whose arithmetic differs in the last bits where
+// their copies fuse multiply-adds, must neither use it nor disturb it:
+// whatever ran before at the same v, a batch's output and a scalar
+// evaluation's must not depend on the history of the evaluator (an
+// incremental tessellation would then differ from a fresh one).
 TEST(Batch, RowCacheNeverServesTheOtherPathsRows) {
     ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_torus.obj");
     auto base = test::makeSubdivision(m);

@@ -1,5 +1,7 @@
 // Bfr limit surfaces against an independent computation: Far uniform
 // refinement + PrimvarRefiner::Limit (limit masks at refined vertices).
+#include <cmath>
+
 #include <opensubdiv/far/primvarRefiner.h>
 
 #include "core/tessellate.h"
@@ -206,6 +208,70 @@ TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
         EXPECT_LE(worst, c.tol) << c.path;
         EXPECT_LE(worstUV, 1e-3) << c.path;
     }
+}
+
+// The batch kernels (FaceEvaluator::evaluateBatch) against Bfr's general
+// evaluation, every derivative, with the points in the orders a
+// tessellation gives them: a row of equal v, a column (v changing at every
+// point, as on a face's u = 0 and u = 1 edges), single points between rows
+// and an irregular scatter -- 64 points, one full batch, then the same
+// batch's first 13 (a partial one). The kernels keep no state between
+// points, so each point must agree on its own, to the tolerances of the
+// scalar kernels' test below.
+TEST(Subdivision, BatchKernelsAgreeWithBfrInAnyOrderOfPoints) {
+    std::vector<double> us, vs;
+    for (int i = 1; i < 9; ++i) us.push_back(i / 9.0), vs.push_back(4 / 9.0);           // a row
+    for (int j = 0; j <= 8; ++j) us.push_back(0.0), vs.push_back(j / 8.0);             // the u = 0 edge
+    for (int j = 0; j <= 8; ++j) us.push_back(1.0), vs.push_back(1.0 - j / 8.0);       // the u = 1 edge
+    for (int k = 0; k < 6; ++k) us.push_back(0.5), vs.push_back(0.1 + 0.13 * k);      // singles
+    while (us.size() < static_cast<size_t>(LimitBatch::kMax)) {                         // a scatter
+        const double k = static_cast<double>(us.size());
+        us.push_back(std::fmod(0.618034 * k, 1.0));
+        vs.push_back(std::fmod(0.414214 * k + 0.05, 1.0));
+    }
+    int bsplinePositions = 0, bsplineUVs = 0;
+    for (const char* path : {"/opensubdiv/catmark_torus.obj", "/spot/spot_control_mesh.obj",
+                             "/opensubdiv/catmark_fvar_bound1.obj"}) {
+        ControlMesh m = test::loadMesh(std::string(SUBDISP_MODELS) + path);
+        auto base = test::makeSubdivision(m);
+        ASSERT_TRUE(base) << path;
+        auto fast = Subdivision::refined(*base, 1), slow = Subdivision::refined(*base, 1);
+        ASSERT_TRUE(fast.ok() && slow.ok()) << path;
+        slow.value()->setFastEvaluation(false);
+        FaceEvaluator a(*fast.value()), b(*slow.value());
+        for (int f = 0; f < fast.value()->numFaces(); ++f) {
+            if (!a.bind(f) || !b.bind(f)) continue;
+            if (a.parameterization().GetType() != Bfr::Parameterization::QUAD) continue;
+            bsplinePositions += a.positionKernel() == 1;
+            bsplineUVs += a.uvKernel() == 1;
+            glm::dvec3 lo, hi;
+            a.controlBounds(lo, hi);
+            const double size = std::max(1e-300, glm::length(hi - lo));
+            for (int n : {LimitBatch::kMax, 13}) {
+                LimitBatch got;
+                a.evaluateBatch(us.data(), vs.data(), n, got);
+                for (int k = 0; k < n; ++k) {
+                    LimitSample want;
+                    b.evaluate(us[k], vs[k], want, true);
+                    const glm::dvec3* w[] = {&want.P, &want.Du, &want.Dv, &want.Duu, &want.Duv, &want.Dvv};
+                    const double(*g[])[LimitBatch::kMax] = {got.P, got.Du, got.Dv, got.Duu, got.Duv, got.Dvv};
+                    for (int q = 0; q < 6; ++q) {
+                        const glm::dvec3 d = glm::dvec3(g[q][0][k], g[q][1][k], g[q][2][k]) - *w[q];
+                        ASSERT_LT(glm::length(d), 1e-11 * 64 * size)
+                            << path << " face " << f << " point " << k << " of " << n << " quantity " << q;
+                    }
+                    const glm::dvec2* wt[] = {&want.uv, &want.uvDu, &want.uvDv};
+                    const double(*gt[])[LimitBatch::kMax] = {got.uv, got.uvDu, got.uvDv};
+                    for (int q = 0; q < 3; ++q) {
+                        const glm::dvec2 d = glm::dvec2(gt[q][0][k], gt[q][1][k]) - *wt[q];
+                        ASSERT_LT(glm::length(d), 1e-11) << path << " face " << f << " point " << k << " UV " << q;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(bsplinePositions, 500);  // both B-spline kernels were exercised
+    EXPECT_GT(bsplineUVs, 100);
 }
 
 // subdisp's own patch kernels (bicubic B-spline, bilinear, affine UV grid)

@@ -509,9 +509,9 @@ void powerInU(const double* cp, double* a) {
 }
 
 // The u-pass of one point, component c, on rows in power form: value, d/du,
-// d/dv and (SECOND) d2/du2, d2/dudv, d2/dv2, by Horner's rule. The scalar
-// and the batch kernels both use it; in the batch kernels' AVX2 and AVX-512
-// copies each step is one fused multiply-add.
+// d/dv and (SECOND) d2/du2, d2/dudv, d2/dv2, by Horner's rule: the scalar
+// code's; the batch kernels below write the same steps out per point (in
+// their AVX2 and AVX-512 copies each step is one fused multiply-add).
 template <int DIM, bool SECOND>
 SUBDISP_ALWAYS_INLINE void uPass(const double rows[3][4][DIM], double u, int c, double s[6]) {
     const double a0 = rows[0][0][c], a1 = rows[0][1][c], a2 = rows[0][2][c], a3 = rows[0][3][c];
@@ -545,33 +545,6 @@ inline void bsplineColumns(const double rows[3][4][DIM], double u, double* P, do
     }
 }
 
-// bsplineColumns for the points [i0, i1) of one row, written so that the
-// loop over points vectorises.
-template <int DIM, bool SECOND>
-SUBDISP_ALWAYS_INLINE void bsplineColumnsBatch(const double rowsIn[3][4][DIM], const double* __restrict u, int i0, int i1,
-                                double (*__restrict P)[LimitBatch::kMax], double (*__restrict Du)[LimitBatch::kMax],
-                                double (*__restrict Dv)[LimitBatch::kMax], double (*__restrict Duu)[LimitBatch::kMax],
-                                double (*__restrict Duv)[LimitBatch::kMax], double (*__restrict Dvv)[LimitBatch::kMax]) {
-    double rows[3][4][DIM];  // a local copy: provably not aliased by the outputs
-    for (int a = 0; a < 3; ++a)
-        for (int j = 0; j < 4; ++j)
-            for (int c = 0; c < DIM; ++c) rows[a][j][c] = rowsIn[a][j][c];
-    for (int k = i0; k < i1; ++k) {
-        for (int c = 0; c < DIM; ++c) {
-            double q[6];
-            uPass<DIM, SECOND>(rows, u[k], c, q);
-            P[c][k] = q[0];
-            Du[c][k] = q[1];
-            Dv[c][k] = q[2];
-            if (SECOND) {
-                Duu[c][k] = q[3];
-                Duv[c][k] = q[4];
-                Dvv[c][k] = q[5];
-            }
-        }
-    }
-}
-
 template <int DIM>
 SUBDISP_ALWAYS_INLINE void evalBilinear(const double* cp, double u, double v, double* P, double* Du, double* Dv) {
     for (int c = 0; c < DIM; ++c) {
@@ -596,17 +569,67 @@ SUBDISP_ALWAYS_INLINE void evalAffine(const double* cp, double u, double v, doub
     }
 }
 
-// The batch kernels, compiled for SSE2 and AVX2 (simd_dispatch.h).
-SUBDISP_BATCH_KERNEL void positionColumns(const double rows[3][4][3], const double* __restrict u, int i0, int i1,
-                                          LimitBatch& __restrict o) {
-    bsplineColumnsBatch<3, true>(rows, u, i0, i1, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
+// The batch kernels, compiled for SSE2, AVX2 and AVX-512 (simd_dispatch.h).
+// The B-spline positions of points [0, n): per point its own v-pass
+// (bsplineRows<3>'s arithmetic) and u-pass (uPass<3, true>'s), written out
+// so that the loop over points vectorises. Sharing one v-pass among the
+// points of a row of equal v, as the scalar code's row cache does, was
+// slower here: a tessellation's rows are short (a face's u = 0 and u = 1
+// edges are runs of one point, and at a rate of 9 an interior row is 8),
+// each run cost a call and a setup, and the u-pass over a run of fewer
+// than 8 points ran in scalar code (paired: a whole tessellation of the
+// default scene takes 0.927x the time this way; docs/performance.md).
+SUBDISP_BATCH_KERNEL void positionsPerPointSecond(const double* __restrict a, const double* __restrict u,
+                                                  const double* __restrict v, int n, LimitBatch& __restrict o) {
+    for (int k = 0; k < n; ++k) {
+        double bv[4], dv[4], ddv[4];
+        bsplineBasis(v[k], bv, dv, ddv);
+        const double t = u[k];
+        for (int c = 0; c < 3; ++c) {
+            double r0[4], r1[4], r2[4];
+            for (int j = 0; j < 4; ++j) {
+                double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+                for (int i = 0; i < 4; ++i) {
+                    const double p = a[(4 * i + j) * 3 + c];
+                    s0 += bv[i] * p;
+                    s1 += dv[i] * p;
+                    s2 += ddv[i] * p;
+                }
+                r0[j] = s0, r1[j] = s1, r2[j] = s2;
+            }
+            o.P[c][k] = ((r0[3] * t + r0[2]) * t + r0[1]) * t + r0[0];
+            o.Du[c][k] = ((3.0 * r0[3]) * t + 2.0 * r0[2]) * t + r0[1];
+            o.Dv[c][k] = ((r1[3] * t + r1[2]) * t + r1[1]) * t + r1[0];
+            o.Duu[c][k] = (6.0 * r0[3]) * t + 2.0 * r0[2];
+            o.Duv[c][k] = ((3.0 * r1[3]) * t + 2.0 * r1[2]) * t + r1[1];
+            o.Dvv[c][k] = ((r2[3] * t + r2[2]) * t + r2[1]) * t + r2[0];
+        }
+    }
 }
-SUBDISP_BATCH_KERNEL void uvColumns(const double rows[3][4][2], const double* __restrict u, int i0, int i1,
-                                    LimitBatch& __restrict o) {
-    bsplineColumnsBatch<2, false>(rows, u, i0, i1, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
+// The same for B-spline UVs: bsplineRows<2> and uPass<2, false> per point.
+SUBDISP_BATCH_KERNEL void uvPerPointDerivs(const double* __restrict a, const double* __restrict u,
+                                           const double* __restrict v, int n, LimitBatch& __restrict o) {
+    for (int k = 0; k < n; ++k) {
+        double bv[4], dv[4], ddv[4];
+        bsplineBasis(v[k], bv, dv, ddv);
+        const double t = u[k];
+        for (int c = 0; c < 2; ++c) {
+            double r0[4], r1[4];
+            for (int j = 0; j < 4; ++j) {
+                double s0 = 0.0, s1 = 0.0;
+                for (int i = 0; i < 4; ++i) {
+                    const double p = a[(4 * i + j) * 2 + c];
+                    s0 += bv[i] * p;
+                    s1 += dv[i] * p;
+                }
+                r0[j] = s0, r1[j] = s1;
+            }
+            o.uv[c][k] = ((r0[3] * t + r0[2]) * t + r0[1]) * t + r0[0];
+            o.uvDu[c][k] = ((3.0 * r0[3]) * t + 2.0 * r0[2]) * t + r0[1];
+            o.uvDv[c][k] = ((r1[3] * t + r1[2]) * t + r1[1]) * t + r1[0];
+        }
+    }
 }
-SUBDISP_BATCH_KERNEL void positionRows(const double* cp, double v, double rows[3][4][3]) { bsplineRows<3>(cp, v, rows); }
-SUBDISP_BATCH_KERNEL void uvRows(const double* cp, double v, double rows[3][4][2]) { bsplineRows<2>(cp, v, rows); }
 // evalAffine<2> and evalBilinear<2> per point: the UV and (DERIVS, into a
 // LimitBatch) its derivatives.
 template <bool DERIVS, class Batch, class Eval>
@@ -807,10 +830,9 @@ bool FaceEvaluator::bind(int face) {
 void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) const {
     const double uv[2] = {u, v};
     if (posKind_ == 1) {
-        if (v != rowV_ || rowFused_) {
+        if (v != rowV_) {
             bsplineRows<3>(posPow_, v, rowP_);
             rowV_ = v;
-            rowFused_ = false;
         }
         if (second) bsplineColumns<3>(rowP_, u, &s.P.x, &s.Du.x, &s.Dv.x, &s.Duu.x, &s.Duv.x, &s.Dvv.x);
         else {
@@ -824,10 +846,9 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
         s.Duu = s.Duv = s.Dvv = glm::dvec3(0);
     }
     if (uvKind_ == 1) {
-        if (v != rowUV_ || uvRowFused_) {
+        if (v != rowUV_) {
             bsplineRows<2>(uvPow_, v, rowT_);
             rowUV_ = v;
-            uvRowFused_ = false;
         }
         bsplineColumns<2>(rowT_, u, &s.uv.x, &s.uvDu.x, &s.uvDv.x, nullptr, nullptr, nullptr);
     } else if (uvKind_ == 2) {
@@ -843,26 +864,8 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
 
 void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, LimitBatch& o) const {
     assert(n <= LimitBatch::kMax);
-    // The B-spline kernels over runs [i, j) of equal v: one v-pass per run
-    // (none when the row cache holds it), then the u-pass over the run.
-    // (The cache holds the batch kernels' rows or the scalar code's, never
-    // one for the other: they differ in their last bits where the kernels
-    // fuse multiply-adds.)
-    auto bspline = [&](const double* patch, double& rowKey, bool& fused, auto& rows, auto rowsFn, auto columnsFn) {
-        for (int i = 0; i < n;) {
-            int j = i + 1;
-            while (j < n && v[j] == v[i]) ++j;
-            if (v[i] != rowKey || !fused) {
-                rowsFn(patch, v[i], rows);
-                rowKey = v[i];
-                fused = true;
-            }
-            columnsFn(rows, u, i, j, o);
-            i = j;
-        }
-    };
     if (posKind_ == 1) {
-        bspline(posPow_, rowV_, rowFused_, rowP_, positionRows, positionColumns);
+        positionsPerPointSecond(posPow_, u, v, n, o);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -875,7 +878,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     }
     if (uvKind_ == 1) {
-        bspline(uvPow_, rowUV_, uvRowFused_, rowT_, uvRows, uvColumns);
+        uvPerPointDerivs(uvPow_, u, v, n, o);
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {

@@ -192,8 +192,9 @@ public:
     void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
     // evaluate(u[k], v[k], ., true) for k < n <= LimitBatch::kMax, to
     // rounding (fused multiply-adds in the AVX2 and AVX-512 copies), into
-    // out[.][k]. The regular-patch kernels run over runs of points
-    // with equal v (a tessellation's rows) in loops the compiler vectorises.
+    // out[.][k]. The regular-patch kernels evaluate each point in full, in
+    // loops over the points that the compiler vectorises (in any order of
+    // the points: no state is kept between calls).
     void evaluateBatch(const double* u, const double* v, int n, LimitBatch& out) const;
     // Position, first derivatives and the UV value only (no UV derivatives,
     // no second derivatives): what a position on the displaced surface needs.
@@ -231,15 +232,12 @@ private:
     // 3 = a B-spline patch whose points form an affine grid (UVs only): affine.
     int posKind_ = 0, uvKind_ = 0;
     bool posFitted_ = false, uvFitted_ = false;
-    // Row cache of the B-spline kernels: the four v-curves (value, d/dv,
-    // d2/dv2) of the last v evaluated, so points of equal v pay the v-pass
-    // once. Bfr lists a face's interior points ring by ring (few neighbours
-    // share v); the tessellator reorders a grid interior into rows first.
-    // The batch kernels' rows (fused multiply-adds in their AVX2 and AVX-512
-    // copies) and the scalar code's differ in their last bits: rowFused_
-    // says which the cache holds.
+    // Row cache of the scalar B-spline code (evaluate()): the four v-curves
+    // (value, d/dv, d2/dv2) of the last v evaluated, so points of equal v
+    // pay the v-pass once. The batch kernels neither read nor write it (they
+    // evaluate every point in full, and their rows, with fused
+    // multiply-adds, would differ from the scalar code's in the last bits).
     mutable double rowV_ = -1.0, rowUV_ = -1.0;
-    mutable bool rowFused_ = false, uvRowFused_ = false;
     mutable double rowP_[3][4][3], rowT_[3][4][2];
     // The B-spline kernels' points in power form in u (powerInU), set by
     // bind() for kind 1.
