@@ -327,7 +327,7 @@ TEST(Tessellator, AFaceOfThreeHundredSidesTessellatesWhole) {
 // Every face's triangles are Bfr's for that face's rates: each corner of
 // each triangle lies on the limit surface at the coordinates Bfr's
 // Tessellation gives for it (built here, per face, independently of the
-// Tessellator's numbering, row order and facet remapping). Rates vary per
+// Tessellator's numbering and facet remapping). Rates vary per
 // edge and face, so many distinct sets of rates are covered, on quads,
 // triangles and an n-gon.
 TEST(Tessellate, TrianglesAreBfrsForEveryFacesRates) {

@@ -156,53 +156,22 @@ private:
     size_t size_ = 0;
 };
 
-// Bfr lists a quad's interior points ring by ring, so consecutive points
-// rarely share v. For an interior that is a grid of (ru-1) x (rv-1) points
-// at (i/ru, j/rv), order[] receives them row by row (constant v, u
-// increasing), so that the B-spline kernels compute each row's v-pass once.
-// False when the points are not such a grid (order[] is then meaningless).
-bool rowOrder(const double* coords, int n, std::vector<int>& order) {
-    if (n < 2) return false;
-    double umin = 2, vmin = 2;
-    for (int c = 0; c < n; ++c) {
-        umin = std::min(umin, coords[2 * c]);
-        vmin = std::min(vmin, coords[2 * c + 1]);
-    }
-    if (!(umin > 0 && vmin > 0)) return false;
-    const long ru = std::lround(1.0 / umin), rv = std::lround(1.0 / vmin);
-    if (ru < 2 || rv < 2 || (ru - 1) * (rv - 1) != n) return false;
-    order.assign(n, -1);
-    for (int c = 0; c < n; ++c) {
-        const long i = std::lround(coords[2 * c] * ru), j = std::lround(coords[2 * c + 1] * rv);
-        if (i < 1 || i >= ru || j < 1 || j >= rv) return false;
-        int& slot = order[(j - 1) * (ru - 1) + (i - 1)];
-        if (slot >= 0) return false;
-        slot = c;
-    }
-    return true;
-}
-
 // A face's tessellation pattern: what Bfr::Tessellation gives for one
 // parameterization and set of rates, in the order the tessellator uses it.
 // It depends on nothing else, so faces with the same rates share one.
 struct Pattern {
     int nb = 0, ni = 0, nt = 0;
-    // The boundary ring (Bfr's order: corner i, then edge i's points), then
-    // the interior: row by row where it is a grid (rowOrder), else Bfr's order.
+    // Bfr's coordinates in Bfr's order: the boundary ring (corner i, then
+    // edge i's points), then the interior (ring by ring).
     std::vector<double> coords;
-    // 3 per triangle: a ring point as its ring index c < nb, an interior
-    // point as nb + its place in coords' interior. (Empty in a one-shot
-    // run's own pattern, whose facets Bfr writes into the output.)
+    // Bfr's facets, 3 per triangle: a ring point as its ring index c < nb,
+    // an interior point as nb + its place in the interior. (Empty in a
+    // one-shot run's own pattern, whose facets Bfr writes into the output.)
     std::vector<int> facets;
 };
 size_t patternBytes(int nb, int ni, int nt) {
     return sizeof(Pattern) + 2 * sizeof(double) * (static_cast<size_t>(nb) + ni) + 3 * sizeof(int) * static_cast<size_t>(nt);
 }
-
-struct PatternScratch {
-    std::vector<int> order, slotOf;
-    std::vector<double> bfrOrder;
-};
 
 // Bfr's coordinates of tess (boundary ring, then interior, Bfr's order)
 // into coords; returns the ring's size.
@@ -212,42 +181,24 @@ int bfrCoords(const Bfr::Tessellation& tess, std::vector<double>& coords) {
     return tess.GetNumBoundaryCoords();
 }
 
-// The coordinates of tess into out.coords: the boundary ring (Bfr's order),
-// then the interior, row by row where it is a grid (rowOrder), else in
-// Bfr's order; out's counts set. Returns whether the interior was reordered,
-// with scratch.order[slot] = Bfr's interior index at that slot.
-bool patternCoords(const Bfr::Tessellation& tess, Pattern& out, PatternScratch& scratch) {
-    const int nb = bfrCoords(tess, out.coords), ni = tess.GetNumCoords() - nb;
-    out.nb = nb;
-    out.ni = ni;
+// Bfr's coordinates of tess into out.coords (bfrCoords), out's counts set.
+void patternCoords(const Bfr::Tessellation& tess, Pattern& out) {
+    out.nb = bfrCoords(tess, out.coords);
+    out.ni = tess.GetNumCoords() - out.nb;
     out.nt = tess.GetNumFacets();
-    double* interior = out.coords.data() + 2 * nb;
-    const std::vector<int>& order = scratch.order;
-    if (!rowOrder(interior, ni, scratch.order)) return false;
-    std::vector<double>& bfrOrder = scratch.bfrOrder;
-    bfrOrder.assign(interior, interior + 2 * static_cast<size_t>(ni));
-    for (int slot = 0; slot < ni; ++slot) {
-        interior[2 * slot] = bfrOrder[2 * order[slot]];
-        interior[2 * slot + 1] = bfrOrder[2 * order[slot] + 1];
-    }
-    return true;
 }
 
 // Bfr's tessellation of (p, rates) into `out` (its vectors reused): its
-// coordinates (patternCoords) and its facets, an interior index renumbered
-// into the slot that holds it (one table lookup per index, no branch).
+// coordinates and facets. (The interior stays in Bfr's ring order: the
+// batch kernels evaluate every point in full, so a row order, once worth
+// 10% for their row cache, only cost a reordering and a renumbering per
+// face -- 0.94x the time without it, paired.)
 void makePattern(const Bfr::Parameterization& p, int numRates, const int* rates,
-                 const Bfr::Tessellation::Options& topts, Pattern& out, PatternScratch& scratch) {
+                 const Bfr::Tessellation::Options& topts, Pattern& out) {
     Bfr::Tessellation tess(p, numRates, rates, topts);
-    const bool reordered = patternCoords(tess, out, scratch);
+    patternCoords(tess, out);
     out.facets.resize(3 * static_cast<size_t>(out.nt));
     tess.GetFacets(out.facets.data());
-    if (!reordered) return;
-    std::vector<int>& slotOf = scratch.slotOf;
-    slotOf.resize(static_cast<size_t>(out.nb) + out.ni);
-    for (int c = 0; c < out.nb; ++c) slotOf[c] = c;
-    for (int slot = 0; slot < out.ni; ++slot) slotOf[out.nb + scratch.order[slot]] = out.nb + slot;
-    for (int& c : out.facets) c = slotOf[c];
 }
 
 }  // namespace
@@ -733,7 +684,6 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
-    tbb::enumerable_thread_specific<PatternScratch> patternScratch;
     tbb::enumerable_thread_specific<std::vector<int32_t>> slotBuf;
     tbb::enumerable_thread_specific<std::vector<double>> ringCoords;
     tbb::enumerable_thread_specific<std::vector<VertexData*>> ringDst;
@@ -744,11 +694,11 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     auto patternOf = [&](int f, const FaceEvaluator& ev) -> const Pattern& {
         if (I.facePattern[f] >= 0) return I.patterns[I.facePattern[f]];
         Pattern& pat = ownPattern.local();
-        makePattern(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts, pat, patternScratch.local());
+        makePattern(ev.parameterization(), newLen[f], newSig.data() + I.sigOff(f), topts, pat);
         return pat;
     };
     // Its boundary ring's coordinates only (phase B): a face without a
-    // shared pattern needs none of the facets or the row order for them.
+    // shared pattern needs none of the interior or the facets.
     tbb::enumerable_thread_specific<std::vector<double>> ownRing;
     auto ringOf = [&](int f, const FaceEvaluator& ev) -> const double* {
         if (I.facePattern[f] >= 0) return I.patterns[I.facePattern[f]].coords.data();
@@ -794,7 +744,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                     for (size_t i = r.begin(); i != r.end(); ++i) {
                         const int f = maker[i];
                         makePattern(sd.factory().GetFaceParameterization(f), newLen[f], newSig.data() + I.sigOff(f),
-                                    topts, I.patterns[firstNew + i], patternScratch.local());
+                                    topts, I.patterns[firstNew + i]);
                     }
                 });
             });
@@ -953,13 +903,12 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         // coordinates here and has Bfr write its facets straight into the
         // output later (oneShotTess).
         std::optional<Bfr::Tessellation> oneShotTess;
-        bool reordered = false;
         const Pattern* patp;
         if (I.oneShot) {
             assert(I.facePattern[f] < 0);
             oneShotTess.emplace(ev->parameterization(), newLen[f], sig, topts);
             Pattern& own = ownPattern.local();
-            reordered = patternCoords(*oneShotTess, own, patternScratch.local());
+            patternCoords(*oneShotTess, own);
             patp = &own;
         } else {
             patp = &patternOf(f, *ev);
@@ -969,8 +918,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         const double* coords = pat.coords.data();
         int b = 0;
         // The primary corners and owned edge points this face evaluates, in
-        // ring order, as one batch (corners share their v with the edges
-        // along u: the row cache's v-passes).
+        // ring order, as one batch.
         std::vector<double>& rc = ringCoords.local();
         std::vector<VertexData*>& rd = ringDst.local();
         rc.clear();
@@ -1000,13 +948,9 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             I.sigLen[f] = newLen[f];
             assert(fc.nb == nb && fc.ni == pat.ni && fc.nt == pat.nt);
             VertexData* interior = I.oneShot ? nullptr : I.points.at(I.interiorPts[f]);
-            // Cached, or (one-shot) straight into the output.
-            // A quad's interior grid is numbered row by row (constant v, u
-            // increasing), not in Bfr's ring order (the pattern's order): the
-            // batch kernels compute a row's v-pass once, and the points are
-            // written to consecutive slots. The order depends only on the
-            // rates, so every path (batch or not, cached or one-shot)
-            // numbers alike.
+            // Cached, or (one-shot) straight into the output, in the
+            // pattern's (Bfr's) order: it depends only on the rates, so
+            // every path (batch or not, cached or one-shot) numbers alike.
             const double* pts = coords + 2 * nb;
             if (I.oneShot)
                 Impl::evalPointsToStreams(*ev, f, pts, fc.ni, I.disp, opts.batch, streams, interiorStart[f],
@@ -1027,11 +971,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 std::vector<int32_t>& map = slotBuf.local();
                 map.resize(static_cast<size_t>(nb) + fc.ni);
                 boundaryMap(f, map.data());
-                const std::vector<int>& order = patternScratch.local().order;
-                if (reordered)
-                    for (int slot = 0; slot < fc.ni; ++slot) map[nb + order[slot]] = interiorStart[f] + slot;
-                else
-                    for (int c = 0; c < fc.ni; ++c) map[nb + c] = interiorStart[f] + c;
+                for (int c = 0; c < fc.ni; ++c) map[nb + c] = interiorStart[f] + c;
                 uint32_t* const dst = out.indices.data() + 3 * static_cast<size_t>(out.faceTriStart[f]);
                 // The block was sized by the counts; Bfr writes its own.
                 if (oneShotTess->GetNumFacets() != fc.nt)

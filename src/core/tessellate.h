@@ -72,17 +72,17 @@ struct TessMesh {
 
 struct TessOptions {
     int threads = 0;  // 0 = all hardware threads
-    // Evaluate edge and interior points in batches (evalSurfaceBatch, rows
-    // of equal v first); false: one evalSurface call per point, the "before"
-    // of the benchmarks. The same mesh either way, its values equal to
-    // rounding (the batch kernels fuse multiply-adds where the CPU can).
+    // Evaluate edge and interior points in batches (evalSurfaceBatch);
+    // false: one evalSurface call per point, the "before" of the
+    // benchmarks. The same mesh either way, its values equal to rounding
+    // (the batch kernels fuse multiply-adds where the CPU can).
     bool batch = true;
     // A Tessellator that is run again keeps the tessellation patterns it
-    // met (Bfr::Tessellation's coordinates and facets, the interior's row
-    // order, per parameterization and rates), shared by the faces with the
-    // same rates, up to patternBudgetBytes (then cleared); false: one per
-    // face and run, the "before" of the benchmarks, and what a one-shot
-    // tessellate() does. The same mesh either way.
+    // met (Bfr::Tessellation's coordinates and facets, per parameterization
+    // and rates), shared by the faces with the same rates, up to
+    // patternBudgetBytes (then cleared); false: one per face and run, the
+    // "before" of the benchmarks, and what a one-shot tessellate() does.
+    // The same mesh either way.
     bool patterns = true;
     size_t patternBudgetBytes = size_t(16) << 20;
 };
