@@ -570,65 +570,85 @@ SUBDISP_ALWAYS_INLINE void evalAffine(const double* cp, double u, double v, doub
 }
 
 // The batch kernels, compiled for SSE2, AVX2 and AVX-512 (simd_dispatch.h).
-// The B-spline positions of points [0, n): per point its own v-pass
-// (bsplineRows<3>'s arithmetic) and u-pass (uPass<3, true>'s), written out
-// so that the loop over points vectorises. Sharing one v-pass among the
-// points of a row of equal v, as the scalar code's row cache does, was
-// slower here: a tessellation's rows are short (a face's u = 0 and u = 1
-// edges are runs of one point, and at a rate of 9 an interior row is 8),
-// each run cost a call and a setup, and the u-pass over a run of fewer
-// than 8 points ran in scalar code (paired: a whole tessellation of the
-// default scene takes 0.927x the time this way; docs/performance.md).
-SUBDISP_BATCH_KERNEL void positionsPerPointSecond(const double* __restrict a, const double* __restrict u,
-                                                  const double* __restrict v, int n, LimitBatch& __restrict o) {
+// A patch in power form in u (powerInU) put in power form in v as well:
+// b[m][k][c] is the coefficient of v^m u^k. The rows' B-spline-to-power
+// transform, applied along v.
+//
+// The batch kernels below evaluate each point of [0, n) in full, in one
+// loop over the points that vectorises, whatever their order: Horner's
+// rule in v for the four u-coefficients (and their v-derivatives), then in
+// u. Sharing one v-pass among the points of a row of equal v, as the scalar
+// code's row cache does, was slower: a tessellation's rows are short (a
+// face's u = 0 and u = 1 edges are runs of one point, and at a rate of 9 an
+// interior row is 8), each run cost a call and a setup, and the u-pass over
+// a run of fewer than 8 points ran in scalar code (paired: a whole
+// tessellation of the default scene takes 0.927x the time per point, and
+// 0.979x that again with the power form in v, which needs about 40% fewer
+// operations than the basis in v; docs/performance.md).
+template <int DIM>
+SUBDISP_ALWAYS_INLINE void powerInV(const double* __restrict a, double b[4][4][DIM]) {
+    constexpr double k6 = 1.0 / 6.0;
+    for (int k = 0; k < 4; ++k)
+        for (int c = 0; c < DIM; ++c) {
+            const double c0 = a[k * DIM + c], c1 = a[(4 + k) * DIM + c];
+            const double c2 = a[(8 + k) * DIM + c], c3 = a[(12 + k) * DIM + c];
+            b[0][k][c] = (c0 + 4.0 * c1 + c2) * k6;
+            b[1][k][c] = (c2 - c0) * 0.5;
+            b[2][k][c] = (c0 - 2.0 * c1 + c2) * 0.5;
+            b[3][k][c] = (3.0 * (c1 - c2) + c3 - c0) * k6;
+        }
+}
+// The points [0, n) of a patch of DIM-vectors in power form in u (a),
+// ORDER 0: the value P; 1: also Du and Dv; 2: also Duu, Duv and Dvv.
+using BatchRows = double (*__restrict)[LimitBatch::kMax];
+static_assert(PositionBatch::kMax == LimitBatch::kMax);
+template <int DIM, int ORDER>
+SUBDISP_ALWAYS_INLINE void powerBatch(const double* __restrict a, const double* __restrict u,
+                                      const double* __restrict v, int n, BatchRows P, BatchRows Du, BatchRows Dv,
+                                      BatchRows Duu, BatchRows Duv, BatchRows Dvv) {
+    double b[4][4][DIM];
+    powerInV<DIM>(a, b);
     for (int k = 0; k < n; ++k) {
-        double bv[4], dv[4], ddv[4];
-        bsplineBasis(v[k], bv, dv, ddv);
-        const double t = u[k];
-        for (int c = 0; c < 3; ++c) {
-            double r0[4], r1[4], r2[4];
+        const double t = u[k], w = v[k];
+#pragma GCC unroll 4
+        for (int c = 0; c < DIM; ++c) {
+            double q0[4], q1[4], q2[4];  // the u-coefficients and their first two v-derivatives
             for (int j = 0; j < 4; ++j) {
-                double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-                for (int i = 0; i < 4; ++i) {
-                    const double p = a[(4 * i + j) * 3 + c];
-                    s0 += bv[i] * p;
-                    s1 += dv[i] * p;
-                    s2 += ddv[i] * p;
-                }
-                r0[j] = s0, r1[j] = s1, r2[j] = s2;
+                const double b0 = b[0][j][c], b1 = b[1][j][c], b2 = b[2][j][c], b3 = b[3][j][c];
+                q0[j] = ((b3 * w + b2) * w + b1) * w + b0;
+                if (ORDER >= 1) q1[j] = ((3.0 * b3) * w + 2.0 * b2) * w + b1;
+                if (ORDER >= 2) q2[j] = (6.0 * b3) * w + 2.0 * b2;
             }
-            o.P[c][k] = ((r0[3] * t + r0[2]) * t + r0[1]) * t + r0[0];
-            o.Du[c][k] = ((3.0 * r0[3]) * t + 2.0 * r0[2]) * t + r0[1];
-            o.Dv[c][k] = ((r1[3] * t + r1[2]) * t + r1[1]) * t + r1[0];
-            o.Duu[c][k] = (6.0 * r0[3]) * t + 2.0 * r0[2];
-            o.Duv[c][k] = ((3.0 * r1[3]) * t + 2.0 * r1[2]) * t + r1[1];
-            o.Dvv[c][k] = ((r2[3] * t + r2[2]) * t + r2[1]) * t + r2[0];
+            P[c][k] = ((q0[3] * t + q0[2]) * t + q0[1]) * t + q0[0];
+            if (ORDER >= 1) {
+                Du[c][k] = ((3.0 * q0[3]) * t + 2.0 * q0[2]) * t + q0[1];
+                Dv[c][k] = ((q1[3] * t + q1[2]) * t + q1[1]) * t + q1[0];
+            }
+            if (ORDER >= 2) {
+                Duu[c][k] = (6.0 * q0[3]) * t + 2.0 * q0[2];
+                Duv[c][k] = ((3.0 * q1[3]) * t + 2.0 * q1[2]) * t + q1[1];
+                Dvv[c][k] = ((q2[3] * t + q2[2]) * t + q2[1]) * t + q2[0];
+            }
         }
     }
 }
-// The same for B-spline UVs: bsplineRows<2> and uPass<2, false> per point.
-SUBDISP_BATCH_KERNEL void uvPerPointDerivs(const double* __restrict a, const double* __restrict u,
-                                           const double* __restrict v, int n, LimitBatch& __restrict o) {
-    for (int k = 0; k < n; ++k) {
-        double bv[4], dv[4], ddv[4];
-        bsplineBasis(v[k], bv, dv, ddv);
-        const double t = u[k];
-        for (int c = 0; c < 2; ++c) {
-            double r0[4], r1[4];
-            for (int j = 0; j < 4; ++j) {
-                double s0 = 0.0, s1 = 0.0;
-                for (int i = 0; i < 4; ++i) {
-                    const double p = a[(4 * i + j) * 2 + c];
-                    s0 += bv[i] * p;
-                    s1 += dv[i] * p;
-                }
-                r0[j] = s0, r1[j] = s1;
-            }
-            o.uv[c][k] = ((r0[3] * t + r0[2]) * t + r0[1]) * t + r0[0];
-            o.uvDu[c][k] = ((3.0 * r0[3]) * t + 2.0 * r0[2]) * t + r0[1];
-            o.uvDv[c][k] = ((r1[3] * t + r1[2]) * t + r1[1]) * t + r1[0];
-        }
-    }
+SUBDISP_BATCH_KERNEL void positionsPowerSecond(const double* __restrict a, const double* __restrict u,
+                                               const double* __restrict v, int n, LimitBatch& __restrict o) {
+    powerBatch<3, 2>(a, u, v, n, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
+}
+SUBDISP_BATCH_KERNEL void uvPowerDerivs(const double* __restrict a, const double* __restrict u,
+                                        const double* __restrict v, int n, LimitBatch& __restrict o) {
+    powerBatch<2, 1>(a, u, v, n, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
+}
+// For evaluatePositionBatch (the error measurement's points): P, Du, Dv and
+// the UV value.
+SUBDISP_BATCH_KERNEL void positionsPower(const double* __restrict a, const double* __restrict u,
+                                         const double* __restrict v, int n, PositionBatch& __restrict o) {
+    powerBatch<3, 1>(a, u, v, n, o.P, o.Du, o.Dv, nullptr, nullptr, nullptr);
+}
+SUBDISP_BATCH_KERNEL void uvValuesPower(const double* __restrict a, const double* __restrict u,
+                                        const double* __restrict v, int n, PositionBatch& __restrict o) {
+    powerBatch<2, 0>(a, u, v, n, o.uv, nullptr, nullptr, nullptr, nullptr, nullptr);
 }
 // evalAffine<2> and evalBilinear<2> per point: the UV and (DERIVS, into a
 // LimitBatch) its derivatives.
@@ -865,7 +885,7 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
 void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, LimitBatch& o) const {
     assert(n <= LimitBatch::kMax);
     if (posKind_ == 1) {
-        positionsPerPointSecond(posPow_, u, v, n, o);
+        positionsPowerSecond(posPow_, u, v, n, o);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -878,7 +898,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     }
     if (uvKind_ == 1) {
-        uvPerPointDerivs(uvPow_, u, v, n, o);
+        uvPowerDerivs(uvPow_, u, v, n, o);
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {
@@ -896,43 +916,6 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
 }
 
 namespace {
-// evalPower<3> (P, Du, Dv) and evalPower<2> (the value), one point per loop
-// iteration: its own v-pass, then the u-pass, the arithmetic of the scalar
-// code.
-// (For positions the v-pass is written out: bsplineRows<3>'s 48-step loop
-// nest is not unrolled inside the loop over points, which then stays scalar.)
-SUBDISP_BATCH_KERNEL void positionsPerPoint(const double* __restrict a, const double* __restrict u,
-                                            const double* __restrict v, int n, PositionBatch& __restrict o) {
-    for (int k = 0; k < n; ++k) {
-        double bv[4], dv[4], ddv[4];
-        bsplineBasis(v[k], bv, dv, ddv);
-        const double t = u[k];
-        for (int c = 0; c < 3; ++c) {
-            double r0[4], r1[4];
-            for (int j = 0; j < 4; ++j) {
-                const double p0 = a[j * 3 + c], p1 = a[(4 + j) * 3 + c], p2 = a[(8 + j) * 3 + c],
-                             p3 = a[(12 + j) * 3 + c];
-                r0[j] = bv[0] * p0 + bv[1] * p1 + bv[2] * p2 + bv[3] * p3;
-                r1[j] = dv[0] * p0 + dv[1] * p1 + dv[2] * p2 + dv[3] * p3;
-            }
-            o.P[c][k] = ((r0[3] * t + r0[2]) * t + r0[1]) * t + r0[0];
-            o.Du[c][k] = ((3.0 * r0[3]) * t + 2.0 * r0[2]) * t + r0[1];
-            o.Dv[c][k] = ((r1[3] * t + r1[2]) * t + r1[1]) * t + r1[0];
-        }
-    }
-}
-SUBDISP_BATCH_KERNEL void uvValuesPerPoint(const double* __restrict a, const double* __restrict u,
-                                           const double* __restrict v, int n, PositionBatch& __restrict o) {
-    for (int k = 0; k < n; ++k) {
-        double rows[3][4][2];
-        bsplineRows<2>(a, v[k], rows);
-        for (int c = 0; c < 2; ++c) {
-            double q[6];
-            uPass<2, false>(rows, u[k], c, q);
-            o.uv[c][k] = q[0];
-        }
-    }
-}
 SUBDISP_BATCH_KERNEL void uvValuesAffine(const double* cp, const double* __restrict u, const double* __restrict v,
                                          int n, PositionBatch& __restrict o) {
     uvPerPoint<false>([cp](double a, double b, double* P, double* Du, double* Dv) { evalAffine<2>(cp, a, b, P, Du, Dv); },
@@ -948,7 +931,7 @@ SUBDISP_BATCH_KERNEL void uvValuesBilinear(const double* cp, const double* __res
 void FaceEvaluator::evaluatePositionBatch(const double* u, const double* v, int n, PositionBatch& o) const {
     assert(n <= PositionBatch::kMax);
     if (posKind_ == 1) {
-        positionsPerPoint(posPow_, u, v, n, o);
+        positionsPower(posPow_, u, v, n, o);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -962,7 +945,7 @@ void FaceEvaluator::evaluatePositionBatch(const double* u, const double* v, int 
         }
     }
     if (uvKind_ == 1) {
-        uvValuesPerPoint(uvPow_, u, v, n, o);
+        uvValuesPower(uvPow_, u, v, n, o);
     } else if (uvKind_ == 2) {
         uvValuesBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {
