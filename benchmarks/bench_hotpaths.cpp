@@ -15,7 +15,7 @@
 //   TessellatorRerun     - the same split: bookkeeping only / evaluation
 //   SurfaceBatchKernel   - evalSurfaceBatch alone on bound faces (the floor)
 //   HeightSampleBatch    - the height map's batch sampler alone
-//   RegularKernelRows    - the bicubic kernels with and without row-cache hits
+//   RegularKernelRows    - the scalar bicubic code with and without row-cache hits
 //   BindFaces            - binding every face (Bfr surfaces, patch points,
 //                          the kernels' check against Bfr)
 //   RateSelection        - the adaptive rule's initial estimate (no loop)
@@ -407,9 +407,10 @@ void HeightSampleBatch(benchmark::State& state) {
 }
 BENCHMARK(HeightSampleBatch)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The B-spline kernels' row cache: a 17x17 grid on every fast-path face of
-// the fixture, visited row by row (constant v: the v-pass is computed once per
-// row, as in a tessellation) or column by column (v changes at every point:
+// The scalar B-spline code's row cache (FaceEvaluator::evaluate; the batch
+// kernels, which a tessellation uses, keep none): a 17x17 grid on every
+// fast-path face of the fixture, visited row by row (constant v: the v-pass
+// is computed once per row) or column by column (v changes at every point:
 // the cache never hits, which is the cost before it landed).
 void RegularKernelRows(benchmark::State& state) {
     Fixture& fx = fixture();

@@ -383,10 +383,11 @@ TEST(Displacement, ClosedMeshesStayWatertightAndZeroScaleIsTheLimit) {
 // evalSurfaceBatch) are the tessellator's hot loop; they must give what the
 // per-point functions give, fallbacks (poles, degenerate UVs, meshes without
 // UVs, Bfr's general path) included. Points come in rows of equal v (a
-// tessellation's grid), in an irregular order and on the face borders (where the
-// degenerate cases are). Not bit for bit: the batch kernels' AVX2 and
-// AVX-512 copies fuse multiply-adds (the scalar code rounds each product),
-// so the two agree to rounding: positions, UVs and offsets within 1e-12 of
+// grid), in an irregular order and on the face borders (where the
+// degenerate cases are). Not bit for bit: the batch kernels evaluate
+// B-spline patches in power form in v, and their AVX2 and AVX-512 copies
+// fuse multiply-adds (the scalar code rounds each product), so the two
+// agree to rounding: positions, UVs and offsets within 1e-12 of
 // their size, unit vectors within 1e-9, the handedness exactly -- but for the
 // frame of a point on a bilinear height map's cell border, where the
 // gradient has two one-sided values (14 of the 652,000 points).
@@ -487,8 +488,8 @@ TEST(Batch, EvaluationAgreesWithThePerPointFunctionsToRounding) {
 }
 
 // A FaceEvaluator's row cache (the v-pass of the last v) serves its scalar
-// code; the batch kernels, whose arithmetic differs in the last bits where
-// their copies fuse multiply-adds, must neither use it nor disturb it:
+// code; the batch kernels, whose arithmetic differs in the last bits (power
+// form in v; fused multiply-adds), must neither use it nor disturb it:
 // whatever ran before at the same v, a batch's output and a scalar
 // evaluation's must not depend on the history of the evaluator (an
 // incremental tessellation would then differ from a fresh one).

@@ -210,8 +210,9 @@ TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
     }
 }
 
-// The batch kernels (FaceEvaluator::evaluateBatch) against Bfr's general
-// evaluation, every derivative, with the points in the orders a
+// The batch kernels (FaceEvaluator::evaluateBatch, and evaluatePositionBatch
+// for the error measurement) against Bfr's general evaluation, every
+// derivative, with the points in the orders a
 // tessellation gives them: a row of equal v, a column (v changing at every
 // point, as on a face's u = 0 and u = 1 edges), single points between rows
 // and an irregular scatter -- 64 points, one full batch, then the same
@@ -266,6 +267,22 @@ TEST(Subdivision, BatchKernelsAgreeWithBfrInAnyOrderOfPoints) {
                         const glm::dvec2 d = glm::dvec2(gt[q][0][k], gt[q][1][k]) - *wt[q];
                         ASSERT_LT(glm::length(d), 1e-11) << path << " face " << f << " point " << k << " UV " << q;
                     }
+                }
+                // The measurement's kernels (P, Du, Dv and the UV value).
+                PositionBatch pos;
+                a.evaluatePositionBatch(us.data(), vs.data(), n, pos);
+                for (int k = 0; k < n; ++k) {
+                    LimitSample want;
+                    b.evaluate(us[k], vs[k], want, false);
+                    const glm::dvec3* w[] = {&want.P, &want.Du, &want.Dv};
+                    const double(*g[])[PositionBatch::kMax] = {pos.P, pos.Du, pos.Dv};
+                    for (int q = 0; q < 3; ++q) {
+                        const glm::dvec3 d = glm::dvec3(g[q][0][k], g[q][1][k], g[q][2][k]) - *w[q];
+                        ASSERT_LT(glm::length(d), 1e-11 * 64 * size)
+                            << path << " face " << f << " point " << k << " of " << n << " position batch " << q;
+                    }
+                    ASSERT_LT(glm::length(glm::dvec2(pos.uv[0][k], pos.uv[1][k]) - want.uv), 1e-11)
+                        << path << " face " << f << " point " << k << " position batch UV";
                 }
             }
         }

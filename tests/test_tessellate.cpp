@@ -140,7 +140,7 @@ TEST(Tessellate, SameBitsForOneAndManyThreads) {
     EXPECT_EQ(a.indices, b.indices);
 }
 
-// The batch path (rows reordered, vectorised kernels) against one
+// The batch path (vectorised kernels) against one
 // evalSurface call per point, on the default scene's mesh and map at the
 // patch level the pipeline uses, with non-uniform rates (so interiors are
 // rectangular grids and edges differ from their faces' inner rates), and on

@@ -33,7 +33,8 @@ target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)
 # loops (sqrt, selects over divisions) vectorise, and with contraction into
 # fused multiply-adds. The files are built for the x86-64 baseline, which has
 # no FMA, so only the batch kernels' AVX2 and AVX-512 copies
-# (simd_dispatch.h) fuse: they agree with the scalar code to rounding
+# (simd_dispatch.h) fuse, and the B-spline batch kernels evaluate in power
+# form in v: they agree with the scalar code to rounding
 # (1e-12 of a value's size, tested), and a run's output depends only on the
 # rates and the CPU's instruction set (1 vs 2 threads, cached vs fresh:
 # bit-identical, tested).

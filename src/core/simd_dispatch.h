@@ -11,7 +11,10 @@
 // rounding, not bit for bit (tests compare the batch paths with the scalar
 // code within 1e-12 of each value's size). Code that caches a kernel's
 // intermediate results must not hand them to the scalar code, or the
-// reverse (FaceEvaluator's row cache keeps them apart).
+// reverse (FaceEvaluator's row cache serves the scalar code only; the batch
+// kernels keep no state). The B-spline batch kernels also differ from the
+// scalar code in their arithmetic (power form in v, subdivision.cpp), so
+// they too agree with it to rounding in every copy.
 // Elsewhere (clang, other architectures) it is a plain function.
 #pragma once
 

@@ -510,8 +510,8 @@ void powerInU(const double* cp, double* a) {
 
 // The u-pass of one point, component c, on rows in power form: value, d/du,
 // d/dv and (SECOND) d2/du2, d2/dudv, d2/dv2, by Horner's rule: the scalar
-// code's; the batch kernels below write the same steps out per point (in
-// their AVX2 and AVX-512 copies each step is one fused multiply-add).
+// code's. (The batch kernels, powerBatch below, run the same u-pass on
+// coefficients got by Horner's rule in v instead of a v-pass.)
 template <int DIM, bool SECOND>
 SUBDISP_ALWAYS_INLINE void uPass(const double rows[3][4][DIM], double u, int c, double s[6]) {
     const double a0 = rows[0][0][c], a1 = rows[0][1][c], a2 = rows[0][2][c], a3 = rows[0][3][c];
@@ -616,15 +616,15 @@ SUBDISP_ALWAYS_INLINE void powerBatch(const double* __restrict a, const double* 
             for (int j = 0; j < 4; ++j) {
                 const double b0 = b[0][j][c], b1 = b[1][j][c], b2 = b[2][j][c], b3 = b[3][j][c];
                 q0[j] = ((b3 * w + b2) * w + b1) * w + b0;
-                if (ORDER >= 1) q1[j] = ((3.0 * b3) * w + 2.0 * b2) * w + b1;
-                if (ORDER >= 2) q2[j] = (6.0 * b3) * w + 2.0 * b2;
+                if constexpr (ORDER >= 1) q1[j] = ((3.0 * b3) * w + 2.0 * b2) * w + b1;
+                if constexpr (ORDER >= 2) q2[j] = (6.0 * b3) * w + 2.0 * b2;
             }
             P[c][k] = ((q0[3] * t + q0[2]) * t + q0[1]) * t + q0[0];
-            if (ORDER >= 1) {
+            if constexpr (ORDER >= 1) {
                 Du[c][k] = ((3.0 * q0[3]) * t + 2.0 * q0[2]) * t + q0[1];
                 Dv[c][k] = ((q1[3] * t + q1[2]) * t + q1[1]) * t + q1[0];
             }
-            if (ORDER >= 2) {
+            if constexpr (ORDER >= 2) {
                 Duu[c][k] = (6.0 * q0[3]) * t + 2.0 * q0[2];
                 Duv[c][k] = ((3.0 * q1[3]) * t + 2.0 * q1[2]) * t + q1[1];
                 Dvv[c][k] = ((q2[3] * t + q2[2]) * t + q2[1]) * t + q2[0];

@@ -191,8 +191,8 @@ public:
     // (u, v) must lie in the face's parameter domain.
     void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
     // evaluate(u[k], v[k], ., true) for k < n <= LimitBatch::kMax, to
-    // rounding (fused multiply-adds in the AVX2 and AVX-512 copies), into
-    // out[.][k]. The regular-patch kernels evaluate each point in full, in
+    // rounding (the B-spline kernels in power form in v in every copy, fused
+    // multiply-adds in the AVX2 and AVX-512 ones), into out[.][k]. The regular-patch kernels evaluate each point in full, in
     // loops over the points that the compiler vectorises (in any order of
     // the points: no state is kept between calls).
     void evaluateBatch(const double* u, const double* v, int n, LimitBatch& out) const;
@@ -200,8 +200,8 @@ public:
     // no second derivatives): what a position on the displaced surface needs.
     void evaluatePositionUV(double u, double v, glm::dvec3& P, glm::dvec3& Du, glm::dvec3& Dv, glm::dvec2& uv) const;
     // evaluatePositionUV(u[k], v[k], ...) for k < n <= PositionBatch::kMax,
-    // to rounding, for points in any order (each point its own v-pass: no
-    // row cache), in loops the compiler vectorises.
+    // to rounding, for points in any order (each point in full, Horner's
+    // rule in v then in u; no row cache), in loops the compiler vectorises.
     void evaluatePositionBatch(const double* u, const double* v, int n, PositionBatch& out) const;
     // Control-point bounds of the bound face (the limit surface lies inside).
     void controlBounds(glm::dvec3& lo, glm::dvec3& hi) const;
@@ -234,9 +234,9 @@ private:
     bool posFitted_ = false, uvFitted_ = false;
     // Row cache of the scalar B-spline code (evaluate()): the four v-curves
     // (value, d/dv, d2/dv2) of the last v evaluated, so points of equal v
-    // pay the v-pass once. The batch kernels neither read nor write it (they
-    // evaluate every point in full, and their rows, with fused
-    // multiply-adds, would differ from the scalar code's in the last bits).
+    // pay the v-pass once. The batch kernels neither read nor write it: they
+    // evaluate every point in full, and their results (power form in v,
+    // fused multiply-adds) differ from the scalar code's in the last bits.
     mutable double rowV_ = -1.0, rowUV_ = -1.0;
     mutable double rowP_[3][4][3], rowT_[3][4][2];
     // The B-spline kernels' points in power form in u (powerInU), set by

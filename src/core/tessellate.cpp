@@ -958,7 +958,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             else
                 Impl::evalPoints(*ev, f, pts, fc.ni, I.disp, opts.batch,
                                  [&](int c) -> VertexData& { return interior[c]; });
-            // Facets: the pattern's (ring index, or nb + interior slot) are
+            // Facets: the pattern's (ring index, or nb + Bfr's interior index) are
             // the cached numbering as they are; a one-shot run, which made
             // no facets for its pattern, maps Bfr's straight to the output's
             // vertex indices through one table per face (phase D then has

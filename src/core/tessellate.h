@@ -75,7 +75,8 @@ struct TessOptions {
     // Evaluate edge and interior points in batches (evalSurfaceBatch);
     // false: one evalSurface call per point, the "before" of the
     // benchmarks. The same mesh either way, its values equal to rounding
-    // (the batch kernels fuse multiply-adds where the CPU can).
+    // (the batch kernels evaluate B-spline patches in power form in v, and
+    // fuse multiply-adds where the CPU can).
     bool batch = true;
     // A Tessellator that is run again keeps the tessellation patterns it
     // met (Bfr::Tessellation's coordinates and facets, per parameterization
