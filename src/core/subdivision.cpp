@@ -569,15 +569,15 @@ SUBDISP_ALWAYS_INLINE void evalAffine(const double* cp, double u, double v, doub
     }
 }
 
-// The batch kernels, compiled for SSE2, AVX2 and AVX-512 (simd_dispatch.h).
 // A patch in power form in u (powerInU) put in power form in v as well:
 // b[m][k][c] is the coefficient of v^m u^k. The rows' B-spline-to-power
-// transform, applied along v.
+// transform, applied along v. bind() keeps it beside the power form in u
+// (which the scalar code's row cache uses), so the batch kernels start from it.
 //
-// The batch kernels below evaluate each point of [0, n) in full, in one
-// loop over the points that vectorises, whatever their order: Horner's
-// rule in v for the four u-coefficients (and their v-derivatives), then in
-// u. Sharing one v-pass among the points of a row of equal v, as the scalar
+// The batch kernels, compiled for SSE2, AVX2 and AVX-512 (simd_dispatch.h),
+// evaluate each point of [0, n) in full, in one loop over the points that
+// vectorises, whatever their order: Horner's rule in v for the four
+// u-coefficients (and their v-derivatives), then in u. Sharing one v-pass among the points of a row of equal v, as the scalar
 // code's row cache does, was slower: a tessellation's rows are short (a
 // face's u = 0 and u = 1 edges are runs of one point, and at a rate of 9 an
 // interior row is 8), each run cost a call and a setup, and the u-pass over
@@ -598,16 +598,14 @@ SUBDISP_ALWAYS_INLINE void powerInV(const double* __restrict a, double b[4][4][D
             b[3][k][c] = (3.0 * (c1 - c2) + c3 - c0) * k6;
         }
 }
-// The points [0, n) of a patch of DIM-vectors in power form in u (a),
-// ORDER 0: the value P; 1: also Du and Dv; 2: also Duu, Duv and Dvv.
+// The points [0, n) of a patch of DIM-vectors in power form in u and v (b,
+// powerInV), ORDER 0: the value P; 1: also Du and Dv; 2: also Duu, Duv and Dvv.
 using BatchRows = double (*__restrict)[LimitBatch::kMax];
 static_assert(PositionBatch::kMax == LimitBatch::kMax);
 template <int DIM, int ORDER>
-SUBDISP_ALWAYS_INLINE void powerBatch(const double* __restrict a, const double* __restrict u,
+SUBDISP_ALWAYS_INLINE void powerBatch(const double (*__restrict b)[4][DIM], const double* __restrict u,
                                       const double* __restrict v, int n, BatchRows P, BatchRows Du, BatchRows Dv,
                                       BatchRows Duu, BatchRows Duv, BatchRows Dvv) {
-    double b[4][4][DIM];
-    powerInV<DIM>(a, b);
     for (int k = 0; k < n; ++k) {
         const double t = u[k], w = v[k];
 #pragma GCC unroll 4
@@ -632,23 +630,23 @@ SUBDISP_ALWAYS_INLINE void powerBatch(const double* __restrict a, const double* 
         }
     }
 }
-SUBDISP_BATCH_KERNEL void positionsPowerSecond(const double* __restrict a, const double* __restrict u,
+SUBDISP_BATCH_KERNEL void positionsPowerSecond(const double (*__restrict B)[4][3], const double* __restrict u,
                                                const double* __restrict v, int n, LimitBatch& __restrict o) {
-    powerBatch<3, 2>(a, u, v, n, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
+    powerBatch<3, 2>(B, u, v, n, o.P, o.Du, o.Dv, o.Duu, o.Duv, o.Dvv);
 }
-SUBDISP_BATCH_KERNEL void uvPowerDerivs(const double* __restrict a, const double* __restrict u,
+SUBDISP_BATCH_KERNEL void uvPowerDerivs(const double (*__restrict B)[4][2], const double* __restrict u,
                                         const double* __restrict v, int n, LimitBatch& __restrict o) {
-    powerBatch<2, 1>(a, u, v, n, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
+    powerBatch<2, 1>(B, u, v, n, o.uv, o.uvDu, o.uvDv, nullptr, nullptr, nullptr);
 }
 // For evaluatePositionBatch (the error measurement's points): P, Du, Dv and
 // the UV value.
-SUBDISP_BATCH_KERNEL void positionsPower(const double* __restrict a, const double* __restrict u,
+SUBDISP_BATCH_KERNEL void positionsPower(const double (*__restrict B)[4][3], const double* __restrict u,
                                          const double* __restrict v, int n, PositionBatch& __restrict o) {
-    powerBatch<3, 1>(a, u, v, n, o.P, o.Du, o.Dv, nullptr, nullptr, nullptr);
+    powerBatch<3, 1>(B, u, v, n, o.P, o.Du, o.Dv, nullptr, nullptr, nullptr);
 }
-SUBDISP_BATCH_KERNEL void uvValuesPower(const double* __restrict a, const double* __restrict u,
+SUBDISP_BATCH_KERNEL void uvValuesPower(const double (*__restrict B)[4][2], const double* __restrict u,
                                         const double* __restrict v, int n, PositionBatch& __restrict o) {
-    powerBatch<2, 0>(a, u, v, n, o.uv, nullptr, nullptr, nullptr, nullptr, nullptr);
+    powerBatch<2, 0>(B, u, v, n, o.uv, nullptr, nullptr, nullptr, nullptr, nullptr);
 }
 // evalAffine<2> and evalBilinear<2> per point: the UV and (DERIVS, into a
 // LimitBatch) its derivatives.
@@ -842,8 +840,14 @@ bool FaceEvaluator::bind(int face) {
     const bool fit = sd_->fitRegularPatches();
     posKind_ = sd_->fastEvaluation() ? chooseKind<3>(pos_, posPatch_, fit, posFitted_) : 0;
     uvKind_ = haveUV_ && sd_->fastEvaluation() ? chooseKind<2>(uv_, uvPatch_, fit, uvFitted_) : 0;
-    if (posKind_ == 1) powerInU<3>(posPatch_.data(), posPow_);
-    if (uvKind_ == 1) powerInU<2>(uvPatch_.data(), uvPow_);
+    if (posKind_ == 1) {
+        powerInU<3>(posPatch_.data(), posPow_);
+        powerInV<3>(posPow_, posPowV_);
+    }
+    if (uvKind_ == 1) {
+        powerInU<2>(uvPatch_.data(), uvPow_);
+        powerInV<2>(uvPow_, uvPowV_);
+    }
     return true;
 }
 
@@ -885,7 +889,7 @@ void FaceEvaluator::evaluate(double u, double v, LimitSample& s, bool second) co
 void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, LimitBatch& o) const {
     assert(n <= LimitBatch::kMax);
     if (posKind_ == 1) {
-        positionsPowerSecond(posPow_, u, v, n, o);
+        positionsPowerSecond(posPowV_, u, v, n, o);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -898,7 +902,7 @@ void FaceEvaluator::evaluateBatch(const double* u, const double* v, int n, Limit
         }
     }
     if (uvKind_ == 1) {
-        uvPowerDerivs(uvPow_, u, v, n, o);
+        uvPowerDerivs(uvPowV_, u, v, n, o);
     } else if (uvKind_ == 2) {
         uvBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {
@@ -931,7 +935,7 @@ SUBDISP_BATCH_KERNEL void uvValuesBilinear(const double* cp, const double* __res
 void FaceEvaluator::evaluatePositionBatch(const double* u, const double* v, int n, PositionBatch& o) const {
     assert(n <= PositionBatch::kMax);
     if (posKind_ == 1) {
-        positionsPower(posPow_, u, v, n, o);
+        positionsPower(posPowV_, u, v, n, o);
     } else {
         for (int k = 0; k < n; ++k) {
             const double c[2] = {u[k], v[k]};
@@ -945,7 +949,7 @@ void FaceEvaluator::evaluatePositionBatch(const double* u, const double* v, int 
         }
     }
     if (uvKind_ == 1) {
-        uvValuesPower(uvPow_, u, v, n, o);
+        uvValuesPower(uvPowV_, u, v, n, o);
     } else if (uvKind_ == 2) {
         uvValuesBilinear(uvPatch_.data(), u, v, n, o);
     } else if (uvKind_ == 3) {

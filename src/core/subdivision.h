@@ -192,9 +192,10 @@ public:
     void evaluate(double u, double v, LimitSample& out, bool secondDerivatives = true) const;
     // evaluate(u[k], v[k], ., true) for k < n <= LimitBatch::kMax, to
     // rounding (the B-spline kernels in power form in v in every copy, fused
-    // multiply-adds in the AVX2 and AVX-512 ones), into out[.][k]. The regular-patch kernels evaluate each point in full, in
-    // loops over the points that the compiler vectorises (in any order of
-    // the points: no state is kept between calls).
+    // multiply-adds in the AVX2 and AVX-512 ones), into out[.][k]. The
+    // regular-patch kernels evaluate each point in full, in loops over the
+    // points that the compiler vectorises (in any order of the points: no
+    // state is kept between calls).
     void evaluateBatch(const double* u, const double* v, int n, LimitBatch& out) const;
     // Position, first derivatives and the UV value only (no UV derivatives,
     // no second derivatives): what a position on the displaced surface needs.
@@ -239,9 +240,11 @@ private:
     // fused multiply-adds) differ from the scalar code's in the last bits.
     mutable double rowV_ = -1.0, rowUV_ = -1.0;
     mutable double rowP_[3][4][3], rowT_[3][4][2];
-    // The B-spline kernels' points in power form in u (powerInU), set by
-    // bind() for kind 1.
+    // The B-spline kernels' points in power form in u (powerInU; the scalar
+    // code) and in u and v (powerInV; the batch kernels), set by bind() for
+    // kind 1.
     double posPow_[16 * 3], uvPow_[16 * 2];
+    double posPowV_[4][4][3], uvPowV_[4][4][2];
 };
 
 // Unit normal of the limit surface at a sample. Regular when
