@@ -536,7 +536,8 @@ TEST(Batch, RowCacheNeverServesTheOtherPathsRows) {
 }
 
 // The same for the height sampler: both filters' batch copies fuse
-// multiply-adds, so h and its gradient agree to within 1e-12 of their size.
+// multiply-adds, so h and its gradient agree to within 1e-12 of their size;
+// the value-only batch gives the very bits of the batch with gradients.
 TEST(Batch, HeightSamplesAgreeForEveryFilterAndWrap) {
     std::vector<float> vals(37 * 23);
     for (size_t i = 0; i < vals.size(); ++i) vals[i] = static_cast<float>(std::sin(0.37 * i) * 0.5 + 0.5);
@@ -559,6 +560,11 @@ TEST(Batch, HeightSamplesAgreeForEveryFilterAndWrap) {
                     const double* tt = inside ? ti.data() : t.data();
                     double h[HeightMap::kBatch], hs[HeightMap::kBatch], ht[HeightMap::kBatch];
                     m.sampleGradBatch(ss, tt, n, h, hs, ht);
+                    // The values alone (the error measurement's sampler): the
+                    // same bits as the values with gradients.
+                    double hv[HeightMap::kBatch];
+                    m.sampleBatch(ss, tt, n, hv);
+                    ASSERT_EQ(0, std::memcmp(h, hv, n * sizeof(double))) << "n " << n;
                     for (int k = 0; k < n; ++k) {
                         HeightSample r = m.sampleGrad(ss[k], tt[k]);
                         const double got[] = {h[k], hs[k], ht[k]}, want[] = {r.h, r.dhds, r.dhdt};

@@ -28,14 +28,14 @@ std::vector<uint8_t> seamVertices(const TessMesh& m, const Displacement& disp) {
         if (count[m.posId[i]] > 1) shared.push_back(static_cast<uint32_t>(i));
     std::vector<float> lo(m.numPositions, 1e30f), hi(m.numPositions, -1e30f);
     constexpr int K = HeightMap::kBatch;
-    double s[K], t[K], h[K], hs[K], ht[K];
+    double s[K], t[K], h[K];
     for (size_t i0 = 0; i0 < shared.size(); i0 += K) {
         const int n = static_cast<int>(std::min<size_t>(K, shared.size() - i0));
         for (int k = 0; k < n; ++k) {
             s[k] = m.UV[shared[i0 + k]].x;
             t[k] = m.UV[shared[i0 + k]].y;
         }
-        disp.map->sampleGradBatch(s, t, n, h, hs, ht);
+        disp.map->sampleBatch(s, t, n, h);
         for (int k = 0; k < n; ++k) {
             const int32_t p = m.posId[shared[i0 + k]];
             const float hf = static_cast<float>(h[k]);

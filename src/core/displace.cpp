@@ -342,8 +342,8 @@ void evalSurfacePositionBatch(const FaceEvaluator& ev, const double* u, const do
     ev.evaluatePositionBatch(u, v, n, s);
     double slow[K];
     if (disp.active()) {
-        double h[K], hs[K], ht[K];
-        disp.map->sampleGradBatch(s.uv[0], s.uv[1], n, h, hs, ht);
+        double h[K];
+        disp.map->sampleBatch(s.uv[0], s.uv[1], n, h);
         positionKernelDisplaced(s, n, h, disp.scale, disp.midlevel, out, slow);
     } else {
         positionKernelLimit(s, n, out, slow);

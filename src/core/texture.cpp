@@ -237,6 +237,23 @@ SUBDISP_BATCH_KERNEL void catmullRomFilter(const double* __restrict fxs, const d
         dhdt[k] = gy * hh;
     }
 }
+// The value alone: crFilter's h, the same operations in the same order.
+SUBDISP_BATCH_KERNEL void catmullRomValues(const double* __restrict fxs, const double* __restrict fys,
+                                           const float (*__restrict tex)[HeightMap::kBatch], int n,
+                                           double* __restrict h) {
+    for (int k = 0; k < n; ++k) {
+        double wx[4], dx[4], wy[4], dy[4];
+        crWeights(fxs[k], wx, dx);
+        crWeights(fys[k], wy, dy);
+        double hv = 0;
+        for (int j = 0; j < 4; ++j) {
+            double r = 0;
+            for (int i = 0; i < 4; ++i) r += wx[i] * tex[4 * j + i][k];
+            hv += wy[j] * r;
+        }
+        h[k] = hv;
+    }
+}
 // crCell per point (floor() is an instruction in the AVX2 copy, a library
 // call in the baseline one).
 SUBDISP_BATCH_KERNEL void catmullRomCells(const double* __restrict s, const double* __restrict t, int n, int w, int h,
@@ -249,17 +266,10 @@ SUBDISP_BATCH_KERNEL void catmullRomCells(const double* __restrict s, const doub
 }
 }  // namespace
 
-void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double* __restrict h,
-                                double* __restrict dhds, double* __restrict dhdt) const {
-    if (levels_.empty()) {
-        for (int k = 0; k < n; ++k) h[k] = dhds[k] = dhdt[k] = 0.0;
-        return;
-    }
-    if (filter_ != HeightFilter::CatmullRom) return bilinearGradBatch(s, t, n, h, dhds, dhdt);
-    // catmullRom() in three passes: cells, texel fetch, filter.
+void HeightMap::catmullRomFetchBatch(const double* s, const double* t, int n, double* __restrict fxs,
+                                     double* __restrict fys, float (*__restrict tex)[kBatch]) const {
     const Level& L = levels_[0];
-    double fxs[kBatch], fys[kBatch], cx[kBatch], cy[kBatch];
-    alignas(16) float tex[16][kBatch];
+    double cx[kBatch], cy[kBatch];
     catmullRomCells(s, t, n, L.w, L.h, fxs, fys, cx, cy);
     auto fetch = [&](int k) {
         int xs[4], ys[4];
@@ -299,7 +309,35 @@ void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double*
     }
 #endif
     for (; k < n; ++k) fetch(k);
-    catmullRomFilter(fxs, fys, tex, n, L.w, L.h, h, dhds, dhdt);
+}
+
+void HeightMap::sampleGradBatch(const double* s, const double* t, int n, double* __restrict h,
+                                double* __restrict dhds, double* __restrict dhdt) const {
+    if (levels_.empty()) {
+        for (int k = 0; k < n; ++k) h[k] = dhds[k] = dhdt[k] = 0.0;
+        return;
+    }
+    if (filter_ != HeightFilter::CatmullRom) return bilinearGradBatch(s, t, n, h, dhds, dhdt);
+    // catmullRom() in three passes: cells, texel fetch, filter.
+    double fxs[kBatch], fys[kBatch];
+    alignas(16) float tex[16][kBatch];
+    catmullRomFetchBatch(s, t, n, fxs, fys, tex);
+    catmullRomFilter(fxs, fys, tex, n, levels_[0].w, levels_[0].h, h, dhds, dhdt);
+}
+
+void HeightMap::sampleBatch(const double* s, const double* t, int n, double* __restrict h) const {
+    if (levels_.empty()) {
+        for (int k = 0; k < n; ++k) h[k] = 0.0;
+        return;
+    }
+    if (filter_ != HeightFilter::CatmullRom) {
+        double ds[kBatch], dt[kBatch];  // the bilinear gradient is a few operations: not worth a copy
+        return bilinearGradBatch(s, t, n, h, ds, dt);
+    }
+    double fxs[kBatch], fys[kBatch];
+    alignas(16) float tex[16][kBatch];
+    catmullRomFetchBatch(s, t, n, fxs, fys, tex);
+    catmullRomValues(fxs, fys, tex, n, h);
 }
 
 double HeightMap::sample(double s, double t) const {

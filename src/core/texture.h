@@ -65,6 +65,9 @@ public:
     // over points that vectorises.
     static constexpr int kBatch = 64;
     void sampleGradBatch(const double* s, const double* t, int n, double* h, double* dhds, double* dhdt) const;
+    // The values alone, h[k] == sampleGradBatch's h[k] to the bit: what the
+    // error measurement and the seam check need (no gradient arithmetic).
+    void sampleBatch(const double* s, const double* t, int n, double* h) const;
     // Level-0 texel (x, y) with the wrap mode applied to out-of-range indices.
     float texel(int x, int y) const;
     // Trilinear lookup for a footprint of `texels` level-0 texels across.
@@ -100,6 +103,9 @@ private:
     HeightSample catmullRom(double s, double t) const;
     // The 4x4 texel indices around cell (cx, cy), wrapped or clamped.
     void catmullRomTexels(double cx, double cy, int xs[4], int ys[4]) const;
+    // The cells and the 4x4 texel blocks of a Catmull-Rom batch.
+    void catmullRomFetchBatch(const double* s, const double* t, int n, double* fxs, double* fys,
+                              float (*tex)[kBatch]) const;
     // Cell (cx, cy) as texel (x0, y0), one period over for Repeat; true when
     // its 4x4 block [x0 - 1, x0 + 2] x [y0 - 1, y0 + 2] needs no wrapping.
     bool catmullRomInside(double cx, double cy, int& x0, int& y0) const;
