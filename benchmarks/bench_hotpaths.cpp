@@ -117,18 +117,22 @@ BENCHMARK(BfrEvaluateNaive)->Unit(benchmark::kMillisecond)->UseRealTime();
 void tessellateLoop(benchmark::State& state, const Subdivision& sd, const TessOptions& to, bool displace = true) {
     Fixture& fx = fixture();
     const Displacement disp = displace ? fx.ps.displacement() : Displacement{};
-    size_t nv = 0;
+    size_t nv = 0, nt = 0;
     TessStats sum;
     for (auto _ : state) {
         TessStats st;
         TessMesh m = tessellate(sd, fx.adaptive.rates, disp, to, &st);
         nv = m.numVertices();
+        nt = m.numTriangles();
         benchmark::DoNotOptimize(m.P.data());
         sum.msPrepare += st.msPrepare, sum.msBind += st.msBind, sum.msNumber += st.msNumber;
         sum.msEvaluate += st.msEvaluate, sum.msWrite += st.msWrite, sum.milliseconds += st.milliseconds;
     }
     state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(nv));
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * nv * kBytesPerVertex));
+    // The index stream the same run writes, per vertex (3 x 4 B a triangle;
+    // bytes_per_second counts the vertex streams only).
+    state.counters["index_bytes_per_vertex"] = nv ? 12.0 * static_cast<double>(nt) / static_cast<double>(nv) : 0.0;
     // Where Tessellator::run's time went, per tessellation (ms; the rest of
     // the iteration is constructing and destroying the Tessellator).
     const double it = static_cast<double>(state.iterations());

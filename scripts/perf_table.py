@@ -28,6 +28,11 @@ def get(name, key):
     return b[name][key] if name in b else float("nan")
 
 
+def get_optional(name, key):
+    """A counter that older runs do not have: None there."""
+    return b[name].get(key) if name in b else None
+
+
 naive = get("BfrEvaluateNaive/real_time", "items_per_second")
 t1 = get("TessellateDisplace/1/real_time", "items_per_second")
 t2 = get("TessellateDisplace/2/real_time", "items_per_second")
@@ -56,6 +61,11 @@ print(f"| tessellate + displace + normals + tangents, 1 thread | {t1 / 1e6:.2f} 
 print(f"| tessellate + displace + normals + tangents, 2 threads | {t2 / 1e6:.2f} M vertices/s | |")
 print(f"| ratio to the naive loop (2 threads / 1 thread) | {t2 / naive:.2f}x / {t1 / naive:.2f}x | >= 8x |")
 print(f"| written bandwidth / memcpy bandwidth (2 threads) | {100 * bw_t2 / memcpy:.1f}% ({bw_t2 / 1e9:.2f} of {memcpy / 1e9:.1f} GB/s) | >= 40% |")
+idx_bpv = get_optional("TessellateDisplace/2/real_time", "index_bytes_per_vertex")
+if idx_bpv:
+    bw_all = bw_t2 + t2 * idx_bpv
+    print(f"| the same, counting the index stream too ({idx_bpv:.1f} B a vertex) | {100 * bw_all / memcpy:.1f}% "
+          f"({bw_all / 1e9:.2f} of {memcpy / 1e9:.1f} GB/s) | |")
 print(f"| thread scaling 1 -> 2 threads | {t2 / t1:.2f}x | >= 1.8x |")
 print(f"| batch path: before (one evalSurface per point) -> after, 1 thread | {pp1 / 1e6:.2f} -> {t1 / 1e6:.2f} M vertices/s ({t1 / pp1:.2f}x) | |")
 print(f"| regular-patch kernels: before (Bfr only, per point) -> after (per point), 1 thread | {slow1 / 1e6:.2f} -> {pp1 / 1e6:.2f} M vertices/s ({pp1 / slow1:.2f}x) | |")

@@ -331,7 +331,7 @@ void HeightMap::sampleBatch(const double* s, const double* t, int n, double* __r
         return;
     }
     if (filter_ != HeightFilter::CatmullRom) {
-        double ds[kBatch], dt[kBatch];  // the bilinear gradient is a few operations: not worth a copy
+        double ds[kBatch], dt[kBatch];  // (the bilinear gradient is a few operations: no kernel of its own)
         return bilinearGradBatch(s, t, n, h, ds, dt);
     }
     double fxs[kBatch], fys[kBatch];
