@@ -167,6 +167,32 @@ TEST(OpenMeshIo, PlyAndOffKeepEveryFaceEvenNonManifold) {
     EXPECT_EQ((std::vector<int32_t>{0, 1, 2, 3, 0, 2, 3}), q->mesh.faceVerts);
 }
 
+// Binary PLY: the face records are read before OpenMesh is given the file
+// (a face count of -1 or 2e9 made it allocate gigabytes). A good file of
+// either byte order reads as written; a bad count, index, short face or
+// trailing data is one error naming the face.
+TEST(OpenMeshIo, BinaryPlyFacesAreChecked) {
+    auto q = readMesh(SUBDISP_TEST_DATA "/binary_big_endian_quad.ply");
+    ASSERT_TRUE(q.ok()) << q.error().message;
+    ASSERT_EQ(q->mesh.numFaces(), 1);
+    EXPECT_EQ((std::vector<int32_t>{0, 1, 2, 3}), q->mesh.faceVerts);
+    ASSERT_EQ(q->mesh.positions.size(), 4u);
+    EXPECT_EQ(q->mesh.positions[2], glm::dvec3(1, 1, 0));
+    const std::pair<const char*, const char*> bad[] = {
+        {"binary_face_count_negative.ply", "face 0 declares -1 vertices"},
+        {"binary_face_count_huge.ply", "face 0 declares 2000000000 vertices, more than the file's 235 bytes can hold"},
+        {"binary_face_index_out_of_range.ply", "face 0: vertex index 7 out of range (4 vertices)"},
+        {"binary_face_short.ply", "truncated: face 0 lists fewer than its 4 vertices"},
+        {"binary_trailing_data.ply", "data after the 4 vertices and 1 faces the header declares"},
+    };
+    for (const auto& [file, what] : bad) {
+        auto r = readMesh(std::string(SUBDISP_TEST_DATA "/bad/") + file);
+        ASSERT_FALSE(r.ok()) << file;
+        EXPECT_NE(r.error().message.find(what), std::string::npos) << r.error().message;
+        EXPECT_NE(r.error().message.find(file), std::string::npos) << r.error().message;
+    }
+}
+
 TEST(OpenMeshIo, BadPlyAndOff) {
     auto t = readMesh(SUBDISP_TEST_DATA "/bad/truncated.ply");
     EXPECT_FALSE(t.ok());

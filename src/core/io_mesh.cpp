@@ -205,7 +205,12 @@ std::string lowerExt(const std::string& path) {
 //     one face element); ASCII: every data line parses -- a vertex line as
 //     finite numbers, a face line as its count then that many indices in
 //     [0, vertices) -- and the file has exactly the declared records;
-//     binary: the declared records fit in the file (at their smallest).
+//     binary: the declared records fit in the file (at their smallest);
+//     for a vertex element of scalars then a face element of the index
+//     list (then scalars), every face's count and indices are read: a count
+//     is not negative and its indices fit in the file, an index is in
+//     [0, vertices), and the file ends with the last face (OpenMesh takes
+//     a count of -1 or 2e9 at its word and allocates gigabytes).
 // The first problem, with its line, is the error.
 struct PlyElement {
     std::string name;
@@ -214,6 +219,7 @@ struct PlyElement {
     bool faceList = false;             // a list property (face indices)
     int otherLists = 0;                // list properties besides the face indices
     int listCountBytes = 0, listIndexBytes = 0;
+    std::string listCountType, listIndexType;
 };
 
 int plyTypeBytes(const std::string& t) {
@@ -300,6 +306,72 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
     return okStatus();
 }
 
+bool plyIntegerType(const std::string& t, bool& isSigned) {
+    isSigned = t == "char" || t == "int8" || t == "short" || t == "int16" || t == "int" || t == "int32";
+    return isSigned || t == "uchar" || t == "uint8" || t == "ushort" || t == "uint16" || t == "uint" || t == "uint32";
+}
+
+// The binary face records (see above); `in` is at the first data byte.
+Status checkBinaryFaces(std::istream& in, const std::string& path, uint64_t fileSize, bool bigEndian,
+                        const PlyElement& vert, const PlyElement& face) {
+    bool countSigned = false, indexSigned = false;
+    if (!plyIntegerType(face.listCountType, countSigned) || !plyIntegerType(face.listIndexType, indexSigned))
+        return makeError(path, "the face list's count and index types must be integer types (not '" +
+                                   (plyIntegerType(face.listCountType, countSigned) ? face.listIndexType : face.listCountType)
+                                       .substr(0, 40) + "')");
+    const std::streamoff start = in.tellg();
+    if (start < 0) return makeError(path, "cannot find the data after the PLY header");
+    uint64_t pos = static_cast<uint64_t>(start) + static_cast<uint64_t>(vert.count) * vert.scalarBytes;
+    if (pos > fileSize) return makeError(path, "truncated: the " + std::to_string(vert.count) + " vertices do not fit in the file");
+    in.seekg(static_cast<std::streamoff>(pos));
+    // Buffered reads: a face is a few bytes.
+    std::vector<unsigned char> buf(size_t(1) << 16);
+    size_t have = 0, at = 0;
+    auto take = [&](int bytes, bool isSigned, long long& out) {
+        if (at + bytes > have) {
+            std::copy(buf.begin() + at, buf.begin() + have, buf.begin());
+            have -= at;
+            at = 0;
+            in.read(reinterpret_cast<char*>(buf.data() + have), static_cast<std::streamsize>(buf.size() - have));
+            have += static_cast<size_t>(in.gcount());
+            if (at + bytes > have) return false;
+        }
+        uint64_t v = 0;
+        for (int k = 0; k < bytes; ++k) {
+            const uint64_t byte = buf[at + (bigEndian ? k : bytes - 1 - k)];
+            v = (v << 8) | byte;
+        }
+        at += bytes;
+        if (isSigned && bytes < 8 && (v >> (8 * bytes - 1)) & 1) v |= ~uint64_t(0) << (8 * bytes);
+        out = static_cast<long long>(v);
+        return true;
+    };
+    for (long long f = 0; f < face.count; ++f) {
+        long long n = 0, idx = 0, unused = 0;
+        if (!take(face.listCountBytes, countSigned, n))
+            return makeError(path, "truncated: face " + std::to_string(f) + " of " + std::to_string(face.count) + " is missing");
+        if (n < 0) return makeError(path, "face " + std::to_string(f) + " declares " + std::to_string(n) + " vertices");
+        const uint64_t bytes = static_cast<uint64_t>(n) * face.listIndexBytes + face.scalarBytes;
+        if (bytes > fileSize)
+            return makeError(path, "face " + std::to_string(f) + " declares " + std::to_string(n) +
+                                       " vertices, more than the file's " + std::to_string(fileSize) + " bytes can hold");
+        for (long long k = 0; k < n; ++k) {
+            if (!take(face.listIndexBytes, indexSigned, idx))
+                return makeError(path, "truncated: face " + std::to_string(f) + " lists fewer than its " + std::to_string(n) +
+                                           " vertices");
+            if (idx < 0 || idx >= vert.count)
+                return makeError(path, "face " + std::to_string(f) + ": vertex index " + std::to_string(idx) +
+                                           " out of range (" + std::to_string(vert.count) + " vertices)");
+        }
+        for (int k = 0; k < face.scalarBytes; ++k)
+            if (!take(1, false, unused)) return makeError(path, "truncated: face " + std::to_string(f) + " is cut short");
+    }
+    if (at < have || in.peek() != std::char_traits<char>::eof())
+        return makeError(path, "data after the " + std::to_string(vert.count) + " vertices and " +
+                                   std::to_string(face.count) + " faces the header declares");
+    return okStatus();
+}
+
 Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long long& nf) {
     std::ifstream in(path, std::ios::binary);
     std::string s;
@@ -329,7 +401,10 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
             long long n;
             if (t.size() != 3 || !parseInt(t[2], n) || n < 0)
                 return makeError(path, line, "bad element line (expected 'element NAME COUNT', COUNT >= 0)");
-            els.push_back({t[1], n});
+            PlyElement e;
+            e.name = t[1];
+            e.count = n;
+            els.push_back(std::move(e));
         } else if (t[0] == "property") {
             if (els.empty()) return makeError(path, line, "property before any element");
             PlyElement& e = els.back();
@@ -340,6 +415,8 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
                     e.faceList = true;
                     e.listCountBytes = cb;
                     e.listIndexBytes = ib;
+                    e.listCountType = t[2];
+                    e.listIndexType = t[3];
                 } else {
                     ++e.otherLists;  // the record's size is then unknown
                 }
@@ -405,6 +482,8 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
         return makeError(path, "header declares " + std::to_string(vert->count) + " vertices and " +
                                    std::to_string(face ? face->count : 0) + " faces, more than the file's " +
                                    std::to_string(fileSize) + " bytes can hold");
+    if (els.size() == 2 && els[0].name == "vertex" && face && face->faceList && !face->otherLists)
+        return checkBinaryFaces(in, path, fileSize, format == "binary_big_endian", *vert, *face);
     return okStatus();
 }
 

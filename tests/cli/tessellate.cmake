@@ -24,6 +24,8 @@ subdisp_cli_error(ply_more_faces "more_faces_than_declared\\.ply:15: data after 
 subdisp_cli_error(ply_face_short "face_short\\.ply:14: face declares 5 vertices but lists 4$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/face_short.ply)
 subdisp_cli_error(ply_unparsable_number "unparsable_number\\.ply:12: unparsable number 'abc'$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/unparsable_number.ply)
 subdisp_cli_error(off_huge_vertex_count "huge_vertex_count\\.off: truncated: header declares 2000000000 vertices and 1 faces but the file has 5 and 0$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/huge_vertex_count.off)
+subdisp_cli_error(ply_binary_face_count_negative "binary_face_count_negative\\.ply: face 0 declares -1 vertices$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary_face_count_negative.ply)
+subdisp_cli_error(ply_binary_face_count_huge "binary_face_count_huge\\.ply: face 0 declares 2000000000 vertices, more than the file's 235 bytes can hold$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary_face_count_huge.ply)
 subdisp_cli_error(ply_binary_huge_count "binary_huge_vertex_count\\.ply: header declares 2000000000 vertices and 1 faces, more than the file's 243 bytes can hold$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary_huge_vertex_count.ply)
 subdisp_cli_error(off_binary "binary\\.off:1: binary OFF is not supported" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary.off)
 subdisp_cli_error(unknown_format "x\\.stl: unknown mesh format .\\.stl. \\(expected \\.obj, \\.ply or \\.off\\)$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/x.stl)
