@@ -4,6 +4,7 @@
 #pragma once
 
 #include <charconv>
+#include <climits>
 #include <cstdlib>
 #include <string>
 #include <string_view>
@@ -34,6 +35,23 @@ inline bool parseInt(std::string_view t, long long& out) {
     if (*b == '+') ++b;
     auto r = std::from_chars(b, e, out);
     return r.ec == std::errc() && r.ptr == e;
+}
+
+// "WxH" (or "WXH"): two whole integers. A side of digits too large for long
+// long saturates, so that it is reported as out of range, not as malformed
+// (sscanf's %d wrapped 4294967456 around to 160).
+inline bool parseSize(std::string_view t, long long& w, long long& h) {
+    const size_t x = t.find_first_of("xX");
+    if (x == std::string_view::npos) return false;
+    auto side = [](std::string_view d, long long& v) {
+        if (parseInt(d, v)) return true;
+        const bool negative = !d.empty() && d[0] == '-';
+        if (!d.empty() && (d[0] == '+' || d[0] == '-')) d.remove_prefix(1);
+        if (d.empty() || d.find_first_not_of("0123456789") != std::string_view::npos) return false;
+        v = negative ? LLONG_MIN : LLONG_MAX;
+        return true;
+    };
+    return side(t.substr(0, x), w) && side(t.substr(x + 1), h);
 }
 
 }  // namespace subdisp

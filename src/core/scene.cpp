@@ -134,7 +134,9 @@ Result<Scene> loadScene(const std::string& path) {
         r.vec<3>(c, "eye", s.camera.eye, "camera.", -kMaxCameraCoordinate, kMaxCameraCoordinate);
         r.vec<3>(c, "target", s.camera.target, "camera.", -kMaxCameraCoordinate, kMaxCameraCoordinate);
         r.vec<3>(c, "up", s.camera.up, "camera.");
-        r.number(c, "fov", s.camera.fov, "camera.");
+        if (r.number(c, "fov", s.camera.fov, "camera.") && c.contains("fov") &&
+            !(s.camera.fov > 0.0 && s.camera.fov < 180.0))
+            r.fail("'camera.fov' is " + formatNumber(s.camera.fov) + ", outside (0, 180) degrees");
     }
     if (j.contains("render") && r.keys(j["render"], "render",
                                            {"size", "tolerance", "mode", "msaa", "max_rate", "parallax", "normal_map",

@@ -24,3 +24,7 @@ subdisp_cli_error(accuracy_dicing_zero "^subdisp: --dicing: 0 is outside \\[0.01
 add_test(NAME cli.accuracy_csv_quotes_names
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_csv.py ${SUBDISP_CLI}
                  ${SUBDISP_TEST_DATA}/suite/quoted_names.json ${CMAKE_BINARY_DIR}/cli_accuracy_quoted)
+# A negative sample count is an error (it used to skip the Hausdorff step
+# and write -1 into its columns).
+subdisp_cli_error(accuracy_hausdorff_samples_negative "--hausdorff-samples: Value -1 not in range 0 to 1000000000"
+                  ${SUBDISP_CLI} accuracy --scene ${SUBDISP_MODELS}/cube_plate.json --hausdorff-samples -1)

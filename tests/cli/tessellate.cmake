@@ -86,3 +86,15 @@ subdisp_cli_error(huge_coordinate "huge_coordinate\\.obj:3: vertex coordinate 1e
                   ${SUBDISP_CLI} tessellate --mesh ${BAD}/huge_coordinate.obj --uniform 1)
 subdisp_cli_error(all_holes "all_holes\\.obj: no face has a limit surface" ${SUBDISP_CLI} tessellate --mesh ${BAD}/all_holes.obj --uniform 1)
 subdisp_cli_error(scene_empty_mesh "scene_empty_mesh\\.json: no mesh: the scene's 'mesh' is empty" ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_empty_mesh.json)
+# --size sides beyond int: out of range, not wrapped around (sscanf's %d
+# made 4294967456 into 160).
+subdisp_cli_error(size_wraps "--size 4294967456x90 exceeds 16384$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --size 4294967456x90)
+subdisp_cli_error(size_beyond_long_long "--size 99999999999999999999x9 exceeds 16384$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --size 99999999999999999999x9)
+# A field of view out of range names the scene file (or the flag), in %g
+# (std::to_string printed 1e300 as 301 digits).
+subdisp_cli_error(scene_fov_huge "scene_fov_huge\\.json: 'camera\\.fov' is 1e\\+300, outside \\(0, 180\\) degrees$"
+                  ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_fov_huge.json)
+subdisp_cli_error(fov_huge "^subdisp: --fov 1e\\+30 is outside \\(0, 180\\) degrees$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --fov 1e30)

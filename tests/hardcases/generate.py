@@ -751,9 +751,9 @@ views = [
     {"name": "view_up_zero", "what": "up = 0", "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 0, 0],
      "expect": "error", "error": r"camera: up vector is zero"},
     {"name": "view_fov_0", "what": "field of view 0", "eye": [0, 0, 5], "target": [0, 0, 0], "fov": 0,
-     "expect": "error", "error": r"camera: field of view 0(\.0+)? is outside \(0, 180\) degrees"},
+     "expect": "error", "error": r"(camera: field of view|--fov) 0(\.0+)? is outside \(0, 180\) degrees"},
     {"name": "view_fov_180", "what": "field of view 180", "eye": [0, 0, 5], "target": [0, 0, 0], "fov": 180,
-     "expect": "error", "error": r"camera: field of view 180(\.0+)? is outside \(0, 180\) degrees"},
+     "expect": "error", "error": r"(camera: field of view|--fov) 180(\.0+)? is outside \(0, 180\) degrees"},
     {"name": "view_fov_tiny", "what": "field of view 1e-4 degrees", "eye": [0, 0, 5], "target": [0, 0, 0],
      "fov": 1e-4, "expect": "error", "error": r"camera: field of view 0\.0001\d* is degenerate \(use 0\.001\.\.179 degrees\)"},
 ]

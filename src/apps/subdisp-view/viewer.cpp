@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/image.h"
+#include "core/parse_number.h"
 #include "scene_edit.h"
 #include "viewer_impl.h"
 
@@ -256,12 +257,10 @@ int Viewer::setup() {
     glCreateQueries(GL_TIME_ELAPSED, static_cast<GLsizei>(queries_.size()), queries_.data());
     for (const std::string& d : args_.drops) drops_.push_back(d);
     if (!args_.resize.empty()) {
-        int w = 0, h = 0;
-        char x = 0, rest = 0;
-        if (std::sscanf(args_.resize.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
-            w <= 0 || h <= 0 || w > 16384 || h > 16384)
-            return fail("--resize '" + args_.resize + "' is not WxH (e.g. 640x360)");
-        resizeTo_ = {w, h};
+        long long w = 0, h = 0;
+        if (!parseSize(args_.resize, w, h) || w <= 0 || h <= 0 || w > 16384 || h > 16384)
+            return fail("--resize '" + args_.resize + "' is not WxH in 1..16384 (e.g. 640x360)");
+        resizeTo_ = {static_cast<int>(w), static_cast<int>(h)};
     }
     return 0;
 }

@@ -195,6 +195,7 @@ Runner addAccuracy(CLI::App& app) {
         ->check(finitePositive(1e12))
         ->capture_default_str();
     app.add_option("--hausdorff-samples", a->hausdorffSamples, "Random surface samples per Hausdorff direction (0 = skip)")
+        ->check(CLI::Range(int64_t(0), int64_t(1000000000)))
         ->capture_default_str();
     app.add_option("--tolerances", a->tolerances, "Adaptive tolerances in px")->delimiter(',')->check(finitePositive(1e6));
     app.add_option("--dicing", a->dicing, "Edge-length dicing rates in px (at least 0.01)")

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/parse_number.h"
+
 namespace subdisp::cli {
 
 std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv,
@@ -154,16 +156,15 @@ Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
     }
     if (c.fov) scene.camera.fov = *c.fov;
     if (!(scene.camera.fov > 0.0 && scene.camera.fov < 180.0))
-        return Error{"camera: field of view " + std::to_string(scene.camera.fov) + " is outside (0, 180) degrees"};
+        return Error{std::string(c.fov ? "--fov " : "camera: field of view ") + formatNumber(scene.camera.fov) +
+                     " is outside (0, 180) degrees"};
     if (!c.size.empty()) {
-        int w = 0, h = 0;
-        char x = 0, extra = 0;
-        if (std::sscanf(c.size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-            return Error{"--size '" + c.size + "' is not WxH (e.g. 1280x720)"};
+        long long w = 0, h = 0;
+        if (!parseSize(c.size, w, h)) return Error{"--size '" + c.size + "' is not WxH (e.g. 1280x720)"};
         if (w <= 0 || h <= 0) return Error{"--size " + c.size + " is empty"};
         if (w > 16384 || h > 16384) return Error{"--size " + c.size + " exceeds 16384"};
-        scene.width = w;
-        scene.height_px = h;
+        scene.width = static_cast<int>(w);
+        scene.height_px = static_cast<int>(h);
     }
     return scene;
 }
