@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <glm/geometric.hpp>
+
 #include "core/io_mesh.h"
+#include "core/scene.h"
 
 using namespace subdisp;
 
@@ -274,4 +277,19 @@ TEST(Ply, ListPropertyOnVerticesIsRefused) {
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().message.find("a list property on the vertex element is not supported"), std::string::npos)
         << r.error().message;
+}
+
+// A scene's light direction has a sense, not a size: a huge one is scaled
+// (it overflowed when normalised, and the light was lost from the image),
+// a zero one is an error.
+TEST(SceneFile, LightDirectionIsScaledOrRejected) {
+    auto big = loadScene(tempFile("light_big.json", R"({"mesh": "m.obj", "light": {"direction": [1e308, -1e308, 5e307]}})"));
+    ASSERT_TRUE(big.ok()) << big.error().message;
+    const glm::dvec3 d = glm::normalize(big->light.direction);
+    EXPECT_NEAR(d.x, 2 / 3.0, 1e-12);
+    EXPECT_NEAR(d.y, -2 / 3.0, 1e-12);
+    EXPECT_NEAR(d.z, 1 / 3.0, 1e-12);
+    auto zero = loadScene(tempFile("light_zero.json", R"({"mesh": "m.obj", "light": {"direction": [0, 0, 0]}})"));
+    ASSERT_FALSE(zero.ok());
+    EXPECT_NE(zero.error().message.find("'light.direction' is zero"), std::string::npos) << zero.error().message;
 }

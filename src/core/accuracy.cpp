@@ -11,6 +11,7 @@
 
 #include "core/order_stat.h"
 #include "core/param_space.h"
+#include "core/threads.h"
 #include "core/simd_dispatch.h"
 
 namespace subdisp {
@@ -368,7 +369,7 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
         if (keep && keep->capacity() - keep->size() > keep->size() / 8) keep->shrink_to_fit();
     };
 
-    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
+    const int threads = workerThreads(opts.threads);
     tbb::task_arena arena(threads);
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, faces->size(), 1), [&](const tbb::blocked_range<size_t>& r) {
@@ -447,7 +448,7 @@ ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, con
     };
     tbb::enumerable_thread_specific<Local> locals([&] { return Local(sd); });
     tbb::enumerable_thread_specific<Acc> accs;
-    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
+    const int threads = workerThreads(opts.threads);
     tbb::task_arena arena(threads);
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, nt, 256), [&](const tbb::blocked_range<size_t>& r) {

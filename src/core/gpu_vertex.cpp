@@ -9,6 +9,8 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
+#include "core/threads.h"
+
 namespace subdisp {
 
 PackedVertices packVertices(const TessMesh& m, int threads) {
@@ -24,7 +26,7 @@ PackedVertices packVertices(const TessMesh& m, int threads) {
     out.vertices.resize(nv);
     GpuVertex* const dst = out.vertices.data();
     constexpr size_t kGrain = 16384;
-    tbb::task_arena arena(threads > 0 ? threads : tbb::this_task_arena::max_concurrency());
+    tbb::task_arena arena(workerThreads(threads));
     arena.execute([&] {
         using Box = std::pair<glm::dvec3, glm::dvec3>;
         const Box box = tbb::parallel_reduce(

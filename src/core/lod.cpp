@@ -53,6 +53,7 @@
 #include <tbb/task_arena.h>
 
 #include "core/accuracy.h"
+#include "core/threads.h"
 
 namespace subdisp {
 
@@ -127,7 +128,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
     const double s0 = std::max(1.0, 16.0 * std::sqrt(tol));
     const double maxStep = disp.active() ? disp.map->maxTexelStep() : 0.0;
     const int texMax = disp.active() ? std::max(disp.map->width(), disp.map->height()) : 0;
-    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
+    const int threads = workerThreads(opts.threads);
     tbb::task_arena arena(threads);
 
     // ---- 1 + 2: visibility and initial rates, per face (parallel) ----

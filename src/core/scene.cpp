@@ -1,6 +1,7 @@
 #include "core/scene.h"
 #include "core/json_reader.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -117,7 +118,14 @@ Result<Scene> loadScene(const std::string& path) {
     if (j.contains("light") && r.keys(j["light"], "light", {"direction", "color", "intensity", "ambient", "point"})) {
         const json& l = j["light"];
         SceneLight& L = s.light;
-        r.vec<3>(l, "direction", L.direction, "light.");
+        if (r.vec<3>(l, "direction", L.direction, "light.") && l.contains("direction")) {
+            // A direction: only its sense matters. Zero has none (the light
+            // was lost from the image), and one of 1e308s overflows when
+            // normalised: scaled so that its largest component is 1.
+            const double m = std::max({std::abs(L.direction.x), std::abs(L.direction.y), std::abs(L.direction.z)});
+            if (m == 0) r.fail("'light.direction' is zero (it points toward the light)");
+            else L.direction /= m;
+        }
         r.vec<3>(l, "color", L.color, "light.", 0, kBright);
         r.number(l, "intensity", L.intensity, "light.", 0, kBright);
         r.vec<3>(l, "ambient", L.ambient, "light.", 0, kBright);

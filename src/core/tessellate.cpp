@@ -21,6 +21,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/threads.h"
+
 namespace subdisp {
 
 TessRates uniformRates(const Subdivision& sd, int rate) {
@@ -681,7 +683,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     I.points.commit();
     I.facetPool.commit();
 
-    int threads = opts.threads > 0 ? opts.threads : tbb::this_task_arena::max_concurrency();
+    const int threads = workerThreads(opts.threads);
     tbb::task_arena arena(threads);
     tbb::enumerable_thread_specific<int64_t> evaluated(0);
     tbb::enumerable_thread_specific<std::vector<int32_t>> slotBuf;

@@ -98,3 +98,10 @@ subdisp_cli_error(scene_fov_huge "scene_fov_huge\\.json: 'camera\\.fov' is 1e\\+
                   ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_fov_huge.json)
 subdisp_cli_error(fov_huge "^subdisp: --fov 1e\\+30 is outside \\(0, 180\\) degrees$"
                   ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --fov 1e30)
+subdisp_cli_error(scene_light_direction_zero "scene_light_direction_zero\\.json: 'light\\.direction' is zero \\(it points toward the light\\)$"
+                  ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_light_direction_zero.json)
+# More --threads than the machine runs at once: as many as it does, quietly
+# (TBB printed a two-line warning to stderr for each arena).
+add_test(NAME cli.threads_beyond_cores_quiet
+         COMMAND sh -c "err=$(\"$0\" tessellate --mesh \"$1\" --threads 64 --stats \"$2\" 2>&1 >/dev/null) && [ -z \"$err\" ] || { echo \"stderr: $err\"; exit 1; }"
+                 ${SUBDISP_CLI} ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj ${CMAKE_BINARY_DIR}/threads64.json)
