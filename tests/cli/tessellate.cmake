@@ -105,3 +105,9 @@ subdisp_cli_error(scene_light_direction_zero "scene_light_direction_zero\\.json:
 add_test(NAME cli.threads_beyond_cores_quiet
          COMMAND sh -c "err=$(\"$0\" tessellate --mesh \"$1\" --threads 64 --stats \"$2\" 2>&1 >/dev/null) && [ -z \"$err\" ] || { echo \"stderr: $err\"; exit 1; }"
                  ${SUBDISP_CLI} ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj ${CMAKE_BINARY_DIR}/threads64.json)
+# An output path given as "" is an error (it wrote nothing, silently).
+# (add_test directly: a function's ARGN drops empty arguments.)
+add_test(NAME cli.out_empty COMMAND ${EXPECT} 1 "^subdisp: --out: the path is empty \\(see --help\\)$" --
+         ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --out "")
+add_test(NAME cli.stats_empty COMMAND ${EXPECT} 1 "^subdisp: --stats: the path is empty \\(see --help\\)$" --
+         ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --stats "")

@@ -57,8 +57,10 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
     app.add_flag("--sync", a.sync,
                  "Scripted mode: every frame waits for the tessellation of its camera (to measure each camera "
                  "step; without it the worker skips cameras that are already outdated)");
-    app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel) as PNG");
-    app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits");
+    app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel) as PNG")
+        ->check(cli::nonEmpty());
+    app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits")
+        ->check(cli::nonEmpty());
     app.add_option("--screenshot-dir", a.screenshotDir, "Folder for screenshots taken with the P key (default .)");
     app.add_flag("--no-panel", a.noPanel, "Start with the panel and HUD hidden (H shows them)");
     app.add_option("--drop", a.drops, "Handle FILE as if dropped on the window in the first frame (mesh or height map)");

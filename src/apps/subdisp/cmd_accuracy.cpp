@@ -179,7 +179,7 @@ Runner addAccuracy(CLI::App& app) {
     app.add_option("--suite", a->suite, "Suite file: scenes x views (see benchmarks/accuracy_suite.json)");
     addSceneOptions(app, a->scene);
     addCameraOptions(app, a->camera);
-    app.add_option("--out", a->out, "Output directory for results.csv / results.json")->capture_default_str();
+    app.add_option("--out", a->out, "Output directory for results.csv / results.json")->check(nonEmpty())->capture_default_str();
     app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
     app.add_option("--reps", a->reps, "Repetitions per timing (median reported)")->check(CLI::Range(1, 100))->capture_default_str();
     app.add_option("--max-vertices", a->maxVertices, "Stop uniform levels beyond this many vertices")

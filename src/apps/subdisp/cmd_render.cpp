@@ -79,12 +79,14 @@ Runner addRender(CLI::App& app) {
                    "Parallax variant: offset (offset-limited), steep (linear search), pom (occlusion mapping: "
                    "linear search + secant refinement + self-shadowing). Default pom")
         ->check(CLI::IsMember({"offset", "steep", "pom"}));
-    app.add_option("--out", a->out, "Output picture: .png (8-bit sRGB) or .exr (linear float)")->required();
+    app.add_option("--out", a->out, "Output picture: .png (8-bit sRGB) or .exr (linear float)")->required()->check(nonEmpty());
     app.add_option("--msaa", a->msaa, "Multisample anti-aliasing samples (1 = off; default: scene, else 4)")
         ->check(CLI::Range(1, 64));
     app.add_option("--depth", a->depth,
-                   "Also write view-space depth (object units along the view axis; 0 = background) as .exr");
-    app.add_option("--mask", a->mask, "Also write the coverage mask (255 = surface; MSAA gives fractions) as .png");
+                   "Also write view-space depth (object units along the view axis; 0 = background) as .exr")
+        ->check(nonEmpty());
+    app.add_option("--mask", a->mask, "Also write the coverage mask (255 = surface; MSAA gives fractions) as .png")
+        ->check(nonEmpty());
     app.add_option("--normal-map", a->normalMap,
                    "Normal map on top of the surface's own normal: auto (on in normal mode only), on, off")
         ->check(CLI::IsMember({"auto", "on", "off"}));
@@ -101,7 +103,7 @@ Runner addRender(CLI::App& app) {
         ->check(CLI::Range(1, 4096));
     app.add_option("--exposure", a->exposure, "Multiplies the linear colour before encoding (default 1)")
         ->check(finitePositive(1e6));
-    app.add_option("--stats", a->stats, "Write timings and counts as JSON");
+    app.add_option("--stats", a->stats, "Write timings and counts as JSON")->check(nonEmpty());
     app.add_option("--backend", a->backend,
                    "cpu: subdisp's adaptive tessellation (default); gpu: hardware tessellation of OpenSubdiv's\n"
                    "GLSL patches with screen-space factors, displaced in the evaluation shader (modes\n"

@@ -185,7 +185,7 @@ Runner addSilhouette(CLI::App& app) {
                    "adaptive rule's patch level, at least 2048 patches)")
         ->check(CLI::Range(0, 4));
     app.add_option("--msaa", a->msaa, "MSAA samples (default: the scene's, else 4)")->check(CLI::Range(1, 64));
-    app.add_option("--out", a->out, "Output directory")->capture_default_str();
+    app.add_option("--out", a->out, "Output directory")->check(nonEmpty())->capture_default_str();
 
     return [a]() -> int {
         auto t0 = Clock::now();

@@ -39,8 +39,8 @@ Runner addTessellate(CLI::App& app) {
     app.add_option("--uniform", a->uniform,
                    "Uniform tessellation instead of adaptive: every edge and inner rate is 2^L")
         ->check(CLI::Range(0, 10));
-    app.add_option("--out", a->out, "Write the tessellation (.ply binary little-endian, or .obj)");
-    app.add_option("--stats", a->stats, "Write statistics as JSON");
+    app.add_option("--out", a->out, "Write the tessellation (.ply binary little-endian, or .obj)")->check(nonEmpty());
+    app.add_option("--stats", a->stats, "Write statistics as JSON")->check(nonEmpty());
     return [a, &app]() -> int {
         if (a->uniform >= 0)
             for (const char* flag : {"--max-rate", "--cull", "--patch-level", "--silhouette-factor"})

@@ -55,6 +55,11 @@ CLI::Validator finitePositive(double hi) {
     });
 }
 
+CLI::Validator nonEmpty() {
+    return CLI::Validator([](std::string& s) { return s.empty() ? std::string("the path is empty") : std::string(); },
+                          "PATH");
+}
+
 std::string& currentInput() {
     static std::string input;
     return input;

@@ -54,6 +54,7 @@ LodOptions lodOptions(const LodArgs& a, const Scene& scene);
 CLI::Validator finiteNumber();                  // any finite value
 CLI::Validator finiteRange(double lo, double hi);  // lo <= x <= hi
 CLI::Validator finitePositive(double hi = 1e30);   // 0 < x <= hi
+CLI::Validator nonEmpty();                        // an output path given as "" (it wrote nothing, silently)
 
 // The input the running command reads (the mesh, else the scene or suite
 // file), for messages about failures that have no file of their own (out
