@@ -682,6 +682,38 @@ TEST(Tessellate, RatesTooLargeToIndexThrowBeforeAllocating) {
     EXPECT_EQ(0, std::memcmp(ok.P.data(), fresh.P.data(), ok.P.size() * sizeof(ok.P[0])));
 }
 
+// Rates whose output would not fit in memory throw before anything is
+// allocated (the kernel killed the process part way: `render --tolerance
+// 1e-30 --max-rate 4096`), with the bytes they need, and leave a Tessellator
+// as it was. TessOptions::memoryLimitBytes stands for a small machine.
+TEST(Tessellate, RatesTooLargeForMemoryThrowBeforeAllocating) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_cube.obj");
+    auto sd = test::makeSubdivision(m);
+    ASSERT_TRUE(sd);
+    TessOptions small;
+    small.memoryLimitBytes = uint64_t(1) << 20;
+    const TessRates big = uniformRates(*sd, 64);  // 6 quads: about 25,000 vertices, 2.2 MiB of output
+    try {
+        (void)tessellate(*sd, big, Displacement{}, small);
+        FAIL() << "no exception";
+    } catch (const TessellationTooLarge& e) {
+        EXPECT_NE(std::string(e.what()).find("more than the 0.0 GiB of memory allowed"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(" triangles need "), std::string::npos) << e.what();
+    }
+    // Within the limit, and with the machine's limit, the same rates work.
+    EXPECT_GT(tessellate(*sd, uniformRates(*sd, 8), Displacement{}, small).numVertices(), 0u);
+    // (the closed cube's welded positions: 6 interiors, 12 edges, 8 corners)
+    EXPECT_EQ(tessellate(*sd, big, Displacement{}).numPositions, 6 * 63 * 63 + 12 * 63 + 8);
+    // A Tessellator that threw runs on exactly.
+    Tessellator t(*sd, Displacement{});
+    (void)t.run(uniformRates(*sd, 2), small);
+    EXPECT_THROW(t.run(big, small), TessellationTooLarge);
+    const TessMesh& ok = t.run(uniformRates(*sd, 3), small);
+    const TessMesh fresh = tessellate(*sd, uniformRates(*sd, 3), Displacement{});
+    EXPECT_EQ(ok.indices, fresh.indices);
+    EXPECT_EQ(0, std::memcmp(ok.P.data(), fresh.P.data(), ok.P.size() * sizeof(ok.P[0])));
+}
+
 // Shared tessellation patterns (one per parameterization and set of rates,
 // kept across runs) give the bits of one pattern per face: for any sequence
 // of rates, with every new pattern kept, with a budget that only some fit

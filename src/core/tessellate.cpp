@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <new>
@@ -13,6 +15,8 @@
 #include <string>
 #include <type_traits>
 #include <unordered_map>
+
+#include <unistd.h>
 
 #include <glm/geometric.hpp>
 #include <opensubdiv/bfr/tessellation.h>
@@ -526,6 +530,29 @@ struct Tessellator::Impl {
     }
 };
 
+namespace {
+// Physical memory, or the cgroup (v2) limit where lower; 0 if unknown.
+uint64_t machineMemoryBytes() {
+    static const uint64_t bytes = [] {
+        uint64_t m = 0;
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGE_SIZE)
+        const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+        if (pages > 0 && page > 0) m = static_cast<uint64_t>(pages) * static_cast<uint64_t>(page);
+#endif
+        std::ifstream cg("/sys/fs/cgroup/memory.max");
+        unsigned long long limit = 0;
+        if (cg >> limit && limit > 0 && (m == 0 || limit < m)) m = limit;  // "max" reads as no number
+        return m;
+    }();
+    return bytes;
+}
+std::string gib(double bytes) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f GiB", bytes / double(uint64_t(1) << 30));
+    return b;
+}
+}  // namespace
+
 TessellationTooLarge::TessellationTooLarge(int64_t vertices, int64_t triangles)
     : std::length_error("tessellation too large: about " + std::to_string(vertices) + " vertices and " +
                         std::to_string(triangles) + " triangles, more than the " + std::to_string(kMaxTessVertices) +
@@ -661,6 +688,23 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         throw TessellationTooLarge("tessellation too large for the incremental cache: about " +
                                    std::to_string(vertexBound) + " points and " + std::to_string(triangleSum) +
                                    " triangles on top of what it holds exceed its 2^32 items (lower the rates)");
+    // The output streams and indices (and, incremental, the cached points)
+    // must fit in memory: past it the kernel kills the process part way.
+    {
+        // (By default half the machine's: the error measurement keeps about as
+        // much again per vertex, and the writers need their buffers.)
+        const uint64_t limit = opts.memoryLimitBytes ? opts.memoryLimitBytes : machineMemoryBytes() / 2;
+        constexpr double kStreamBytes = sizeof(glm::dvec3) + sizeof(glm::vec3) + sizeof(glm::vec4) + 3 * sizeof(glm::vec2) +
+                                        3 * sizeof(int32_t);
+        const double need = static_cast<double>(vertexBound) * (kStreamBytes + (I.oneShot ? 0.0 : sizeof(VertexData))) +
+                            static_cast<double>(triangleSum) * 3 * sizeof(uint32_t);
+        if (limit > 0 && need > static_cast<double>(limit))
+            throw TessellationTooLarge("tessellation too large: about " + std::to_string(vertexBound) + " vertices and " +
+                                       std::to_string(triangleSum) + " triangles need " + gib(need) + ", more than the " +
+                                       gib(static_cast<double>(limit)) + " of memory " +
+                                       (opts.memoryLimitBytes ? "allowed" : "allowed (half of this machine's)") +
+                                       " (lower the rates)");
+    }
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;
         auto fe = L.GetFaceEdges(f);

@@ -86,6 +86,12 @@ struct TessOptions {
     // The same mesh either way.
     bool patterns = true;
     size_t patternBudgetBytes = size_t(16) << 20;
+    // The most memory a run's output and cache may take (0 = half of this
+    // machine's: its physical memory, or its cgroup's limit where that is
+    // lower; the measurement and the writers need the rest). Rates
+    // that need more throw TessellationTooLarge before anything is placed or
+    // allocated, instead of the kernel killing the process part way.
+    uint64_t memoryLimitBytes = 0;
 };
 
 struct TessStats {
