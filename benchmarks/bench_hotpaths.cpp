@@ -85,8 +85,7 @@ Fixture& fixture() {
     return *f;
 }
 
-constexpr double kBytesPerVertex = sizeof(glm::dvec3) + sizeof(glm::vec3) + sizeof(glm::vec4) + sizeof(glm::vec2) +
-                                   8 /*uvScale*/ + 4 /*face*/ + 8 /*param*/ + 4 /*posId*/ + 4 /*offset*/;
+constexpr double kBytesPerVertex = TessMesh::kBytesPerVertex;
 
 void BfrEvaluateNaive(benchmark::State& state) {
     Fixture& fx = fixture();

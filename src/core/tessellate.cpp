@@ -694,9 +694,8 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         // (By default half the machine's: the error measurement keeps about as
         // much again per vertex, and the writers need their buffers.)
         const uint64_t limit = opts.memoryLimitBytes ? opts.memoryLimitBytes : machineMemoryBytes() / 2;
-        constexpr double kStreamBytes = sizeof(glm::dvec3) + sizeof(glm::vec3) + sizeof(glm::vec4) + 3 * sizeof(glm::vec2) +
-                                        3 * sizeof(int32_t);
-        const double need = static_cast<double>(vertexBound) * (kStreamBytes + (I.oneShot ? 0.0 : sizeof(VertexData))) +
+        const double need = static_cast<double>(vertexBound) *
+                                (TessMesh::kBytesPerVertex + (I.oneShot ? 0.0 : sizeof(VertexData))) +
                             static_cast<double>(triangleSum) * 3 * sizeof(uint32_t);
         if (limit > 0 && need > static_cast<double>(limit))
             throw TessellationTooLarge("tessellation too large: about " + std::to_string(vertexBound) + " vertices and " +

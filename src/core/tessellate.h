@@ -68,6 +68,10 @@ struct TessMesh {
 
     size_t numVertices() const { return P.size(); }
     size_t numTriangles() const { return indices.size() / 3; }
+    // Bytes of the per-vertex streams above (P through offset), per vertex;
+    // the indices are 12 B per triangle besides.
+    static constexpr size_t kBytesPerVertex = sizeof(glm::dvec3) + sizeof(glm::vec3) + sizeof(glm::vec4) +
+                                              3 * sizeof(glm::vec2) + 2 * sizeof(int32_t) + sizeof(float);
 };
 
 struct TessOptions {
