@@ -52,6 +52,22 @@ TEST(Obj, PositionOnlyAndNormalOnlyForms) {
     EXPECT_TRUE(m.uvs.empty());
 }
 
+// Normal indices are not used, but one that points to no "vn" line is a
+// broken file, reported like a vertex index (it was accepted silently);
+// forward references to later "vn" lines stay legal.
+TEST(Obj, NormalIndicesAreRangeChecked) {
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 1 1 0\n";
+    EXPECT_EQ(parseErr(tri + "f 1//1 2//1 3//1\n"), "test.obj:4: normal index 1 out of range (0 defined)");
+    EXPECT_EQ(parseErr(tri + "vn 0 0 1\nf 1//1 2//2 3//1\nf 1//3 2//1 3//1\n"),
+              "test.obj:6: normal index 3 out of range (1 defined)");
+    EXPECT_EQ(parseErr(tri + "vn 0 0 1\nf 1//0 2//1 3//1\n"),
+              "test.obj:5: normal index 0 is invalid (OBJ indices start at 1)");
+    EXPECT_EQ(parseErr(tri + "vn 0 0 1\nf 1//-2 2//1 3//1\n"),
+              "test.obj:5: relative normal index -2 points before the first normal (only 1 defined)");
+    EXPECT_EQ(parseErr(tri + "vn 0 0 1\nf 1//x 2//1 3//1\n"), "test.obj:5: unparsable normal index 'x'");
+    EXPECT_EQ(parseOk(tri + "f 1//2 2//1 3//2\nvn 0 0 1\nvn 0 0 1\n").numFaces(), 1);
+}
+
 TEST(Obj, NgonsCommentsContinuationAndToleratedStatements) {
     ControlMesh m = parseOk(
         "# comment\nmtllib x.mtl\no thing\ng group\ns 1\nusemtl m\n"

@@ -110,7 +110,11 @@ private:
         if (kw == "vt") return parseTexCoord(c, lineNo);
         if (kw == "f" || kw == "fo") return parseFace(c, lineNo);
         if (kw == "t") return parseTag(c, lineNo);
-        if (kw == "vn" || kw == "vp" || kw == "o" || kw == "g" || kw == "s" || kw == "usemtl" ||
+        if (kw == "vn") {
+            ++normals_;  // the values are not used; faces' normal indices are range-checked
+            return true;
+        }
+        if (kw == "vp" || kw == "o" || kw == "g" || kw == "s" || kw == "usemtl" ||
             kw == "mtllib" || kw == "l" || kw == "p" || kw == "mg" || kw == "cstype" ||
             kw == "deg" || kw == "bmat" || kw == "step" || kw == "curv" || kw == "curv2" ||
             kw == "surf" || kw == "parm" || kw == "trim" || kw == "hole" || kw == "scrv" ||
@@ -203,10 +207,18 @@ private:
                     ++withUV;
                 }
                 if (s2 != std::string_view::npos) {
+                    // Normals are not used (subdisp computes the limit
+                    // surface's), but an index to no "vn" line is a broken
+                    // file, as for vertices and texture coordinates.
                     std::string_view tn = rest.substr(s2 + 1);
-                    long long dummy;
-                    if (!tn.empty() && !parseInt(tn, dummy))
-                        return fail(lineNo, "unparsable normal index " + quoted(tn));
+                    int32_t ni;
+                    if (!tn.empty()) {
+                        if (!resolve(tn, normals_, lineNo, "normal", ni)) return false;
+                        if (ni >= maxNormalRef_) {
+                            maxNormalRef_ = ni + 1;
+                            maxNormalLine_ = lineNo;
+                        }
+                    }
                 }
             }
             m.faceVerts.push_back(vi);
@@ -336,6 +348,9 @@ private:
                                                     " out of range (" + std::to_string(m.uvs.size()) + " defined)");
             }
         }
+        if (maxNormalRef_ > static_cast<int64_t>(normals_))
+            return fail(maxNormalLine_, "normal index " + std::to_string(maxNormalRef_) + " out of range (" +
+                                            std::to_string(normals_) + " defined)");
         for (auto [v, line] : tagVertexRefs_)
             if (v >= m.numVertices())
                 return fail(line, "tag vertex index " + std::to_string(v) + " out of range (0-based, " +
@@ -367,6 +382,9 @@ private:
     std::vector<std::pair<int32_t, int>> tagVertexRefs_;
     std::vector<int> holeLines_, creaseLines_;
     int firstFaceHasUV_ = -1;
+    size_t normals_ = 0;                        // "vn" lines
+    int64_t maxNormalRef_ = 0;                  // the largest normal index a face gives (1-based)
+    int maxNormalLine_ = 0;                     // ... on this line
     int unknownWarned_ = 0;
 };
 
