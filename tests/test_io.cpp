@@ -309,3 +309,20 @@ TEST(SceneFile, LightDirectionIsScaledOrRejected) {
     ASSERT_FALSE(zero.ok());
     EXPECT_NE(zero.error().message.find("'light.direction' is zero"), std::string::npos) << zero.error().message;
 }
+
+// A key given twice in one object is an error naming where (the last one
+// used to win silently); the same key in two objects, or in two elements of
+// an array, is not a duplicate.
+TEST(SceneFile, DuplicateKeysAreRefused) {
+    auto top = loadScene(tempFile("dup_top.json", R"({"mesh": "m.obj", "tolerance": 1, "tolerance": 0.25})"));
+    ASSERT_FALSE(top.ok());
+    EXPECT_NE(top.error().message.find("dup_top.json: duplicate key 'tolerance'"), std::string::npos) << top.error().message;
+    auto nested = loadScene(tempFile("dup_nested.json", R"({"mesh": "m.obj", "camera": {"fov": 40, "eye": [0, 0, 3], "fov": 50}})"));
+    ASSERT_FALSE(nested.ok());
+    EXPECT_NE(nested.error().message.find("duplicate key 'camera.fov'"), std::string::npos) << nested.error().message;
+    auto inArray = loadScene(tempFile("dup_array.json", R"({"mesh": "m.obj", "x": [1, {"a": 1}, [2], {"b": 1, "b": 2}]})"));
+    ASSERT_FALSE(inArray.ok());
+    EXPECT_NE(inArray.error().message.find("duplicate key 'x[3].b'"), std::string::npos) << inArray.error().message;
+    auto distinct = loadScene(tempFile("dup_none.json", R"({"mesh": "m.obj", "camera": {"fov": 40}, "light": {"direction": [0, 0, 1]}})"));
+    EXPECT_TRUE(distinct.ok()) << distinct.error().message;
+}

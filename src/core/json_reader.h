@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
@@ -25,12 +26,69 @@ namespace subdisp {
 // beyond double (1e999), "[json.exception.out_of_range.406] number overflow
 // parsing '1e999'" -- not a parse_error (found by tests/fuzz/fuzz_scene):
 // either becomes "FILE: invalid JSON: ..." without the bracketed prefix.
+//
+// A key given twice in one object is refused ("FILE: duplicate key
+// 'camera.fov'"): nlohmann keeps the last, so a scene with two "tolerance"
+// lines ran with the second and said nothing.
+namespace detail {
+class DuplicateKeyCheck {
+public:
+    struct Found {
+        std::string path;  // 'scenes[1].views[0].fov'
+    };
+    bool operator()(int, nlohmann::json::parse_event_t e, nlohmann::json& parsed) {
+        using E = nlohmann::json::parse_event_t;
+        switch (e) {
+        case E::object_start:
+        case E::array_start: stack_.push_back({e == E::array_start, childPath(), {}, {}, 0}); break;
+        case E::key: {
+            Frame& f = stack_.back();
+            f.key = parsed.get<std::string>();
+            if (!f.keys.insert(f.key).second) throw Found{childPath()};
+            break;
+        }
+        case E::object_end:
+        case E::array_end:
+            stack_.pop_back();
+            elementDone();
+            break;
+        case E::value: elementDone(); break;
+        }
+        return true;
+    }
+
+private:
+    struct Frame {
+        bool array;
+        std::string path;
+        std::set<std::string> keys;  // an object's keys so far
+        std::string key;             // ... and the last one
+        size_t count;                // an array's elements so far
+    };
+    std::string childPath() const {
+        if (stack_.empty()) return {};
+        const Frame& f = stack_.back();
+        if (f.array) return f.path + "[" + std::to_string(f.count) + "]";
+        return f.path.empty() ? f.key : f.path + "." + f.key;
+    }
+    void elementDone() {
+        if (!stack_.empty() && stack_.back().array) ++stack_.back().count;
+    }
+    std::vector<Frame> stack_;
+};
+}  // namespace detail
+
 inline Result<nlohmann::json> parseJsonFile(const std::string& path) {
     if (Status s = checkInputFile(path); !s) return s.error();
     std::ifstream in(path);
     if (!in) return makeError(path, "cannot open file");
+    detail::DuplicateKeyCheck check;
     try {
-        return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+        return nlohmann::json::parse(
+            in, [&check](int depth, nlohmann::json::parse_event_t e, nlohmann::json& j) { return check(depth, e, j); },
+            true, /*ignore_comments=*/true);
+    } catch (const detail::DuplicateKeyCheck::Found& d) {
+        return makeError(path, "duplicate key '" + d.path + "'");
     } catch (const nlohmann::json::exception& e) {
         std::string w = e.what();
         size_t p = w.find("] ");
