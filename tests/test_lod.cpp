@@ -3,6 +3,7 @@
 // results are deterministic.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <random>
 #include <span>
@@ -537,4 +538,46 @@ TEST(Lod, ReportedFaceErrorsAreThoseOfTheReturnedMesh) {
             EXPECT_GT(compared, 100);
             EXPECT_EQ(stale, 0) << "of " << compared << " faces";
         }
+}
+
+// A refinement whose next rates would not fit in LodOptions::memoryLimitBytes
+// stops there, with the rates undone: the mesh is the one-shot tessellation
+// of the returned rates, within the limit, and its reported errors are its
+// own (the rule used to pass the Tessellator's check on its meshes alone and
+// be killed by the kernel, its sample errors taking as much again).
+TEST(Lod, MemoryLimitStopsTheRefinementWithConsistentResults) {
+    LodRun r = prepare(models()[0], models()[0].views[0]);
+    const Displacement disp = r.ps.displacement();
+    LodOptions o = lod(0.25);
+    const AdaptiveResult full = tessellateAdaptive(*r.sd, disp, r.cam, o);
+    EXPECT_FALSE(full.lod.memoryLimited);
+    EXPECT_TRUE(memoryLimitWarning(full, o.tolerancePx).empty());
+    // What the rule's check counts for a mesh (tessellate.cpp, lod.cpp): the
+    // streams, 1.5 times the cached points and facets, the sample errors.
+    auto need = [](const TessMesh& m) {
+        return m.numVertices() * (TessMesh::kBytesPerVertex + 1.5 * 88) +
+               m.numTriangles() * (2.5 * 12 + measureBytesPerTriangle());
+    };
+    o.memoryLimitBytes = static_cast<uint64_t>(need(full.mesh) / 4);
+    const AdaptiveResult cut = tessellateAdaptive(*r.sd, disp, r.cam, o);
+    ASSERT_TRUE(cut.lod.memoryLimited);
+    EXPECT_NE(cut.lod.memoryMessage.find("of memory allowed"), std::string::npos) << cut.lod.memoryMessage;
+    const std::string w = memoryLimitWarning(cut, o.tolerancePx);
+    EXPECT_EQ(w.rfind("refinement stopped at " + std::to_string(cut.mesh.numVertices()) + " vertices, short of the 0.25 px", 0), 0u) << w;
+    EXPECT_GT(cut.mesh.numVertices(), 0u);
+    EXPECT_LT(cut.mesh.numVertices(), full.mesh.numVertices());
+    EXPECT_LE(need(cut.mesh), static_cast<double>(o.memoryLimitBytes));
+    // The mesh is that of the rates returned.
+    const TessMesh fresh = tessellate(*r.sd, cut.rates, disp);
+    ASSERT_EQ(fresh.numVertices(), cut.mesh.numVertices());
+    EXPECT_EQ(fresh.indices, cut.mesh.indices);
+    EXPECT_EQ(0, std::memcmp(fresh.P.data(), cut.mesh.P.data(), fresh.P.size() * sizeof(fresh.P[0])));
+    // ... and the errors reported are that mesh's.
+    std::vector<float> faceMax;
+    const ErrorStats e = measureError(*r.sd, disp, r.cam, cut.mesh, cut.rates, MeasureOptions{}, &faceMax);
+    EXPECT_EQ(e.maxPx, cut.error.maxPx);
+    int stale = 0;
+    for (size_t f = 0; f < faceMax.size(); ++f) stale += !cut.faceCulled[f] && cut.faceErrorPx[f] != faceMax[f];
+    EXPECT_EQ(stale, 0);
+    EXPECT_GT(cut.error.maxPx, o.tolerancePx);  // it stopped short
 }

@@ -55,6 +55,14 @@ struct MeasureOptions {
     bool batch = true;
 };
 
+// Bytes a measurement keeps per triangle at least: the error of each sample
+// of a subdivision-minSubdiv triangle (4 B; for the p99), and a seam flag
+// per vertex. For memory budgets (TessOptions::callerBytesPerTriangle).
+inline double measureBytesPerTriangle(const MeasureOptions& mo = {}) {
+    const int m = mo.minSubdiv;
+    return 4.0 * (m + 1) * (m + 2) / 2 + 1;
+}
+
 // Per-vertex flag: the vertex shares its position with a vertex whose UV
 // gives a different height (a discontinuous seam; see above). Without
 // displacement no vertex is flagged.

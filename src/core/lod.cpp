@@ -257,6 +257,11 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         if (visible[f]) dirty.push_back(f);
     TessOptions to;
     to.threads = opts.threads;
+    to.memoryLimitBytes = opts.memoryLimitBytes;
+    // The verify measurement keeps every sample's error (for the p99): at
+    // least measureBytesPerTriangle(), more where the last verify pass kept
+    // more.
+    to.callerBytesPerTriangle = measureBytesPerTriangle();
     double tessMs = 0, measureMs = 0;
 
     // One Tessellator across the passes: faces whose rates a pass did not
@@ -267,6 +272,20 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         TessStats ts;
         cur = &tessellator.run(R.rates, to, &ts);
         tessMs += ts.milliseconds;
+    };
+    // A raise pass's rates that would not fit in memory are undone (the
+    // Tessellator is as it was before the call, `cur` its last mesh) and
+    // the refinement ends there; false then.
+    auto tryRetessellate = [&](TessRates&& before) {
+        try {
+            retessellate();
+            return true;
+        } catch (const TessellationTooLarge& e) {
+            R.rates = std::move(before);
+            R.lod.memoryLimited = true;
+            R.lod.memoryMessage = e.detail;
+            return false;
+        }
     };
     static const bool trace = std::getenv("SUBDISP_LOD_TRACE") != nullptr;
     auto measure = [&](bool full, double target) {
@@ -282,6 +301,12 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         std::vector<uint8_t> seam = seamVertices(*cur, disp);
         measureFaces(sd, disp, cam, *cur, R.rates, seam, mo, &dirty, faceErr, edgeOff, edgeErr,
                      full ? &faceSamples : nullptr);
+        if (full && cur->numTriangles() > 0) {
+            size_t kept = 0;
+            for (const std::vector<float>& v : faceSamples) kept += v.size();
+            to.callerBytesPerTriangle = std::max(to.callerBytesPerTriangle,
+                                                 4.0 * static_cast<double>(kept) / cur->numTriangles() + 1);
+        }
         const double ms = msSince(t0);
         measureMs += ms;
         if (trace) {
@@ -340,10 +365,11 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         const double estTarget = 0.9 * tol;
         measure(false, estTarget);
         for (int it = 0; it < opts.maxIterations; ++it) {
+            TessRates before = R.rates;
             dirty = raise(estTarget, false);
             if (dirty.empty()) break;
+            if (!tryRetessellate(std::move(before))) break;
             ++R.lod.iterations;
-            retessellate();
             // The verify pass measures every visible face again: the estimate
             // of the last allowed raise would go unread (the preview keeps it:
             // its per-face errors are what the viewer's error overlay shows).
@@ -356,11 +382,12 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         for (int f = 0; f < nF; ++f)
             if (visible[f]) dirty.push_back(f);
         measure(true, tol);
-        for (int it = 0; it < opts.maxIterations; ++it) {
+        for (int it = 0; it < opts.maxIterations && !R.lod.memoryLimited; ++it) {
+            TessRates before = R.rates;
             std::vector<int> changed = raise(tol, true);
             if (changed.empty()) break;
+            if (!tryRetessellate(std::move(before))) break;
             ++R.lod.iterations;
-            retessellate();
             dirty = changed;
             measure(true, tol);
         }
@@ -384,6 +411,14 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
     R.lod.tessellateMs = tessMs;
     R.lod.measureMs = measureMs;
     return R;
+}
+
+std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx) {
+    if (!r.lod.memoryLimited) return {};
+    char head[160];
+    std::snprintf(head, sizeof head, "refinement stopped at %zu vertices, short of the %g px tolerance: its next pass's ",
+                  r.mesh.numVertices(), tolerancePx);
+    return head + r.lod.memoryMessage + " (raise --tolerance, or lower --max-rate or the height scale)";
 }
 
 }  // namespace subdisp

@@ -39,6 +39,12 @@ struct LodOptions {
     // tolerancePx * silhouetteFactor: there an error moves coverage, not
     // just shading. 1 = no special treatment.
     double silhouetteFactor = 0.5;
+    // The most memory the rule may use for its meshes, cache and sample
+    // errors (0 = half of this machine's; TessOptions::memoryLimitBytes). A
+    // raise pass whose rates would need more is undone and the refinement
+    // stops there (LodStats::memoryLimited), short of the tolerance rather
+    // than killed by the kernel part way.
+    uint64_t memoryLimitBytes = 0;
 };
 
 struct ErrorStats {
@@ -54,6 +60,10 @@ struct LodStats {
     int facesCulledFrustum = 0, facesCulledBackfacing = 0;
     int facesAtMaxRate = 0;   // where the tolerance cannot be promised
     int iterations = 0;       // refinement passes that raised rates
+    // The refinement stopped because its next rates would not fit in
+    // LodOptions::memoryLimitBytes; memoryMessage says what they needed.
+    bool memoryLimited = false;
+    std::string memoryMessage;
     double rateMs = 0, tessellateMs = 0, measureMs = 0;
 };
 
@@ -68,5 +78,10 @@ struct AdaptiveResult {
 
 AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& disp, const Camera& cam,
                                   const LodOptions& opts);
+
+// One line for a result whose refinement LodStats::memoryLimited stopped
+// ("refinement stopped at N vertices, short of the 1 px tolerance: ..."),
+// empty otherwise.
+std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx);
 
 }  // namespace subdisp

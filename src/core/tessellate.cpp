@@ -554,9 +554,9 @@ std::string gib(double bytes) {
 }  // namespace
 
 TessellationTooLarge::TessellationTooLarge(int64_t vertices, int64_t triangles)
-    : std::length_error("tessellation too large: about " + std::to_string(vertices) + " vertices and " +
-                        std::to_string(triangles) + " triangles, more than the " + std::to_string(kMaxTessVertices) +
-                        " a mesh can index (lower the rates)") {}
+    : TessellationTooLarge("about " + std::to_string(vertices) + " vertices and " + std::to_string(triangles) +
+                               " triangles, more than the " + std::to_string(kMaxTessVertices) + " a mesh can index",
+                           vertices, triangles) {}
 
 Tessellator::Tessellator(const Subdivision& sd, const Displacement& disp) : impl_(std::make_unique<Impl>(sd, disp)) {}
 Tessellator::~Tessellator() = default;
@@ -682,27 +682,28 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     // The cache's pools have 32-bit offsets: what this run may place there
     // (at most every point and facet anew) must fit too, checked before the
     // first place() so that a throw leaves the pools as they were.
+    auto tooLarge = [&](const std::string& detail) { return TessellationTooLarge(detail, vertexBound, triangleSum); };
     if (!I.oneShot &&
         (I.points.used + static_cast<uint64_t>(vertexBound) > UINT32_MAX ||
          I.facetPool.used + 3 * static_cast<uint64_t>(triangleSum) > UINT32_MAX))
-        throw TessellationTooLarge("tessellation too large for the incremental cache: about " +
-                                   std::to_string(vertexBound) + " points and " + std::to_string(triangleSum) +
-                                   " triangles on top of what it holds exceed its 2^32 items (lower the rates)");
+        throw tooLarge("about " + std::to_string(vertexBound) + " points and " + std::to_string(triangleSum) +
+                       " triangles on top of what the incremental cache holds exceed its 2^32 items");
     // The output streams and indices (and, incremental, the cached points)
     // must fit in memory: past it the kernel kills the process part way.
     {
         // (By default half the machine's: the error measurement keeps about as
         // much again per vertex, and the writers need their buffers.)
+        // An incremental run's pools hold up to 1.5 times what is live
+        // (compact() runs once a third is abandoned), points and facets.
         const uint64_t limit = opts.memoryLimitBytes ? opts.memoryLimitBytes : machineMemoryBytes() / 2;
-        const double need = static_cast<double>(vertexBound) *
-                                (TessMesh::kBytesPerVertex + (I.oneShot ? 0.0 : sizeof(VertexData))) +
-                            static_cast<double>(triangleSum) * 3 * sizeof(uint32_t);
+        const double cache = I.oneShot ? 0.0 : 1.5;
+        const double need =
+            static_cast<double>(vertexBound) * (TessMesh::kBytesPerVertex + cache * sizeof(VertexData)) +
+            static_cast<double>(triangleSum) * ((1 + cache) * 3 * sizeof(uint32_t) + opts.callerBytesPerTriangle);
         if (limit > 0 && need > static_cast<double>(limit))
-            throw TessellationTooLarge("tessellation too large: about " + std::to_string(vertexBound) + " vertices and " +
-                                       std::to_string(triangleSum) + " triangles need " + gib(need) + ", more than the " +
-                                       gib(static_cast<double>(limit)) + " of memory " +
-                                       (opts.memoryLimitBytes ? "allowed" : "allowed (half of this machine's)") +
-                                       " (lower the rates)");
+            throw tooLarge("about " + std::to_string(vertexBound) + " vertices and " + std::to_string(triangleSum) +
+                           " triangles need " + gib(need) + ", more than the " + gib(static_cast<double>(limit)) +
+                           " of memory " + (opts.memoryLimitBytes ? "allowed" : "allowed (half of this machine's)"));
     }
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;

@@ -96,6 +96,9 @@ struct TessOptions {
     // that need more throw TessellationTooLarge before anything is placed or
     // allocated, instead of the kernel killing the process part way.
     uint64_t memoryLimitBytes = 0;
+    // Bytes the caller keeps per output triangle besides the mesh (the
+    // adaptive rule's sample errors), counted against the limit too.
+    double callerBytesPerTriangle = 0;
 };
 
 struct TessStats {
@@ -132,9 +135,16 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
 // indices) -- before anything is placed or allocated for it: a Tessellator
 // that threw is as it was before the call.
 constexpr int64_t kMaxTessVertices = INT32_MAX;
+// what(): "tessellation too large: " + detail + " (lower the rates)".
 struct TessellationTooLarge : std::length_error {
     TessellationTooLarge(int64_t vertices, int64_t triangles);
-    explicit TessellationTooLarge(const std::string& what) : std::length_error(what) {}
+    TessellationTooLarge(std::string detail, int64_t vertices, int64_t triangles)
+        : std::length_error("tessellation too large: " + detail + " (lower the rates)"),
+          detail(std::move(detail)),
+          vertices(vertices),
+          triangles(triangles) {}
+    std::string detail;                   // "about N vertices and M triangles need X GiB, more than ..."
+    int64_t vertices = 0, triangles = 0;  // about what the rates would make
 };
 
 class Tessellator {

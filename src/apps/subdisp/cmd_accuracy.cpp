@@ -329,6 +329,7 @@ Runner addAccuracy(CLI::App& app) {
                     lo.threads = threads;
                     auto t0 = Clock::now();
                     AdaptiveResult res = tessellateAdaptive(sd, disp, C, lo);
+                    if (res.lod.memoryLimited) warn(memoryLimitWarning(res, tol));
                     Row r;
                     r.method = "adaptive";
                     r.param = tol;

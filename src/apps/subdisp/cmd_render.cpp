@@ -1,5 +1,6 @@
 // subdisp render: scene (or mesh + height flags) -> picture, headless (EGL).
 // docs/renderer.md describes the modes and conventions.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -190,10 +191,12 @@ Runner addRender(CLI::App& app) {
             gpuPatches = std::move(g.value());
         } else if (!uniform) {
             geo = tessellateAdaptive(sd, displacedGeometry ? ps.displacement() : Displacement{}, cam.value(), lo);
+            if (geo.lod.memoryLimited) warn(memoryLimitWarning(geo, lo.tolerancePx));
         } else {
             geo.rates = uniformRates(sd, *a->baseRate);
             TessOptions to;
             to.threads = lo.threads;
+            to.memoryLimitBytes = lo.memoryLimitBytes;
             geo.mesh = tessellate(sd, geo.rates, Displacement{}, to);
         }
         double tessMs = msSince(tess0);
@@ -221,12 +224,22 @@ Runner addRender(CLI::App& app) {
         oo.height = cam->height;
         oo.samples = msaa;
         oo.depth = !a->depth.empty();
-        oo.coverage = !a->mask.empty();
+        oo.coverage = true;  // for --mask, and to tell an empty image
         auto images = renderOffscreen(renderer.value(), in, rs, oo);
         if (!images) return fail(images.error().message);
         if (images->samples < msaa)
             warn("--msaa " + std::to_string(msaa) + ": this GL driver does at most " + std::to_string(images->samples) +
                  " samples; rendered with " + std::to_string(images->samples));
+
+        // An image with no surface in it is almost always a mistake (a
+        // camera looking away, a height scale that throws the surface out of
+        // view): said, not an error, since an empty view is a valid render.
+        if (std::none_of(images->coverage.texels.begin(), images->coverage.texels.end(), [](float c) { return c > 0; })) {
+            std::string hint = "the camera's position and direction";
+            if (displacedGeometry && ps.height)
+                hint += ", and the height scale (" + formatNumber(ps.scene.height.scale) + ")";
+            warn(a->out + ": the surface covers no pixel of the image; check " + hint);
+        }
 
         // ---- output --------------------------------------------------------
         bool data = rs.debug != DebugView::None;

@@ -319,6 +319,8 @@ Runner addSilhouette(CLI::App& app) {
             auto tr = Clock::now();
             auto ref = tessellateScene(ps, view.camera, refLo, true);
             if (!ref) return fail(ref.error().message);
+            if (ref->result.lod.memoryLimited)
+                warn(view.name + ": the reference's " + memoryLimitWarning(ref->result, refLo.tolerancePx));
             double refTessMs = msSince(tr);
             step("reference render");
             RenderSettings rs = baseSettings;
@@ -332,6 +334,7 @@ Runner addSilhouette(CLI::App& app) {
             auto td = Clock::now();
             auto disp = tessellateScene(ps, view.camera, lo, true);
             if (!disp) return fail(disp.error().message);
+            if (disp->result.lod.memoryLimited) warn(view.name + ": " + memoryLimitWarning(disp->result, lo.tolerancePx));
             double dispMs = msSince(td);
             step("base tessellation");
             auto tb = Clock::now();

@@ -68,6 +68,8 @@ Runner addTessellate(CLI::App& app) {
             res.rates = uniformRates(sd, 1 << a->uniform);
             TessOptions to;
             to.threads = lo.threads;
+            to.memoryLimitBytes = lo.memoryLimitBytes;
+            if (lo.measure) to.callerBytesPerTriangle = measureBytesPerTriangle();
             TessStats ts;
             res.mesh = tessellate(sd, res.rates, disp, to, &ts);
             res.lod.tessellateMs = ts.milliseconds;
@@ -82,6 +84,7 @@ Runner addTessellate(CLI::App& app) {
             }
         } else {
             res = tessellateAdaptive(sd, disp, cam.value(), lo);
+            if (res.lod.memoryLimited) warn(memoryLimitWarning(res, lo.tolerancePx));
         }
         double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const TessMesh& tm = res.mesh;
@@ -123,6 +126,7 @@ Runner addTessellate(CLI::App& app) {
         j["faces_culled_backfacing"] = res.lod.facesCulledBackfacing;
         j["faces_at_max_rate"] = res.lod.facesAtMaxRate;
         j["refine_iterations"] = res.lod.iterations;
+        if (!uniform) j["memory_limited"] = res.lod.memoryLimited;
         j["measured"] = lo.measure;
         if (lo.measure) {
             j["max_error_px"] = res.error.maxPx;

@@ -119,6 +119,10 @@ void addLodOptions(CLI::App& app, LodArgs& a) {
     app.add_option("--silhouette-factor", a.silhouetteFactor,
                    "Contour triangles must meet tolerance x this factor (default 0.5; 1 = like the rest)")
         ->check(finiteRange(0.05, 1.0));
+    app.add_option("--memory-limit", a.memoryLimitGiB,
+                   "Memory the adaptive rule's meshes and measurement may use, GiB (default: half of this "
+                   "machine's); where the next refinement would need more, it stops there with a warning")
+        ->check(finiteRange(0.001, 1e6));
 }
 
 Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
@@ -183,6 +187,7 @@ LodOptions lodOptions(const LodArgs& a, const Scene& scene) {
     o.measure = !a.noMeasure;
     o.patchLevel = a.patchLevel;
     if (a.silhouetteFactor) o.silhouetteFactor = *a.silhouetteFactor;
+    if (a.memoryLimitGiB) o.memoryLimitBytes = static_cast<uint64_t>(*a.memoryLimitGiB * double(uint64_t(1) << 30));
     return o;
 }
 

@@ -40,8 +40,10 @@ struct LodArgs {
     bool noMeasure = false;
     int patchLevel = -1;
     std::optional<double> silhouetteFactor;
+    std::optional<double> memoryLimitGiB;
 };
 // --tolerance PX --max-rate N --cull reduce|drop|none --threads N --no-measure --patch-level K
+// --silhouette-factor F --memory-limit GIB
 void addLodOptions(CLI::App& app, LodArgs& a);
 
 // Scene file (if any) + overrides. Needs --scene or --mesh.
