@@ -71,4 +71,9 @@ if(XVFB_EXECUTABLE AND TARGET render_test_window)
   add_test(NAME render.window_under_xvfb
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh $<TARGET_FILE:render_test_window>)
 endif()
+# A render in which the surface covers no pixel (the camera looks away)
+# says so on stderr: it exits 0 (an empty view is a valid image).
+add_test(NAME cli.render_empty_view_warns
+         COMMAND ${EXPECT} 0 "^subdisp: warning: .*empty_view\\.png: the surface covers no pixel of the image; check the camera's position and direction$" --
+         ${SUBDISP_CLI} render --mesh ${CUBE} --eye 0,0,5 --target 0,0,10 --size 64x36 --out ${ROUT}/empty_view.png)
 endif()
