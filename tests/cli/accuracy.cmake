@@ -28,3 +28,7 @@ add_test(NAME cli.accuracy_csv_quotes_names
 # and write -1 into its columns).
 subdisp_cli_error(accuracy_hausdorff_samples_negative "--hausdorff-samples: Value -1 not in range 0 to 1000000000"
                   ${SUBDISP_CLI} accuracy --scene ${SUBDISP_MODELS}/cube_plate.json --hausdorff-samples -1)
+# --plots runs the plot script without a shell: a quote in --out is a name.
+add_test(NAME cli.accuracy_plots_path_not_a_command
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_plots_path.sh ${SUBDISP_CLI}
+                 ${SUBDISP_MODELS}/cube_plate.json ${CMAKE_BINARY_DIR}/cli_accuracy_plots_path)

@@ -3,10 +3,13 @@
 // and OpenSubdiv's classic Far uniform refinement + limit, on a suite of
 // scenes x views. Writes results.csv / results.json (+ plots via
 // scripts/plot_accuracy.py when asked).
+#include <spawn.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +32,19 @@
 namespace subdisp::cli {
 
 namespace {
+// Runs argv[0] with these arguments, no shell between; its exit code, or -1
+// when it could not be started or was killed.
+int runProgram(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    pid_t pid;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -447,8 +463,13 @@ Runner addAccuracy(CLI::App& app) {
         std::printf("subdisp: wrote %s and %s (%zu rows)\n", csvPath.c_str(), jsonPath.c_str(), rows.size());
         if (a->plots) {
             fs::path script = fs::path(SUBDISP_SOURCE_DIR_STR) / "scripts" / "plot_accuracy.py";
-            std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + csvPath + "' '" + a->out + "'";
-            if (std::system(cmd.c_str()) != 0) return fail(script.string() + ": plotting failed (is python3-matplotlib installed?)");
+            // Run without a shell: the paths go to the program as they are
+            // (a quote in --out ran what followed it as a command).
+            const int rc = runProgram({"/usr/bin/python3", script.string(), csvPath, a->out});
+            if (rc != 0)
+                return fail(script.string() + ": plotting failed (" +
+                            (rc < 0 ? std::string("cannot run /usr/bin/python3") : "exit code " + std::to_string(rc)) +
+                            "; is python3-matplotlib installed?)");
         }
         return 0;
     };
