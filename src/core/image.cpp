@@ -169,6 +169,17 @@ Status checkImageHeader(const std::string& path) {
     return okStatus();
 }
 
+namespace {
+// OIIO's message, first line, without the file name some decoders append
+// (' ("path")'): the error line names the file already.
+std::string decoderMessage(std::string e, const std::string& path) {
+    e = e.substr(0, e.find('\n'));
+    const std::string tail = " (\"" + path + "\")";
+    if (e.size() > tail.size() && e.compare(e.size() - tail.size(), tail.size(), tail) == 0) e.resize(e.size() - tail.size());
+    return e;
+}
+}  // namespace
+
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (Status s = checkInputFile(path); !s) return s.error();
     if (Status s = checkImageHeader(path); !s) return s.error();
@@ -181,7 +192,7 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (!in) {
         std::string e = OIIO::geterror();
         if (e.empty()) e = "unreadable image";
-        return makeError(path, "cannot read image: " + e.substr(0, e.find('\n')));
+        return makeError(path, "cannot read image: " + decoderMessage(e, path));
     }
     const OIIO::ImageSpec& spec = in->spec();
     Image img;
@@ -206,8 +217,13 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::FLOAT, raw.data())) {
         std::string e = in->geterror();
         if (e.empty()) e = "read failed";
-        return makeError(path, "cannot decode image: " + e.substr(0, e.find('\n')));
+        return makeError(path, "cannot decode image: " + decoderMessage(e, path));
     }
+    // A decoder may report damage and still succeed: libjpeg fills a
+    // truncated or corrupt JPEG with grey, OIIO returns true and keeps the
+    // message ("Premature end of JPEG file"); that image is refused too.
+    if (std::string e = in->geterror(); !e.empty())
+        return makeError(path, "cannot decode image: " + decoderMessage(e, path));
     in->close();
     if (opts.rejectNonFinite) {  // before the flip: y counts from the top
         for (size_t i = 0; i < raw.size(); ++i) {

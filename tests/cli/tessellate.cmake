@@ -77,6 +77,11 @@ subdisp_cli_error(scene_max_rate_0 "scene_max_rate_0\\.json: 'render\\.max_rate'
 subdisp_cli_error(height_huge_dimensions "huge_dimensions\\.png: image is too large \\(30000x30000, 1 channels"
                   ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj
                   --height ${BAD}/huge_dimensions.png --height-scale 0.1)
+# A JPEG cut short: libjpeg fills the rest with grey and OIIO's read
+# succeeds, keeping the message; it was used as a height map silently.
+subdisp_cli_error(height_truncated_jpeg "truncated\\.jpg: cannot decode image: JPEG error: Premature end of JPEG file$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_torus.obj
+                  --height ${BAD}/truncated.jpg --height-scale 0.1)
 # Settings of the adaptive rule given with --uniform are said to be ignored.
 add_test(NAME cli.uniform_ignores_rule_flags
          COMMAND ${EXPECT} 0 "subdisp: warning: --cull applies to the adaptive rule: ignored with --uniform"
