@@ -44,21 +44,26 @@ Layout layoutFor(const Image& img, const TextureOptions& o) {
 }
 
 // Texels in the upload layout: `channels` per texel, sRGB-decoded when asked,
-// rows in Image order; for half-float storage clamped to its range (+-65504),
-// since a larger value -- an HDR sun at 70000, a float albedo of 1e5 --
-// would be stored as Inf and shade as Inf * 0 = NaN.
-std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool half) {
+// rows in Image order, clamped to [lo, hi]; for half-float storage also to
+// its range (+-65504), since a larger value -- an HDR sun at 70000, a float
+// albedo of 1e5 -- would be stored as Inf and shade as Inf * 0 = NaN. A
+// grey picture (1 channel, or 2: grey and alpha) fills RGB.
+std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool half,
+                             float lo = -std::numeric_limits<float>::infinity(),
+                             float hi = std::numeric_limits<float>::infinity()) {
     constexpr float kHalfMax = 65504.0f;
+    const bool grey = img.channels <= 2;
     std::vector<float> out(static_cast<size_t>(img.width) * img.height * channels);
     for (int y = 0; y < img.height; ++y) {
         int sy = y;
         for (int x = 0; x < img.width; ++x)
             for (int c = 0; c < channels; ++c) {
-                float v = c < img.channels ? img.at(x, sy, c) : (c == 3 ? 1.0f : 0.0f);
-                // A grey single-channel picture fills RGB.
-                if (img.channels == 1 && c < 3) v = img.at(x, sy, 0);
+                float v;
+                if (grey) v = c < 3 ? img.at(x, sy, 0) : img.channels == 2 ? img.at(x, sy, 1) : 1.0f;
+                else v = c < img.channels ? img.at(x, sy, c) : (c == 3 ? 1.0f : 0.0f);
                 bool colour = c < 3;
                 if (srgb && colour) v = static_cast<float>(srgbToLinear(v));
+                v = std::clamp(v, lo, hi);
                 if (half) v = std::clamp(v, -kHalfMax, kHalfMax);
                 out[(static_cast<size_t>(y) * img.width + x) * channels + c] = v;
             }
@@ -96,7 +101,7 @@ Result<gl::Texture> uploadTexture2D(const Image& img, const TextureOptions& o) {
     if (!tex) return tex.error();
     GLuint t = tex->id();
     glTextureStorage2D(t, o.mipmaps ? mipLevels(img.width, img.height) : 1, L.internalFormat, img.width, img.height);
-    std::vector<float> data = texelsFor(img, L.channels, o.srgb, L.half);
+    std::vector<float> data = texelsFor(img, L.channels, o.srgb, L.half, o.minValue, o.maxValue);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTextureSubImage2D(t, 0, 0, 0, img.width, img.height, L.format, GL_FLOAT, data.data());
     if (o.mipmaps) glGenerateTextureMipmap(t);
@@ -164,6 +169,7 @@ Result<Material> Material::load(const SceneMaterial& m, const TextureOptions& ba
     if (!m.albedo.empty()) {
         TextureOptions o = base;
         o.channels = 3;
+        o.minValue = 0;
         auto probe = loadImage(m.albedo);
         if (!probe) return Error{probe.error().message + " (material.albedo)"};
         o.srgb = !probe->isFloat;  // float colour files are linear
@@ -174,6 +180,7 @@ Result<Material> Material::load(const SceneMaterial& m, const TextureOptions& ba
     if (!m.specular.empty()) {
         TextureOptions o = base;
         o.channels = 1;
+        o.minValue = 0;
         auto t = loadMap(m.specular, "specular", o);
         if (!t) return t.error();
         mat.specular = std::move(t.value());
@@ -181,13 +188,22 @@ Result<Material> Material::load(const SceneMaterial& m, const TextureOptions& ba
     if (!m.normal.empty()) {
         TextureOptions o = base;
         o.channels = 3;
-        auto t = loadMap(m.normal, "normal", o);
-        if (!t) return t.error();
+        // A grey picture is not a normal map (it would spread into
+        // (g, g, g)); a two-channel (x, y) one is not supported.
+        auto img = loadImage(m.normal);
+        if (!img) return Error{img.error().message + " (material.normal)"};
+        if (img->channels < 3)
+            return makeError(m.normal, "a normal map needs 3 channels (RGB: x, y, z), this one has " +
+                                           std::to_string(img->channels) + " (material.normal)");
+        auto t = uploadTexture2D(img.value(), o);
+        if (!t) return Error{t.error().message + " (material.normal)"};
         mat.normal = std::move(t.value());
     }
     if (!m.ao.empty()) {
         TextureOptions o = base;
         o.channels = 1;
+        o.minValue = 0;
+        o.maxValue = 1;
         auto t = loadMap(m.ao, "ao", o);
         if (!t) return t.error();
         mat.ao = std::move(t.value());
@@ -222,7 +238,9 @@ Result<Environment> environmentFrom(EnvironmentType type, std::vector<Image> lay
         lin.isFloat = true;
         lin.bitsPerChannel = 32;
         lin.path = l.path;
-        lin.texels = texelsFor(l, 3, o.srgb, /*half=*/true);  // RGB16F below
+        // Each picture by its own kind (a cube of PNG and EXR faces): sRGB
+        // decoded unless it is a float file; no negative light.
+        lin.texels = texelsFor(l, 3, o.srgb && !l.isFloat, /*half=*/true, std::max(0.0f, o.minValue), o.maxValue);
         l = std::move(lin);
     }
     Environment e;
@@ -264,11 +282,20 @@ Result<Environment> Environment::fromCube(const std::array<Image, 6>& faces, con
     return environmentFrom(EnvironmentType::Cube, std::vector<Image>(faces.begin(), faces.end()), opts);
 }
 
+// A sphere map is the picture of a mirrored ball (square); an
+// equirectangular one spans 360 x 180 degrees (2:1): any other shape would
+// be stretched over the directions without a word.
 Result<Environment> Environment::fromSphere(const Image& img, const TextureOptions& opts) {
+    if (!img.empty() && img.width != img.height)
+        return makeError(img.path, "sphere map is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                       "; it must be square (the picture of a mirrored ball)");
     return environmentFrom(EnvironmentType::Sphere, {img}, opts);
 }
 
 Result<Environment> Environment::fromEquirect(const Image& img, const TextureOptions& opts) {
+    if (!img.empty() && img.width != 2 * img.height)
+        return makeError(img.path, "equirectangular map is " + std::to_string(img.width) + "x" +
+                                       std::to_string(img.height) + "; it must be twice as wide as high (360 x 180 degrees)");
     return environmentFrom(EnvironmentType::Equirect, {img}, opts);
 }
 
@@ -286,7 +313,7 @@ Result<Environment> Environment::load(const SceneEnvironment& s, const TextureOp
             if (!img) return Error{img.error().message + " (environment.files[" + std::to_string(i) + "])"};
             faces[i] = std::move(img.value());
         }
-        o.srgb = !faces[0].isFloat;
+        o.srgb = true;  // for the 8- and 16-bit faces (environmentFrom)
         auto r = fromCube(faces, o);
         if (!r) return Error{r.error().message + " (environment.files)"};
         r->intensity = e.intensity;
@@ -295,7 +322,7 @@ Result<Environment> Environment::load(const SceneEnvironment& s, const TextureOp
     }
     auto img = loadImage(s.file);
     if (!img) return Error{img.error().message + " (environment.file)"};
-    o.srgb = !img->isFloat;
+    o.srgb = true;  // unless a float file (environmentFrom)
     auto r = s.type == "sphere" ? fromSphere(img.value(), o) : fromEquirect(img.value(), o);
     if (!r) return Error{r.error().message + " (environment.file)"};
     r->intensity = e.intensity;

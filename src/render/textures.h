@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 
 #include "core/image.h"
@@ -31,6 +32,11 @@ struct TextureOptions {
     float anisotropy = 16;  // clamped to the driver's maximum; 1 = off; ignored without the extension
     int channels = 0;       // 0 = the image's; 1..4 = keep the first N (missing ones: 0, alpha 1)
     bool floatStorage = false;  // 32-bit float storage whatever the source (height maps)
+    // Values are clamped to [minValue, maxValue] on upload: a float colour,
+    // specular or environment file may hold negative values (and an AO file
+    // values beyond 1), which would reach the image as negative light.
+    float minValue = -std::numeric_limits<float>::infinity();
+    float maxValue = std::numeric_limits<float>::infinity();
 };
 
 // Storage: 8-bit sources -> UNORM8, 16-bit -> UNORM16, float or sRGB-decoded

@@ -251,6 +251,46 @@ TEST(EquirectRender, PixelsMatchTheCpuFormulaAndPolesAreFinite) {
     }
 }
 
+// Every picture of an environment is decoded by its own kind: the faces of
+// one cube may mix 8-bit (sRGB) and float (linear) files; the first face's
+// kind used to decide for all six.
+TEST(EnvironmentFiles, EachCubeFaceIsDecodedByItsOwnKind) {
+    ASSERT_TRUE(context());
+    for (int floatFace : {5, 0}) {
+        std::array<Image, 6> faces;
+        for (int k = 0; k < 6; ++k)
+            faces[k] = k == floatFace ? test::makeImage(8, 8, 3, [](int, int, int) { return 0.5; }, 32, true)
+                                      : test::makeImage(8, 8, 3, [](int, int, int) { return 128 / 255.0; });
+        TextureOptions o;
+        o.srgb = true;
+        auto env = Environment::fromCube(faces, o);
+        ASSERT_TRUE(env.ok()) << env.error().message;
+        const double px = centreColour(env.value(), {1, 0, 0}).x, nz = centreColour(env.value(), {0, 0, -1}).x;
+        const double srgb = srgbToLinear(128 / 255.0);
+        EXPECT_NEAR(px, floatFace == 0 ? 0.5 : srgb, 2e-3) << "float face " << floatFace;
+        EXPECT_NEAR(nz, floatFace == 5 ? 0.5 : srgb, 2e-3) << "float face " << floatFace;
+    }
+}
+
+// A sphere map must be square and an equirectangular one 2:1 (they were
+// stretched over the directions silently); negative light in a float file
+// is clamped to none.
+TEST(EnvironmentFiles, ShapesAreCheckedAndNegativeLightClamped) {
+    ASSERT_TRUE(context());
+    auto grey = [](int w, int h, double v) { return test::makeImage(w, h, 3, [v](int, int, int) { return v; }, 32, true); };
+    auto sphere = Environment::fromSphere(grey(64, 48, 0.5), {});
+    ASSERT_FALSE(sphere.ok());
+    EXPECT_EQ(sphere.error().message, "<test image>: sphere map is 64x48; it must be square (the picture of a mirrored ball)");
+    auto eq = Environment::fromEquirect(grey(32, 32, 0.5), {});
+    ASSERT_FALSE(eq.ok());
+    EXPECT_EQ(eq.error().message,
+              "<test image>: equirectangular map is 32x32; it must be twice as wide as high (360 x 180 degrees)");
+    auto negative = Environment::fromEquirect(grey(64, 32, -1.0), {});
+    ASSERT_TRUE(negative.ok()) << negative.error().message;
+    const glm::dvec3 c = centreColour(negative.value(), {0.3, 0.2, -0.9});
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(c[k], 0.0);
+}
+
 // Reflection on a surface: a mirror quad (n = +Z) seen by a camera on its
 // axis. At every pixel the colour is the cube lookup of r = 2(n.v)n - v for
 // that pixel's surface point, computed here from the pixel's ray: r mirrors

@@ -200,6 +200,19 @@ TEST(AssetErrors, MissingTextureNamesFileAndRole) {
     EXPECT_NE(cube.error().message.find("square"), std::string::npos);
 }
 
+// A grey picture is not a normal map: it spread into (g, g, g) normals.
+TEST(AssetErrors, GreyNormalMapIsRefused) {
+    ASSERT_TRUE(context());
+    const std::string path = (std::filesystem::temp_directory_path() / "subdisp_grey_normal.png").string();
+    Image grey = test::makeImage(4, 4, 1, [](int, int, int) { return 0.5; });
+    ASSERT_TRUE(saveImage(grey, path).ok());
+    SceneMaterial m;
+    m.normal = path;
+    auto mat = Material::load(m);
+    ASSERT_FALSE(mat.ok());
+    EXPECT_EQ(mat.error().message, path + ": a normal map needs 3 channels (RGB: x, y, z), this one has 1 (material.normal)");
+}
+
 TEST(Window, GlfwWithoutDisplayFailsCleanly) {
     // Only meaningful without an X server; with one (Xvfb) a window is made.
     if (std::getenv("DISPLAY") && *std::getenv("DISPLAY")) GTEST_SKIP() << "DISPLAY is set";

@@ -273,6 +273,36 @@ TEST(Textures, SrgbDecodeOnUploadAndDataMapsUntouched) {
     }
 }
 
+// A grey picture with alpha (2 channels) fills RGB with the grey and keeps
+// the alpha (its alpha went into green, and blue was 0); a role's range is
+// enforced on upload (an AO of 3 or a colour of -1 from a float file).
+TEST(Textures, GreyAndAlphaFillRgbAndValuesAreClampedToTheRole) {
+    ASSERT_TRUE(context());
+    Image ga = test::makeImage(2, 1, 2, [](int x, int, int c) { return c == 0 ? 0.25 * (x + 1) : 0.75; }, 32, true);
+    TextureOptions o;
+    o.channels = 4;
+    auto t = uploadTexture2D(ga, o);
+    ASSERT_TRUE(t.ok());
+    float rgba[2 * 4] = {};
+    glGetTextureImage(t->id(), 0, GL_RGBA, GL_FLOAT, sizeof rgba, rgba);
+    for (int x = 0; x < 2; ++x) {
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(rgba[4 * x + c], 0.25f * (x + 1)) << x << " " << c;
+        EXPECT_EQ(rgba[4 * x + 3], 0.75f);
+    }
+    Image wild = test::makeImage(3, 1, 1, [](int x, int, int) { return x == 0 ? -1.0 : x == 1 ? 0.5 : 3.0; }, 32, true);
+    TextureOptions ao;
+    ao.channels = 1;
+    ao.minValue = 0;
+    ao.maxValue = 1;
+    auto a = uploadTexture2D(wild, ao);
+    ASSERT_TRUE(a.ok());
+    float r[3] = {};
+    glGetTextureImage(a->id(), 0, GL_RED, GL_FLOAT, sizeof r, r);
+    EXPECT_EQ(r[0], 0.0f);
+    EXPECT_EQ(r[1], 0.5f);
+    EXPECT_EQ(r[2], 1.0f);
+}
+
 TEST(Textures, EmptyImageIsAnError) {
     ASSERT_TRUE(context());
     auto t = uploadTexture2D(Image{}, {});
