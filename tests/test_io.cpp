@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/io_mesh.h"
+#include "core/pipeline.h"
 #include "core/scene.h"
 
 using namespace subdisp;
@@ -325,4 +326,18 @@ TEST(SceneFile, DuplicateKeysAreRefused) {
     EXPECT_NE(inArray.error().message.find("duplicate key 'x[3].b'"), std::string::npos) << inArray.error().message;
     auto distinct = loadScene(tempFile("dup_none.json", R"({"mesh": "m.obj", "camera": {"fov": 40}, "light": {"direction": [0, 0, 1]}})"));
     EXPECT_TRUE(distinct.ok()) << distinct.error().message;
+}
+
+// A material map on a mesh without texture coordinates is an error, as a
+// height map is (every map was sampled at one point, silently).
+TEST(SceneFile, MaterialMapsNeedTextureCoordinates) {
+    Scene s;
+    s.mesh = SUBDISP_TEST_DATA "/quad.obj";
+    ASSERT_TRUE(prepareScene(s).ok());
+    s.material.normal = SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_NormalGL.jpg";
+    auto ps = prepareScene(s);
+    ASSERT_FALSE(ps.ok());
+    EXPECT_EQ(ps.error().message, std::string(SUBDISP_TEST_DATA "/quad.obj") +
+                                      ": mesh has no texture coordinates (vt), so the material.normal map " +
+                                      s.material.normal + " cannot be applied");
 }

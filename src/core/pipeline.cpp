@@ -17,6 +17,13 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
     ControlMesh& mesh = loaded->mesh;
     if (scene.uvScale != glm::dvec2(1.0) || scene.uvOffset != glm::dvec2(0.0))
         for (glm::dvec2& uv : mesh.uvs) uv = uv * scene.uvScale + scene.uvOffset;
+    // Maps need texture coordinates: without them every map was sampled at
+    // one point, silently.
+    for (auto [map, role] : {std::pair{&scene.material.albedo, "albedo"}, {&scene.material.specular, "specular"},
+                             {&scene.material.normal, "normal"}, {&scene.material.ao, "ao"}})
+        if (!map->empty() && !mesh.hasUVs())
+            return makeError(scene.mesh, "mesh has no texture coordinates (vt), so the material." + std::string(role) +
+                                             " map " + *map + " cannot be applied");
     if (!scene.height.map.empty()) {
         if (!mesh.hasUVs())
             return makeError(scene.mesh, "mesh has no texture coordinates (vt), so the height map " +
