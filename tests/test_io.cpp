@@ -341,3 +341,22 @@ TEST(SceneFile, MaterialMapsNeedTextureCoordinates) {
                                       ": mesh has no texture coordinates (vt), so the material.normal map " +
                                       s.material.normal + " cannot be applied");
 }
+
+// An environment map without its type, or under the other kind's key, is
+// an error (it was ignored: no environment, or a cube's 'file' unread).
+TEST(SceneFile, EnvironmentKeysMatchTheType) {
+    auto err = [](const std::string& name, const std::string& env) {
+        auto r = loadScene(tempFile(name, R"({"mesh": "m.obj", "environment": )" + env + "}"));
+        return r.ok() ? std::string("accepted") : r.error().message;
+    };
+    EXPECT_NE(err("env_notype.json", R"({"file": "sky.hdr"})").find("'environment.file' needs 'environment.type'"),
+              std::string::npos);
+    EXPECT_NE(err("env_cube_file.json", R"({"type": "cube", "file": "sky.hdr", "files": ["a","b","c","d","e","f"]})")
+                  .find("a cube environment takes 'environment.files' (6 faces), not 'environment.file'"),
+              std::string::npos);
+    EXPECT_NE(err("env_sphere_files.json", R"({"type": "sphere", "file": "s.png", "files": ["a","b","c","d","e","f"]})")
+                  .find("a sphere environment takes 'environment.file', not 'environment.files'"),
+              std::string::npos);
+    EXPECT_EQ(err("env_ok.json", R"({"type": "equirect", "file": "sky.hdr"})"), "accepted");
+    EXPECT_EQ(err("env_none.json", R"({"intensity": 2})"), "accepted");
+}

@@ -109,6 +109,15 @@ Result<Scene> loadScene(const std::string& path) {
                     E.faces[i] = fs::path(p).is_absolute() ? p : (r.dir / p).lexically_normal().string();
                 }
         }
+        // A map without its type, or a key of the other kind, was ignored
+        // silently (no environment, or a cube whose 'file' went unread).
+        if (E.type.empty() && (e.contains("file") || e.contains("files")))
+            r.fail(std::string("'environment.") + (e.contains("file") ? "file" : "files") +
+                   "' needs 'environment.type' (sphere, cube or equirect)");
+        if (E.type == "cube" && e.contains("file"))
+            r.fail("a cube environment takes 'environment.files' (6 faces), not 'environment.file'");
+        if ((E.type == "sphere" || E.type == "equirect") && e.contains("files"))
+            r.fail("a " + E.type + " environment takes 'environment.file', not 'environment.files'");
         if (E.type == "cube" && E.faces[0].empty()) r.fail("cube environment needs 'environment.files'");
         if ((E.type == "sphere" || E.type == "equirect") && E.file.empty())
             r.fail(E.type + " environment needs 'environment.file'");
