@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <span>
 
 #include <nlohmann/json.hpp>
@@ -77,7 +78,7 @@ struct ViewSpec {
     std::string name;
     bool hasCamera = false;
     glm::dvec3 eye{0}, target{0}, up{0, 1, 0};
-    double fov = 40;
+    std::optional<double> fov;  // else the scene's (or --fov)
 };
 
 struct SceneSpec {
@@ -132,16 +133,24 @@ Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
             ViewSpec vs;
             vs.name = "view" + std::to_string(sc.views.size());
             if (!r.string(v, "name", vs.name, vw + ".")) return *r.err;
-            if (v.contains("eye") || v.contains("target")) {
+            if (v.contains("eye") || v.contains("target") || v.contains("up")) {
                 if (!v.contains("eye") || !v.contains("target"))
-                    return makeError(path, "view '" + vs.name + "' needs both 'eye' and 'target'");
-                if (!r.vec<3>(v, "eye", vs.eye, vw + ".") || !r.vec<3>(v, "target", vs.target, vw + ".") ||
-                    !r.vec<3>(v, "up", vs.up, vw + "."))
+                    return makeError(path, "view '" + vs.name + "' needs both 'eye' and 'target'" +
+                                               (v.contains("up") ? " with its 'up'" : ""));
+                const double M = kMaxCameraCoordinate;
+                if (!r.vec<3>(v, "eye", vs.eye, vw + ".", -M, M) || !r.vec<3>(v, "target", vs.target, vw + ".", -M, M) ||
+                    !r.vec<3>(v, "up", vs.up, vw + ".", -M, M))
                     return *r.err;
                 vs.hasCamera = true;
             }
-            if (!r.number(v, "fov", vs.fov, vw + ".")) return *r.err;
-            if (!(vs.fov > 0 && vs.fov < 180)) return makeError(path, "'" + vw + ".fov' is outside (0, 180) degrees");
+            // The field of view applies to every view, framed or placed (it
+            // was read for placed views only, and 40 replaced the scene's).
+            if (v.contains("fov")) {
+                double fov = 0;
+                if (!r.number(v, "fov", fov, vw + ".")) return *r.err;
+                if (!(fov > 0 && fov < 180)) return makeError(path, "'" + vw + ".fov' is outside (0, 180) degrees");
+                vs.fov = fov;
+            }
             sc.views.push_back(vs);
         }
         out.push_back(sc);
@@ -157,6 +166,7 @@ struct Row {
     ErrorStats err;
     double hausdorff = -1, hausdorffInView = -1;
     int culled = 0, atCap = 0;
+    Camera camera;  // the view's
 };
 
 json rowJson(const Row& r, int threads) {
@@ -178,7 +188,13 @@ json rowJson(const Row& r, int threads) {
             {"hausdorff_rel", r.hausdorff},
             {"hausdorff_in_view_rel", r.hausdorffInView},
             {"faces_culled", r.culled},
-            {"faces_at_max_rate", r.atCap}};
+            {"faces_at_max_rate", r.atCap},
+            {"camera",
+             {{"eye", {r.camera.eye.x, r.camera.eye.y, r.camera.eye.z}},
+              {"target", {r.camera.target.x, r.camera.target.y, r.camera.target.z}},
+              {"up", {r.camera.up.x, r.camera.up.y, r.camera.up.z}},
+              {"fov", r.camera.fovyDeg},
+              {"size", {r.camera.width, r.camera.height}}}}};
 }
 
 }  // namespace
@@ -284,8 +300,8 @@ Runner addAccuracy(CLI::App& app) {
                     sv.camera.eye = vs.eye;
                     sv.camera.target = vs.target;
                     sv.camera.up = vs.up;
-                    sv.camera.fov = vs.fov;
                 }
+                if (vs.fov) sv.camera.fov = *vs.fov;
                 PreparedScene tmp;
                 tmp.scene = sv;
                 tmp.displacedBounds = ps->displacedBounds;
@@ -308,6 +324,7 @@ Runner addAccuracy(CLI::App& app) {
                 auto finish = [&](Row r, std::span<const glm::dvec3> P, std::span<const uint32_t> idx) {
                     r.scene = spec.name;
                     r.view = vs.name;
+                    r.camera = C;
                     // Against a reference at least twice as dense as the run
                     // (a run as dense as the reference has no meaningful distance to it).
                     if (refQuery && static_cast<double>(P.size()) * 2 <= static_cast<double>(ref.P.size())) {
