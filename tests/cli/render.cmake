@@ -76,4 +76,12 @@ endif()
 add_test(NAME cli.render_empty_view_warns
          COMMAND ${EXPECT} 0 "^subdisp: warning: .*empty_view\\.png: the surface covers no pixel of the image; check the camera's position and direction$" --
          ${SUBDISP_CLI} render --mesh ${CUBE} --eye 0,0,5 --target 0,0,10 --size 64x36 --out ${ROUT}/empty_view.png)
+add_test(NAME cli.silhouette_msaa_reported_as_rendered
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_msaa.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}/cube_plate.json
+                 ${CMAKE_BINARY_DIR}/cli_out/silhouette_msaa)
+# A view in which the surface covers no pixel has no silhouette to compare
+# (every method scored an IoU of 1 against the empty reference).
+subdisp_render_error(silhouette_empty_view "view 'camera': the surface covers no pixel of the image, so there is no silhouette to compare"
+  ${SUBDISP_CLI} silhouette --scene ${SUBDISP_MODELS}/cube_plate.json --eye 0,0,5 --target 0,0,10 --size 64x36 --no-extra-views --methods normal
+  --out ${ROUT}/empty_silhouette)
 endif()

@@ -287,7 +287,7 @@ Runner addAccuracy(CLI::App& app) {
             if (a->hausdorffSamples > 0) {
                 int L = 0;
                 while (L < 10 && static_cast<double>(base.numFaces()) * std::pow(4.0, L + 1) * 1.1 <= a->referenceVertices) ++L;
-                std::fprintf(stderr, "subdisp: %s: reference = uniform L%d\n", spec.name.c_str(), L);
+                std::printf("subdisp: %s: reference = uniform L%d\n", spec.name.c_str(), L);
                 ref = tessellate(base, uniformRates(base, 1 << L), disp);
                 refQuery = std::make_unique<ClosestPointQuery>(ref.P, ref.indices, center);
             }
@@ -315,11 +315,9 @@ Runner addAccuracy(CLI::App& app) {
                     glm::dvec2 px;
                     return glm::dot(n, C.eye - p) > 0 && proj.project(p, px) && proj.inImage(px);
                 };
-                auto progress = [&](const std::string& what) {
-                    // A live line on a terminal, one line per step in logs.
-                    std::fprintf(stderr, isatty(2) ? "\r[%zu/%zu] %s/%s %-28s" : "[%zu/%zu] %s/%s %s\n", doneViews,
-                                 totalViews, spec.name.c_str(), vs.name.c_str(), what.c_str());
-                    std::fflush(stderr);
+                auto step = [&](const std::string& what) {
+                    progress("[" + std::to_string(doneViews) + "/" + std::to_string(totalViews) + "] " + spec.name +
+                             "/" + vs.name + " " + what);
                 };
                 auto finish = [&](Row r, std::span<const glm::dvec3> P, std::span<const uint32_t> idx) {
                     r.scene = spec.name;
@@ -355,7 +353,7 @@ Runner addAccuracy(CLI::App& app) {
 
                 // subdisp adaptive.
                 for (double tol : a->tolerances) {
-                    progress("adaptive " + std::to_string(tol).substr(0, 4) + " px");
+                    step("adaptive " + std::to_string(tol).substr(0, 4) + " px");
                     LodOptions lo;
                     lo.tolerancePx = tol;
                     lo.maxRate = ps->scene.maxRate;
@@ -380,7 +378,7 @@ Runner addAccuracy(CLI::App& app) {
                 // Uniform Bfr rates 2^L.
                 for (int L = 0; L <= 10; ++L) {
                     if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > a->maxVertices) break;
-                    progress("uniform L" + std::to_string(L));
+                    step("uniform L" + std::to_string(L));
                     TessRates rates = uniformRates(base, 1 << L);
                     Row r;
                     r.method = "uniform";
@@ -396,7 +394,7 @@ Runner addAccuracy(CLI::App& app) {
                 }
                 // Edge-length dicing on the undisplaced limit, per control face.
                 for (double px : a->dicing) {
-                    progress("edge-length " + std::to_string(px).substr(0, 4) + " px");
+                    step("edge-length " + std::to_string(px).substr(0, 4) + " px");
                     auto t0 = Clock::now();
                     // The same cap as the adaptive rule's, in base-edge segments:
                     // its patches are base faces split 2^level times per edge.
@@ -410,7 +408,7 @@ Runner addAccuracy(CLI::App& app) {
                         estimate += mean * mean;
                     }
                     if (estimate > a->maxVertices) {
-                        progress("edge-length " + std::to_string(px).substr(0, 4) + " px skipped (> --max-vertices)");
+                        step("edge-length " + std::to_string(px).substr(0, 4) + " px skipped (> --max-vertices)");
                         continue;
                     }
                     Row r;
@@ -429,7 +427,7 @@ Runner addAccuracy(CLI::App& app) {
                 for (int L = 1; L <= 8; ++L) {
                     if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > std::min(a->maxVertices, a->farMaxVertices))
                         break;
-                    progress("far L" + std::to_string(L));
+                    step("far L" + std::to_string(L));
                     auto cage = ps->patches(L);
                     if (!cage) return fail(cage.error().message);
                     std::vector<double> t;
@@ -452,7 +450,7 @@ Runner addAccuracy(CLI::App& app) {
                 }
             }
         }
-        std::fprintf(stderr, "\n");
+        clearProgress();
 
         // ---- write results ----
         const std::string csvPath = (fs::path(a->out) / "results.csv").string();

@@ -74,6 +74,7 @@ struct Rendered {
     double drawMs = 0;
     size_t vertices = 0, triangles = 0;
     double tessMs = 0;
+    int samples = 0;  // MSAA samples the driver used
 };
 
 // Orbit of the base camera around its target about the up axis.
@@ -288,6 +289,7 @@ Runner addSilhouette(CLI::App& app) {
             r.display = toDisplay(img->color, true, rs.exposure);
             r.mask = maskFromCoverage(img->coverage);
             r.drawMs = img->drawMs;
+            r.samples = img->samples;
             r.vertices = patches ? 0 : mesh.numVertices();  // the GPU's vertices are not shared: not counted
             r.triangles = patches ? static_cast<size_t>(std::max<int64_t>(0, renderer->lastPrimitives()))
                                   : mesh.numTriangles();
@@ -307,13 +309,10 @@ Runner addSilhouette(CLI::App& app) {
         std::string csv =
             "view,method,iou,sym_diff_px,hausdorff_px,hausdorff95_px,color_mae,psnr_db,vertices,triangles,"
             "tessellate_ms,draw_ms,max_error_px\n";
-        const bool tty = isatty(2);
         for (size_t vi = 0; vi < views.size(); ++vi) {
             const View& view = views[vi];
             auto step = [&](const std::string& what) {
-                std::fprintf(stderr, tty ? "\r[%zu/%zu] %-10s %-30s" : "[%zu/%zu] %s %s\n", vi + 1, views.size(),
-                             view.name.c_str(), what.c_str());
-                std::fflush(stderr);
+                progress("[" + std::to_string(vi + 1) + "/" + std::to_string(views.size()) + "] " + view.name + " " + what);
             };
             step("reference tessellation");
             auto tr = Clock::now();
@@ -328,6 +327,18 @@ Runner addSilhouette(CLI::App& app) {
             auto refImg = draw(ref->result.mesh, view.camera, rs);
             if (!refImg) return fail(refImg.error().message);
             refImg->tessMs = refTessMs;
+            // The report gives the samples rendered with (the driver's most,
+            // where --msaa asked for more), said once as render says it.
+            if (vi == 0 && refImg->samples < msaa)
+                warn("--msaa " + std::to_string(msaa) + ": this GL driver does at most " +
+                     std::to_string(refImg->samples) + " samples; rendered with " + std::to_string(refImg->samples));
+            report["msaa"] = refImg->samples;
+            // With nothing in view there is no silhouette to compare: every
+            // method would score an IoU of 1 against the empty reference.
+            if (refImg->mask.count() == 0)
+                return fail(where + ": view '" + view.name +
+                            "': the surface covers no pixel of the image, so there is no silhouette to compare "
+                            "(check the camera's position and direction)");
             ref->result.mesh = TessMesh{};  // free the big mesh early
 
             step("displaced tessellation");
@@ -423,7 +434,7 @@ Runner addSilhouette(CLI::App& app) {
             std::string png = (fs::path(a->out) / ("side_by_side_" + view.name + ".png")).string();
             if (Status s = saveImage(side, png); !s) return fail(s.error().message);
         }
-        if (tty) std::fprintf(stderr, "\n");
+        clearProgress();
         report["views"] = rows;
         report["total_ms"] = msSince(t0);
         {

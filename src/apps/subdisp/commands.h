@@ -21,5 +21,10 @@ Runner addSilhouette(CLI::App& app);
 // One line on stderr, "subdisp: message", and the exit code for failures.
 int fail(const std::string& message);
 void warn(const std::string& message);
+// A live progress line on a terminal (replaced by the next one, and erased
+// before a message); nothing when stderr is not a terminal, so that a
+// failure is one line there (the results go to stdout line by line).
+void progress(const std::string& line);
+void clearProgress();
 
 }  // namespace subdisp::cli

@@ -1,5 +1,7 @@
 // subdisp: adaptive tessellation and displacement of subdivision surfaces.
 // A thin main: parse arguments, run the chosen subcommand from the library.
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <new>
@@ -11,12 +13,33 @@
 
 namespace subdisp::cli {
 
+namespace {
+bool progressShown = false;  // a live progress line is on the terminal
+void endProgress() {
+    if (progressShown) std::fputs("\r\033[K", stderr);  // the message replaces it
+    progressShown = false;
+}
+}  // namespace
+
 int fail(const std::string& message) {
+    endProgress();
     std::fprintf(stderr, "subdisp: %s\n", message.c_str());
     return 1;
 }
 
-void warn(const std::string& message) { std::fprintf(stderr, "subdisp: warning: %s\n", message.c_str()); }
+void warn(const std::string& message) {
+    endProgress();
+    std::fprintf(stderr, "subdisp: warning: %s\n", message.c_str());
+}
+
+void progress(const std::string& line) {
+    if (!isatty(2)) return;
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    std::fflush(stderr);
+    progressShown = true;
+}
+
+void clearProgress() { endProgress(); }
 
 }  // namespace subdisp::cli
 
