@@ -154,6 +154,25 @@ TEST(HeightMap, RejectsNonFiniteAndMissingImages) {
     EXPECT_EQ(missing.error().message, "/no/such/map.png: no such file");
 }
 
+// A float file is written in 32-bit float whatever the case of its
+// extension (x.Exr was written in half floats: 3.811240 read back as
+// 3.810547).
+TEST(Images, FloatFilesKeepFloatValuesWhateverTheExtensionCase) {
+    Image img;
+    img.width = 2;
+    img.height = 1;
+    img.channels = 1;
+    img.texels = {3.811240f, -0.125f};
+    for (const char* name : {"subdisp_case.exr", "subdisp_case.Exr", "subdisp_case.EXR"}) {
+        std::string p = (std::filesystem::temp_directory_path() / name).string();
+        ASSERT_TRUE(saveImage(img, p).ok()) << name;
+        auto back = loadImage(p);
+        ASSERT_TRUE(back.ok()) << name;
+        EXPECT_TRUE(back->isFloat && back->bitsPerChannel == 32) << name;
+        EXPECT_EQ(back->texels, img.texels) << name;
+    }
+}
+
 // dS/du, dS/dv and the normal of the displaced surface against central
 // differences of S itself (points chosen away from texel borders, where the
 // bilinear height is smooth).

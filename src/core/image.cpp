@@ -2,6 +2,7 @@
 #include "core/input_file.h"
 #include "core/io_write.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -255,7 +256,8 @@ Status saveImage(const Image& img, const std::string& path) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) return makeError(path, "no image writer for this extension");
     std::string ext = std::filesystem::path(path).extension().string();
-    bool floatOut = ext == ".exr" || ext == ".hdr" || ext == ".pfm" || ext == ".EXR";
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));  // x.Exr is an EXR
+    bool floatOut = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
     OIIO::ImageSpec spec(img.width, img.height, img.channels, floatOut ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     // Encoded in memory, then written and closed by writeFile, which checks
     // the stream: OIIO's PNG writer reports success when its writes fail

@@ -24,6 +24,9 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
         if (!map->empty() && !mesh.hasUVs())
             return makeError(scene.mesh, "mesh has no texture coordinates (vt), so the material." + std::string(role) +
                                              " map " + *map + " cannot be applied");
+    if (scene.height.map.empty() && scene.height.scale != 0.0)
+        ps.warnings.push_back("height scale " + formatNumber(scene.height.scale) +
+                              " without a height map (--height, or the scene's height.map) displaces nothing");
     if (!scene.height.map.empty()) {
         if (!mesh.hasUVs())
             return makeError(scene.mesh, "mesh has no texture coordinates (vt), so the height map " +

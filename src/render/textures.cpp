@@ -71,6 +71,17 @@ std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool hal
     return out;
 }
 
+// GL says only GL_INVALID_VALUE for a texture beyond its largest.
+Status fitsTexture(const Image& img) {
+    GLint maxSize = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+    if (maxSize > 0 && (img.width > maxSize || img.height > maxSize))
+        return makeError(img.path, "image is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                       ", larger than this GL driver's largest texture, " + std::to_string(maxSize) +
+                                       " on a side");
+    return okStatus();
+}
+
 void setSampling(GLuint t, const TextureOptions& o, bool cube) {
     GLenum wrap = (o.repeat && !cube) ? GL_REPEAT : GL_CLAMP_TO_EDGE;
     glTextureParameteri(t, GL_TEXTURE_WRAP_S, wrap);
@@ -96,6 +107,7 @@ void setSampling(GLuint t, const TextureOptions& o, bool cube) {
 
 Result<gl::Texture> uploadTexture2D(const Image& img, const TextureOptions& o) {
     if (img.empty()) return makeError(img.path, "cannot upload an empty image");
+    if (Status s = fitsTexture(img); !s) return s.error();
     Layout L = layoutFor(img, o);
     auto tex = gl::createTexture(GL_TEXTURE_2D);
     if (!tex) return tex.error();
@@ -227,8 +239,10 @@ namespace {
 // The three stored resolutions of `layers` (all of one size) as RGB16F
 // arrays without mipmaps (envmap.glsl filters by hand).
 Result<Environment> environmentFrom(EnvironmentType type, std::vector<Image> layers, const TextureOptions& o) {
-    for (const Image& l : layers)
+    for (const Image& l : layers) {
         if (l.empty()) return makeError(l.path, "environment picture is empty");
+        if (Status s = fitsTexture(l); !s) return s.error();
+    }
     // Linear RGB at full resolution.
     for (Image& l : layers) {
         Image lin;

@@ -84,4 +84,8 @@ add_test(NAME cli.silhouette_msaa_reported_as_rendered
 subdisp_render_error(silhouette_empty_view "view 'camera': the surface covers no pixel of the image, so there is no silhouette to compare"
   ${SUBDISP_CLI} silhouette --scene ${SUBDISP_MODELS}/cube_plate.json --eye 0,0,5 --target 0,0,10 --size 64x36 --no-extra-views --methods normal
   --out ${ROUT}/empty_silhouette)
+# A texture beyond the driver's largest says so (GL said GL_INVALID_VALUE).
+add_test(NAME cli.render_texture_too_large
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_texture_too_large.py ${SUBDISP_CLI}
+                 ${SUBDISP_MODELS}/opensubdiv/catmark_torus.obj ${ROUT}/too_large)
 endif()

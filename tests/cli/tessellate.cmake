@@ -123,3 +123,10 @@ add_test(NAME cli.memory_limit_stops_refinement
          ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --height-scale 1 --memory-limit 0.25)
 subdisp_cli_error(memory_limit_range "--memory-limit"
                   ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --memory-limit 0)
+# An empty --height (or --mesh, --scene) is an error, not no displacement;
+# a height scale without a height map is said to displace nothing.
+add_test(NAME cli.height_empty COMMAND ${EXPECT} 1 "^subdisp: --height: the path is empty \\(see --help\\)$" --
+         ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --height "")
+add_test(NAME cli.height_scale_without_map_warns
+         COMMAND ${EXPECT} 0 "^subdisp: warning: height scale 0\\.1 without a height map \\(--height, or the scene's height\\.map\\) displaces nothing$" --
+         ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --height-scale 0.1 --uniform 1)

@@ -235,7 +235,7 @@ Runner addAccuracy(CLI::App& app) {
         ->check(finiteRange(0.01, 1e6));
     app.add_flag("--quick", a->quick, "Small, fast configuration (for the test suite)");
     app.add_flag("--plots", a->plots, "Also draw PNG plots with scripts/plot_accuracy.py (matplotlib)");
-    return [a]() -> int {
+    return [a, &app]() -> int {
         std::vector<SceneSpec> suite;
         if (!a->suite.empty()) {
             currentInput() = a->suite;
@@ -249,13 +249,13 @@ Runner addAccuracy(CLI::App& app) {
             sc.views.push_back(ViewSpec{"view", false});
             suite.push_back(sc);
         }
-        if (a->quick) {
-            a->reps = 1;
+        if (a->quick) {  // what is given explicitly stays (it was replaced silently)
+            if (!app.count("--reps")) a->reps = 1;
             a->maxVertices = std::min(a->maxVertices, 2e5);
             a->referenceVertices = std::min(a->referenceVertices, 2e5);
             a->hausdorffSamples = std::min<int64_t>(a->hausdorffSamples, 5000);
-            a->tolerances = {1, 4};
-            a->dicing = {2};
+            if (!app.count("--tolerances")) a->tolerances = {1, 4};
+            if (!app.count("--dicing")) a->dicing = {2};
         }
         std::error_code ec;
         fs::create_directories(a->out, ec);

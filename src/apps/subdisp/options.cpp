@@ -66,11 +66,14 @@ std::string& currentInput() {
 }
 
 void addSceneOptions(CLI::App& app, SceneArgs& a) {
-    app.add_option("--scene", a.scene, "Scene file (JSON; see models/*.json). Flags below override its fields");
-    app.add_option("--mesh", a.mesh, "Control mesh (.obj with vt and OpenSubdiv 't' tags, .ply, .off)");
+    // (An empty path was ignored: no scene, no mesh, no displacement.)
+    app.add_option("--scene", a.scene, "Scene file (JSON; see models/*.json). Flags below override its fields")
+        ->check(nonEmpty());
+    app.add_option("--mesh", a.mesh, "Control mesh (.obj with vt and OpenSubdiv 't' tags, .ply, .off)")->check(nonEmpty());
     app.add_option("--height", a.height,
                    "Height map (PNG 8/16-bit, JPEG, TIFF, EXR, HDR, PFM). 1-2 channels: first channel; "
-                   "3+: Rec.709 luminance of RGB. t = 0 is the bottom row");
+                   "3+: Rec.709 luminance of RGB. t = 0 is the bottom row")
+        ->check(nonEmpty());
     // The ranges of the scene's height.scale and height.midlevel.
     app.add_option("--height-scale", a.heightScale, "Displacement per unit of height, in object units")
         ->check(finiteRange(-kMaxHeightScale, kMaxHeightScale));
