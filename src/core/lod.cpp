@@ -273,20 +273,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         cur = &tessellator.run(R.rates, to, &ts);
         tessMs += ts.milliseconds;
     };
-    // A raise pass's rates that would not fit in memory are undone (the
-    // Tessellator is as it was before the call, `cur` its last mesh) and
-    // the refinement ends there; false then.
-    auto tryRetessellate = [&](TessRates&& before) {
-        try {
-            retessellate();
-            return true;
-        } catch (const TessellationTooLarge& e) {
-            R.rates = std::move(before);
-            R.lod.memoryLimited = true;
-            R.lod.memoryMessage = e.detail;
-            return false;
-        }
-    };
+
     static const bool trace = std::getenv("SUBDISP_LOD_TRACE") != nullptr;
     auto measure = [&](bool full, double target) {
         auto t0 = Clock::now();
@@ -321,7 +308,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         }
     };
     // One raise pass; returns the faces to re-measure (those whose rates changed).
-    auto raise = [&](double target, bool verify) {
+    // (damp < 1: smaller steps, each factor to that power, at least +1.)
+    auto raise = [&](double target, bool verify, double damp = 1.0) {
         std::vector<int> edgeNew(R.rates.edge);
         std::vector<uint8_t> faceDirty(nF, 0);
         for (int f = 0; f < nF; ++f) {
@@ -333,7 +321,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             // Inner rates follow every error of the face: the triangles along
             // an edge are transition triangles whose size is set by the edge
             // rate AND the inner rates.
-            double k = raiseFactor(err, target, verify);
+            double k = std::pow(raiseFactor(err, target, verify), damp);
             for (int j = 0; j < 2; ++j) {
                 int& r = R.rates.inner[2 * f + j];
                 int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * k))));
@@ -344,7 +332,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
                 float ee = edgeErr[edgeOff[f] + i];
                 if (ee <= target) continue;
                 int r = R.rates.edge[fe[i]];
-                int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(r * raiseFactor(ee, target, verify)))));
+                int nr = std::min(maxRate, std::max(r + 1, static_cast<int>(std::ceil(
+                                                        r * std::pow(raiseFactor(ee, target, verify), damp)))));
                 edgeNew[fe[i]] = std::max(edgeNew[fe[i]], nr);
             }
         }
@@ -359,16 +348,37 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         return out;
     };
 
+    // One raise pass and the tessellation of its rates; `changed` gets the
+    // faces whose rates it changed (none: nothing to raise). Rates that would
+    // not fit in memory are undone (the Tessellator is as it was before the
+    // call, `cur` its last mesh) and the pass tried again with smaller steps
+    // (each factor's square root, then its fourth root); false when even
+    // those do not fit: the refinement ends there.
+    auto raiseAndRetessellate = [&](double target, bool verify, std::vector<int>& changed) {
+        const TessRates before = R.rates;
+        for (double damp : {1.0, 0.5, 0.25}) {
+            changed = raise(target, verify, damp);
+            if (changed.empty()) return true;
+            try {
+                retessellate();
+                return true;
+            } catch (const TessellationTooLarge& e) {
+                R.rates = before;
+                R.lod.memoryMessage = e.detail;
+            }
+        }
+        changed.clear();
+        R.lod.memoryLimited = true;
+        return false;
+    };
+
     arena.execute([&] {
         retessellate();
         if (!opts.measure && opts.maxIterations <= 0) return;
         const double estTarget = 0.9 * tol;
         measure(false, estTarget);
         for (int it = 0; it < opts.maxIterations; ++it) {
-            TessRates before = R.rates;
-            dirty = raise(estTarget, false);
-            if (dirty.empty()) break;
-            if (!tryRetessellate(std::move(before))) break;
+            if (!raiseAndRetessellate(estTarget, false, dirty) || dirty.empty()) break;
             ++R.lod.iterations;
             // The verify pass measures every visible face again: the estimate
             // of the last allowed raise would go unread (the preview keeps it:
@@ -383,10 +393,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             if (visible[f]) dirty.push_back(f);
         measure(true, tol);
         for (int it = 0; it < opts.maxIterations && !R.lod.memoryLimited; ++it) {
-            TessRates before = R.rates;
-            std::vector<int> changed = raise(tol, true);
-            if (changed.empty()) break;
-            if (!tryRetessellate(std::move(before))) break;
+            std::vector<int> changed;
+            if (!raiseAndRetessellate(tol, true, changed) || changed.empty()) break;
             ++R.lod.iterations;
             dirty = changed;
             measure(true, tol);
