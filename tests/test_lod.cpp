@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <span>
@@ -580,4 +582,50 @@ TEST(Lod, MemoryLimitStopsTheRefinementWithConsistentResults) {
     for (size_t f = 0; f < faceMax.size(); ++f) stale += !cut.faceCulled[f] && cut.faceErrorPx[f] != faceMax[f];
     EXPECT_EQ(stale, 0);
     EXPECT_GT(cut.error.maxPx, o.tolerancePx);  // it stopped short
+}
+
+// Under displacement an infinitely sharp crease tears the exact surface (the
+// normal jumps, the shared vertex follows one side), so no rate meets the
+// tolerance beside it: such faces stop being raised once two raises in a row
+// did not pay, and are counted; the others over the tolerance are counted
+// by their reason, and the counts add up to the faces over it.
+TEST(Lod, FacesBesideATearStopBeingRaisedAndAreCounted) {
+    const auto pfm = std::filesystem::temp_directory_path() / "subdisp_one.pfm";
+    {
+        std::ofstream f(pfm, std::ios::binary);
+        const float one = 1.0f;
+        f << "Pf\n1 1\n-1.0\n";
+        f.write(reinterpret_cast<const char*>(&one), sizeof one);
+    }
+    Scene s;
+    s.mesh = std::string(SUBDISP_MODELS) + "/opensubdiv/catmark_single_crease.obj";
+    s.height.map = pfm.string();
+    s.height.scale = 0.02;
+    auto ps = prepareScene(s);
+    ASSERT_TRUE(ps.ok()) << ps.error().message;
+    const Subdivision& sd = *ps->patches(autoPatchLevel(*ps->subdivision)).value();
+    auto cam = Camera::make({1.5, 2, 2.5}, {0, 0, 0}, {0, 1, 0}, 40, 320, 180);
+    ASSERT_TRUE(cam.ok());
+    const AdaptiveResult r = tessellateAdaptive(sd, ps->displacement(), cam.value(), lod(1.0));
+    EXPECT_GT(r.lod.facesNotConverging, 0);
+    std::vector<float> faceMax;
+    (void)measureError(sd, ps->displacement(), cam.value(), r.mesh, r.rates, MeasureOptions{}, &faceMax);
+    const Far::TopologyLevel& L = sd.base();
+    int over = 0, besideTear = 0;
+    for (int f = 0; f < sd.numFaces(); ++f) {
+        if (r.faceCulled[f] || !(faceMax[f] > 1.0)) continue;
+        ++over;
+        bool tear = false;
+        for (int e : L.GetFaceEdges(f)) tear |= L.GetEdgeSharpness(e) >= 10.0f && !L.IsEdgeBoundary(e);
+        besideTear += tear;
+    }
+    EXPECT_EQ(over, r.lod.facesAtMaxRate + r.lod.facesNotConverging + r.lod.facesOverAtPassLimit);
+    EXPECT_GE(besideTear, r.lod.facesNotConverging);  // only faces beside the crease stall
+    const std::string w = toleranceWarning(r, 1.0);
+    EXPECT_NE(w.find(std::to_string(r.lod.facesNotConverging) + " patches whose error stopped falling"), std::string::npos) << w;
+    // Without displacement nothing tears and the tolerance is met.
+    const AdaptiveResult flat = tessellateAdaptive(sd, Displacement{}, cam.value(), lod(1.0));
+    EXPECT_EQ(flat.lod.facesNotConverging, 0);
+    EXPECT_LE(flat.error.maxPx, 1.0);
+    EXPECT_TRUE(toleranceWarning(flat, 1.0).empty());
 }

@@ -48,6 +48,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 #include <opensubdiv/bfr/tessellation.h>
+#include <opensubdiv/sdc/crease.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -307,17 +308,39 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
                              R.rates.inner[2 * worst], R.rates.inner[2 * worst + 1]);
         }
     };
+    // Contour triangles answer to the tighter silhouette tolerance.
+    auto faceError = [&](int f) { return std::max<double>(faceErr[f].maxPx, faceErr[f].silhouettePx / silFactor); };
+    // A face the verify loop raised twice in a row whose measured error each
+    // time fell by less than 10% (a 1.5x rate or more cuts a smooth
+    // surface's by 2.25x; once can be a transition along an edge, as on
+    // Spot) stops being raised: the exact displaced surface does not converge there (it
+    // tears along an infinitely sharp crease, where the normal jumps and the
+    // shared vertex can follow one side only), and raising it only spent
+    // vertices (the rule ran to the rate cap at the same error).
+    std::vector<double> raisedAt(nF, -1.0);  // the error at its last raise
+    std::vector<uint8_t> flat(nF, 0), stalled(nF, 0);  // raises in a row that did not pay
+    // Only where the displaced surface can tear: a face with an infinitely
+    // sharp (or non-manifold) edge or an infinitely sharp corner, under
+    // displacement. (A smooth surface whose bilinear height map has kinks
+    // converges slowly, but converges: there the test misfired.)
+    std::vector<uint8_t> canTear(nF, 0);
+    if (disp.active())
+        for (int f = 0; f < nF; ++f) {
+            for (int e : L.GetFaceEdges(f))
+                canTear[f] |= L.IsEdgeNonManifold(e) ||
+                              (!L.IsEdgeBoundary(e) && L.GetEdgeSharpness(e) >= OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE);
+            for (int v : L.GetFaceVertices(f)) canTear[f] |= L.GetVertexSharpness(v) >= OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE;
+        }
     // One raise pass; returns the faces to re-measure (those whose rates changed).
     // (damp < 1: smaller steps, each factor to that power, at least +1.)
     auto raise = [&](double target, bool verify, double damp = 1.0) {
         std::vector<int> edgeNew(R.rates.edge);
         std::vector<uint8_t> faceDirty(nF, 0);
         for (int f = 0; f < nF; ++f) {
-            if (!visible[f]) continue;
-            const FaceError& e = faceErr[f];
-            // Contour triangles answer to the tighter silhouette tolerance.
-            const double err = std::max<double>(e.maxPx, e.silhouettePx / silFactor);
+            if (!visible[f] || (verify && stalled[f])) continue;
+            const double err = faceError(f);
             if (err <= target) continue;
+            if (verify) raisedAt[f] = err;
             // Inner rates follow every error of the face: the triangles along
             // an edge are transition triangles whose size is set by the edge
             // rate AND the inner rates.
@@ -398,6 +421,12 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             ++R.lod.iterations;
             dirty = changed;
             measure(true, tol);
+            for (int f : changed) {
+                if (raisedAt[f] < 0) continue;
+                flat[f] = canTear[f] && faceError(f) > tol && faceError(f) > 0.9 * raisedAt[f] ? flat[f] + 1 : 0;
+                stalled[f] = flat[f] >= 2;
+                raisedAt[f] = -1;
+            }
         }
     });
 
@@ -412,6 +441,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             bool atCap = R.rates.inner[2 * f] >= maxRate || R.rates.inner[2 * f + 1] >= maxRate;
             for (int e : L.GetFaceEdges(f)) atCap |= R.rates.edge[e] >= maxRate;
             if (atCap) ++R.lod.facesAtMaxRate;
+            else if (stalled[f]) ++R.lod.facesNotConverging;
+            else if (opts.measure) ++R.lod.facesOverAtPassLimit;
         }
     }
     // The verify loop measured every visible face with its final rates.
@@ -419,6 +450,26 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
     R.lod.tessellateMs = tessMs;
     R.lod.measureMs = measureMs;
     return R;
+}
+
+std::string toleranceWarning(const AdaptiveResult& r, double tolerancePx) {
+    const LodStats& l = r.lod;
+    if (l.memoryLimited || !(r.error.maxPx > tolerancePx)) return {};
+    std::vector<std::string> why;
+    auto part = [&](int n, const char* what) {
+        if (n > 0) why.push_back(std::to_string(n) + (n == 1 ? " patch " : " patches ") + what);
+    };
+    part(l.facesAtMaxRate, "at the max rate (--max-rate)");
+    part(l.facesNotConverging,
+         "whose error stopped falling as their rates rose (the displaced surface tears there: an infinitely "
+         "sharp crease?)");
+    part(l.facesOverAtPassLimit, "still over when the refinement passes ran out");
+    if (why.empty()) return {};
+    char head[96];
+    std::snprintf(head, sizeof head, "max error %.3g px is over the %g px tolerance: ", r.error.maxPx, tolerancePx);
+    std::string out = head;
+    for (size_t i = 0; i < why.size(); ++i) out += (i ? "; " : "") + why[i];
+    return out;
 }
 
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx) {

@@ -59,6 +59,11 @@ struct LodStats {
     int facesVisible = 0;
     int facesCulledFrustum = 0, facesCulledBackfacing = 0;
     int facesAtMaxRate = 0;   // where the tolerance cannot be promised
+    // Of the other faces over the tolerance at the end (verified runs):
+    // those whose error stopped falling as their rates rose (the exact
+    // surface tears there: an infinitely sharp crease under displacement),
+    // and those still over when the verify passes ran out.
+    int facesNotConverging = 0, facesOverAtPassLimit = 0;
     int iterations = 0;       // refinement passes that raised rates
     // The refinement stopped because its next rates would not fit in
     // LodOptions::memoryLimitBytes; memoryMessage says what they needed.
@@ -83,5 +88,10 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
 // ("refinement stopped at N vertices, short of the 1 px tolerance: ..."),
 // empty otherwise.
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx);
+
+// One line for a verified result whose measured error exceeds the tolerance
+// with no memory limit to explain it, saying which faces and why (the max
+// rate, no convergence, the pass limit); empty otherwise.
+std::string toleranceWarning(const AdaptiveResult& r, double tolerancePx);
 
 }  // namespace subdisp

@@ -192,6 +192,7 @@ Runner addRender(CLI::App& app) {
         } else if (!uniform) {
             geo = tessellateAdaptive(sd, displacedGeometry ? ps.displacement() : Displacement{}, cam.value(), lo);
             if (geo.lod.memoryLimited) warn(memoryLimitWarning(geo, lo.tolerancePx));
+            if (std::string w = toleranceWarning(geo, lo.tolerancePx); !w.empty()) warn(w);
         } else {
             geo.rates = uniformRates(sd, *a->baseRate);
             TessOptions to;

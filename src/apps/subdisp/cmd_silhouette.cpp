@@ -346,6 +346,7 @@ Runner addSilhouette(CLI::App& app) {
             auto disp = tessellateScene(ps, view.camera, lo, true);
             if (!disp) return fail(disp.error().message);
             if (disp->result.lod.memoryLimited) warn(view.name + ": " + memoryLimitWarning(disp->result, lo.tolerancePx));
+            if (std::string w = toleranceWarning(disp->result, lo.tolerancePx); !w.empty()) warn(view.name + ": " + w);
             double dispMs = msSince(td);
             step("base tessellation");
             auto tb = Clock::now();

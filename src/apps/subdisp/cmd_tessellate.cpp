@@ -85,6 +85,7 @@ Runner addTessellate(CLI::App& app) {
         } else {
             res = tessellateAdaptive(sd, disp, cam.value(), lo);
             if (res.lod.memoryLimited) warn(memoryLimitWarning(res, lo.tolerancePx));
+            if (std::string w = toleranceWarning(res, lo.tolerancePx); !w.empty()) warn(w);
         }
         double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const TessMesh& tm = res.mesh;
@@ -125,6 +126,10 @@ Runner addTessellate(CLI::App& app) {
         j["faces_culled_frustum"] = res.lod.facesCulledFrustum;
         j["faces_culled_backfacing"] = res.lod.facesCulledBackfacing;
         j["faces_at_max_rate"] = res.lod.facesAtMaxRate;
+        if (!uniform && lo.measure) {
+            j["faces_not_converging"] = res.lod.facesNotConverging;
+            j["faces_over_at_pass_limit"] = res.lod.facesOverAtPassLimit;
+        }
         j["refine_iterations"] = res.lod.iterations;
         if (!uniform) j["memory_limited"] = res.lod.memoryLimited;
         j["measured"] = lo.measure;
