@@ -697,7 +697,7 @@ TEST(Tessellate, RatesTooLargeForMemoryThrowBeforeAllocating) {
         (void)tessellate(*sd, big, Displacement{}, small);
         FAIL() << "no exception";
     } catch (const TessellationTooLarge& e) {
-        EXPECT_NE(std::string(e.what()).find("more than the 0.0 GiB of memory allowed"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("more than the 0.00098 GiB of memory allowed"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find(" triangles need "), std::string::npos) << e.what();
     }
     // Within the limit, and with the machine's limit, the same rates work.

@@ -548,7 +548,8 @@ uint64_t machineMemoryBytes() {
 }
 std::string gib(double bytes) {
     char b[32];
-    std::snprintf(b, sizeof b, "%.1f GiB", bytes / double(uint64_t(1) << 30));
+    const double g = bytes / double(uint64_t(1) << 30);  // (a 5 MiB limit printed as "0.0 GiB")
+    std::snprintf(b, sizeof b, g < 1 ? "%.2g GiB" : "%.1f GiB", g);
     return b;
 }
 }  // namespace

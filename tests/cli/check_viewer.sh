@@ -8,7 +8,8 @@
 #  3. frozen LOD: one tessellation for the whole orbit (camera moves do not
 #     re-dice; the unfrozen run does), and the dicing frustum is drawn;
 #  4. dropped files: a bad mesh and a missing file give messages in the UI
-#     (not a crash; the model stays), a good mesh replaces the model;
+#     (not a crash; the model stays; the scripted run exits 1), a good mesh
+#     replaces the model;
 #  5. a window resized after the first frame: the screenshot and the dicing
 #     camera take the new size;
 #  6. the GPU backend (--backend gpu): the screenshot equals `subdisp render
@@ -36,8 +37,11 @@ print(f(c['eye']), f(c['target']), f(c['up']), repr(c['fov']))" "$1")
 render_as "$out/plain.json" \
   --out "$out/ref.png" --mask "$out/ref_mask.png" > /dev/null
 "$view" "${common[@]}" --frames 6 --orbit 10 --freeze --no-panel --screenshot "$out/frozen.png" --stats "$out/frozen.json"
+# (a scripted run that met errors exits 1, with its screenshot and stats)
+rc=0
 "$view" "${common[@]}" --frames 3 --no-panel --drop "$data/bad/nan_coordinate.obj" --drop "$out/nonexistent.png" \
-  --screenshot "$out/bad_drop.png" --stats "$out/bad_drop.json"
+  --screenshot "$out/bad_drop.png" --stats "$out/bad_drop.json" || rc=$?
+[ "$rc" -eq 1 ] || { echo "bad drops: exit code $rc, expected 1"; exit 1; }
 "$view" "${common[@]}" --frames 3 --no-panel --drop "$models/opensubdiv/catmark_cube.obj" \
   --screenshot "$out/cube_drop.png" --stats "$out/cube_drop.json"
 

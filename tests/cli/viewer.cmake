@@ -27,11 +27,20 @@ add_test(NAME view.no_display
                  ${EXPECT} 1 "^subdisp-view: cannot open a window: .*DISPLAY.*subdisp render"
                  -- ${VIEW} --scene ${VIEW_SCENE} --size 64x36)
 
+# Scripted flags without --frames: one line (the window stayed open, waiting).
+add_test(NAME view.screenshot_needs_frames
+         COMMAND ${EXPECT} 1 "^subdisp-view: --screenshot is for scripted mode: give --frames N too$"
+                 -- ${VIEW} --scene ${VIEW_SCENE} --screenshot ${VOUT}/never.png)
 find_program(XVFB_EXECUTABLE Xvfb)
 if(XVFB_EXECUTABLE)
   add_test(NAME view.scripted_under_xvfb
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer.sh
                    ${VIEW} ${SUBDISP_CLI} ${VIEW_SCENE} ${VOUT} ${SUBDISP_TEST_DATA} ${SUBDISP_MODELS})
   set_tests_properties(view.scripted_under_xvfb PROPERTIES TIMEOUT 600)
+  # A --stats file that cannot be written: one line naming it, exit 1 (it
+  # was exit 1 with nothing said).
+  add_test(NAME view.stats_write_failure
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1 "^subdisp-view: /dev/full: "
+                   -- ${VIEW} --scene ${VIEW_SCENE} --size 64x36 --tolerance 8 --frames 1 --stats /dev/full)
 endif()
 endif()

@@ -18,5 +18,10 @@ int main(int argc, char** argv) {
     addViewerOptions(app, args);
     app.set_version_flag("--version", "subdisp-view 0.1.0");
     if (std::optional<int> code = subdisp::cli::parseCommandLine(app, argc, argv, fail)) return *code;
+    // The scripted flags without --frames were ignored: the window stayed
+    // open, waiting for a user who is not there.
+    if (args.frames == 0)
+        for (const char* flag : {"--screenshot", "--orbit", "--zoom", "--resize", "--sync"})
+            if (app.count(flag)) return fail(std::string(flag) + " is for scripted mode: give --frames N too");
     return runViewer(args);
 }

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/image.h"
+#include "core/io_write.h"
 #include "core/parse_number.h"
 #include "scene_edit.h"
 #include "viewer_impl.h"
@@ -107,6 +108,7 @@ void Viewer::message(const std::string& m, bool error) {
     messages_.emplace_back(m, error);
     while (messages_.size() > 8) messages_.pop_front();
     if (error) std::fprintf(stderr, "subdisp-view: %s\n", m.c_str());
+    errorShown_ |= error;
 }
 
 int Viewer::setup() {
@@ -314,6 +316,9 @@ int Viewer::run() {
         rc = fail("no surface to show in the screenshot: " + why);
     }
     if (screenshotFailed_) rc = 1;
+    // A scripted run that met an error (a dropped file that does not load,
+    // a failed tessellation) has not done what it was asked.
+    if (scriptMode() && errorShown_) rc = 1;
     if (!args_.stats.empty() && !writeStats()) rc = 1;
 
     worker_.reset();
@@ -821,7 +826,8 @@ const GpuPatches* Viewer::ensureGpuPatches() {
     if (!g) {
         gpuFailed_ = true;
         st_.gpuBackend = false;
-        message("GPU patches: " + g.error().message, true);
+        const std::string& e = g.error().message;  // (most already say "GPU patches: ")
+        message(e.rfind("GPU patches: ", 0) == 0 ? e : "GPU patches: " + e, true);
         return nullptr;
     }
     gpuPatches_ = std::move(g.value());
@@ -912,10 +918,9 @@ bool Viewer::writeStats() {
     nlohmann::json msgs = nlohmann::json::array();
     for (const auto& [text, error] : messages_) msgs.push_back({{"text", text}, {"error", error}});
     j["messages"] = msgs;
-    std::ofstream f(args_.stats);
-    if (!f) return fail(args_.stats + ": cannot create file"), false;
-    f << j.dump(2) << "\n";
-    return static_cast<bool>(f);
+    // (A failed write returned 1 with no message.)
+    if (Status s = writeFile(args_.stats, j.dump(2) + "\n"); !s) return fail(s.error().message), false;
+    return true;
 }
 
 int runViewer(const ViewerArgs& args) {

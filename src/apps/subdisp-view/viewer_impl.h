@@ -122,6 +122,7 @@ private:
 public:
     // Shared with the panel.
     ViewerArgs args_;
+    bool errorShown_ = false;  // message(..., true) was called
     ViewState st_;
     Scene scene_;                                  // as loaded (paths, light, material, ...)
     std::shared_ptr<const PreparedScene> ps_;      // read-only here (see lod_worker.h)
