@@ -800,3 +800,23 @@ TEST(Tessellator, SharedPatternsGiveThePerFaceMesh) {
         EXPECT_GT(one.facesWithOwnPattern, 0);
     }
 }
+
+// countBoundaryEdges also counts the edges of more than two triangles (a
+// triangle emitted twice, a non-manifold fin), which it used to pass over.
+TEST(Tessellate, EdgesOfMoreThanTwoTrianglesAreCounted) {
+    TessMesh m;
+    m.numPositions = 5;
+    for (int32_t p : {0, 1, 2, 3, 4}) m.posId.push_back(p);
+    m.P.resize(5);
+    // A closed tetrahedron (0 1 2 3), then one fin (0 1 4) on its edge 0-1.
+    for (uint32_t i : {0u, 2u, 1u, 0u, 1u, 3u, 1u, 2u, 3u, 0u, 3u, 2u}) m.indices.push_back(i);
+    int64_t over = -1;
+    EXPECT_EQ(countBoundaryEdges(m, &over), 0);
+    EXPECT_EQ(over, 0);
+    for (uint32_t i : {0u, 1u, 4u}) m.indices.push_back(i);
+    EXPECT_EQ(countBoundaryEdges(m, &over), 2);  // 1-4 and 4-0
+    EXPECT_EQ(over, 1);                          // 0-1: three triangles
+    for (uint32_t i : {0u, 4u, 1u}) m.indices.push_back(i);  // the fin again, reversed
+    EXPECT_EQ(countBoundaryEdges(m, &over), 0);
+    EXPECT_EQ(over, 1);
+}

@@ -1165,7 +1165,7 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
     return t.takeMesh();
 }
 
-int64_t countBoundaryEdges(const TessMesh& m) {
+int64_t countBoundaryEdges(const TessMesh& m, int64_t* overShared) {
     // Every triangle side as (lo, hi) position ids, bucketed by lo with a
     // counting sort, each bucket's hi values then sorted (a handful: a
     // vertex's valence); a side found once is on the boundary. Linear, with
@@ -1189,7 +1189,7 @@ int64_t countBoundaryEdges(const TessMesh& m) {
         std::vector<uint32_t> fill(start.begin(), start.end() - 1);
         forEachSide([&](uint32_t lo, uint32_t h) { hi[fill[lo]++] = h; });
     }
-    int64_t boundary = 0;
+    int64_t boundary = 0, over = 0;
     for (size_t p = 0; p < static_cast<size_t>(nP); ++p) {
         uint32_t* b = hi.data() + start[p];
         uint32_t* e = hi.data() + start[p + 1];
@@ -1198,9 +1198,11 @@ int64_t countBoundaryEdges(const TessMesh& m) {
             uint32_t* j = i;
             while (j != e && *j == *i) ++j;
             boundary += j - i == 1;
+            over += j - i > 2;
             i = j;
         }
     }
+    if (overShared) *overShared = over;
     return boundary;
 }
 

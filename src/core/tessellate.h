@@ -177,8 +177,11 @@ private:
     int64_t lastEvaluated_ = 0;
 };
 
-// Undirected edges (on welded positions) used by exactly one triangle.
-int64_t countBoundaryEdges(const TessMesh& mesh);
+// Undirected edges (on welded positions) used by exactly one triangle; and
+// in *overShared those used by more than two (a non-manifold output: a
+// non-manifold cage, or triangles emitted twice), which a watertight mesh
+// has none of either.
+int64_t countBoundaryEdges(const TessMesh& mesh, int64_t* overShared = nullptr);
 // Per vertex, |dP/ds| and |dP/dt| estimated from the triangles around it
 // (area-weighted; triangles with degenerate UVs are skipped; vertices
 // without any valid triangle get the mesh average, or 1): what

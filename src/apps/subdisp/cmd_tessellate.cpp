@@ -89,7 +89,12 @@ Runner addTessellate(CLI::App& app) {
         }
         double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const TessMesh& tm = res.mesh;
-        int64_t boundary = countBoundaryEdges(tm);
+        int64_t overShared = 0;
+        int64_t boundary = countBoundaryEdges(tm, &overShared);
+        // Watertight: no crack (no edge of one triangle). Edges of more than
+        // two triangles are counted apart: a non-manifold cage makes them,
+        // and so do triangles emitted twice (docs/hard_cases.md).
+        const bool watertight = boundary == 0;
         bool finite = allFinite(tm);
         if (!finite) return fail(ps->scene.mesh + ": tessellation produced non-finite values or a non-positive UV scale (please report this input)");
         if (!a->out.empty()) {
@@ -109,7 +114,8 @@ Runner addTessellate(CLI::App& app) {
         j["positions"] = tm.numPositions;
         j["triangles"] = tm.numTriangles();
         j["boundary_edges"] = boundary;
-        j["watertight"] = boundary == 0;
+        j["non_manifold_edges"] = overShared;  // output edges of more than 2 triangles
+        j["watertight"] = watertight;
         j["finite"] = finite;
         j["tessellate_ms"] = res.lod.tessellateMs;
         j["rate_ms"] = res.lod.rateMs;
@@ -162,7 +168,8 @@ Runner addTessellate(CLI::App& app) {
         }
         std::printf("%s: %s, %zu vertices, %zu triangles, %lld boundary edges (%s)", ps->scene.mesh.c_str(),
                     uniform ? ("uniform L" + std::to_string(a->uniform)).c_str() : "adaptive", tm.numVertices(),
-                    tm.numTriangles(), static_cast<long long>(boundary), boundary == 0 ? "watertight" : "open");
+                    tm.numTriangles(), static_cast<long long>(boundary), watertight ? "watertight" : "open");
+        if (overShared) std::printf(", %lld edges of more than 2 triangles", static_cast<long long>(overShared));
         if (lo.measure)
             std::printf(", max error %.3f px (mean %.3f, p99 %.3f, seams %.3f)", res.error.maxPx, res.error.meanPx,
                         res.error.p99Px, res.error.seamMaxPx);
