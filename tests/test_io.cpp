@@ -360,3 +360,30 @@ TEST(SceneFile, EnvironmentKeysMatchTheType) {
     EXPECT_EQ(err("env_ok.json", R"({"type": "equirect", "file": "sky.hdr"})"), "accepted");
     EXPECT_EQ(err("env_none.json", R"({"intensity": 2})"), "accepted");
 }
+
+// A closed mesh wound clockwise seen from outside is said to be inside out
+// (culling dropped its visible side silently); the same mesh wound
+// counter-clockwise, and an open one, are not.
+TEST(SceneFile, InsideOutClosedMeshIsSaid) {
+    auto warnings = [](const std::string& name) {
+        Scene s;
+        s.mesh = std::string(SUBDISP_MODELS) + "/opensubdiv/" + name;
+        auto ps = prepareScene(s);
+        EXPECT_TRUE(ps.ok()) << name;
+        int n = 0;
+        for (const std::string& w : ps->warnings) n += w.find("is inside out") != std::string::npos;
+        return n;
+    };
+    EXPECT_EQ(warnings("catmark_lefthanded.obj"), 1);
+    EXPECT_EQ(warnings("catmark_cube.obj"), 0);
+    EXPECT_EQ(warnings("catmark_torus.obj"), 0);
+    // The cube with every face reversed.
+    std::string cube = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+                       "f 1 2 3 4\nf 5 8 7 6\nf 1 5 6 2\nf 3 7 8 4\nf 2 6 7 3\nf 4 8 5 1\n";
+    Scene s;
+    s.mesh = tempFile("inside_out_cube.obj", cube);
+    auto ps = prepareScene(s);
+    ASSERT_TRUE(ps.ok());
+    ASSERT_EQ(ps->warnings.size(), 1u);
+    EXPECT_NE(ps->warnings[0].find("inside_out_cube.obj: the closed mesh is inside out"), std::string::npos) << ps->warnings[0];
+}

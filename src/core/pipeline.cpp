@@ -46,6 +46,24 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
     if (ps.subdivision->summary().facesWithoutLimit >= ps.subdivision->numBaseFaces())
         return makeError(scene.mesh, "no face has a limit surface (every face is a hole, or none can be evaluated): "
                                      "nothing to tessellate");
+    // A closed, manifold cage whose faces wind clockwise seen from outside
+    // (inside out): its normals point inward, displacement goes in, and
+    // back-face culling keeps the far side and drops the visible one.
+    // Said, not refused (a view from inside may be meant).
+    if (const TopologySummary& S = ps.subdivision->summary();
+        S.boundaryEdges == 0 && S.nonManifoldEdges == 0 && S.nonManifoldVertices == 0 && S.holes == 0) {
+        const ControlMesh& cm = ps.subdivision->mesh();
+        double volume = 0;  // signed, times 6: fans of each face against the origin
+        for (size_t f = 0, k = 0; f < cm.faceSizes.size(); k += cm.faceSizes[f], ++f)
+            for (int j = 1; j + 1 < cm.faceSizes[f]; ++j)
+                volume += glm::dot(cm.positions[cm.faceVerts[k]],
+                                   glm::cross(cm.positions[cm.faceVerts[k + j]], cm.positions[cm.faceVerts[k + j + 1]]));
+        if (volume < 0)
+            ps.warnings.push_back(scene.mesh +
+                                  ": the closed mesh is inside out (its faces wind clockwise seen from outside): "
+                                  "normals and displacement point inward, and culling keeps the far side; reverse "
+                                  "each face's vertex order");
+    }
     ps.controlBounds = bounds(ps.subdivision->mesh());
     ps.displacedBounds = ps.controlBounds;
     double off = ps.displacement().maxAbsOffset();
