@@ -623,6 +623,26 @@ TEST(Lod, FacesBesideATearStopBeingRaisedAndAreCounted) {
     EXPECT_GE(besideTear, r.lod.facesNotConverging);  // only faces beside the crease stall
     const std::string w = toleranceWarning(r, 1.0);
     EXPECT_NE(w.find(std::to_string(r.lod.facesNotConverging) + " patches whose error stopped falling"), std::string::npos) << w;
+    // An open plate has infinitely sharp boundary corners (Sdc's), but no
+    // tear: none of its faces is taken for one.
+    {
+        Scene plate;
+        const auto obj = std::filesystem::temp_directory_path() / "subdisp_plate.obj";
+        std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nv 0 2 0\nv 1 2 0\nv 2 2 0\n"
+                              "vt 0 0\nvt .5 0\nvt 1 0\nvt 0 .5\nvt .5 .5\nvt 1 .5\nvt 0 1\nvt .5 1\nvt 1 1\n"
+                              "f 1/1 2/2 5/5 4/4\nf 2/2 3/3 6/6 5/5\nf 4/4 5/5 8/8 7/7\nf 5/5 6/6 9/9 8/8\n";
+        plate.mesh = obj.string();
+        plate.height.map = std::string(SUBDISP_MODELS) + kRock;
+        plate.height.scale = 0.05;
+        plate.height.midlevel = 0.5;
+        auto pp = prepareScene(plate);
+        ASSERT_TRUE(pp.ok()) << pp.error().message;
+        const Subdivision& psd = *pp->patches(autoPatchLevel(*pp->subdivision)).value();
+        auto pc = Camera::make({1, 1, 2.5}, {1, 1, 0}, {0, 1, 0}, 40, 320, 180);
+        ASSERT_TRUE(pc.ok());
+        const AdaptiveResult pr = tessellateAdaptive(psd, pp->displacement(), pc.value(), lod(1.0));
+        EXPECT_EQ(pr.lod.facesNotConverging, 0);
+    }
     // Without displacement nothing tears and the tolerance is met.
     const AdaptiveResult flat = tessellateAdaptive(sd, Displacement{}, cam.value(), lod(1.0));
     EXPECT_EQ(flat.lod.facesNotConverging, 0);

@@ -223,7 +223,9 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     // A decoder may report damage and still succeed: libjpeg fills a
     // truncated or corrupt JPEG with grey, OIIO returns true and keeps the
     // message ("Premature end of JPEG file"); that image is refused too.
-    if (std::string e = in->geterror(); !e.empty())
+    // (Not for bytes after the last scan, "N extraneous bytes before
+    // marker": every pixel is there.)
+    if (std::string e = in->geterror(); !e.empty() && e.find("extraneous bytes before marker") == std::string::npos)
         return makeError(path, "cannot decode image: " + decoderMessage(e, path));
     in->close();
     if (opts.rejectNonFinite) {  // before the flip: y counts from the top

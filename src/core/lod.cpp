@@ -329,7 +329,10 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             for (int e : L.GetFaceEdges(f))
                 canTear[f] |= L.IsEdgeNonManifold(e) ||
                               (!L.IsEdgeBoundary(e) && L.GetEdgeSharpness(e) >= OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE);
-            for (int v : L.GetFaceVertices(f)) canTear[f] |= L.GetVertexSharpness(v) >= OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE;
+            // (Not a boundary corner: Sdc makes those infinitely sharp too.)
+            for (int v : L.GetFaceVertices(f))
+                canTear[f] |= !L.IsVertexBoundary(v) &&
+                              L.GetVertexSharpness(v) >= OpenSubdiv::Sdc::Crease::SHARPNESS_INFINITE;
         }
     // One raise pass; returns the faces to re-measure (those whose rates changed).
     // (damp < 1: smaller steps, each factor to that power, at least +1.)
@@ -379,6 +382,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
     // those do not fit: the refinement ends there.
     auto raiseAndRetessellate = [&](double target, bool verify, std::vector<int>& changed) {
         const TessRates before = R.rates;
+        bool memoryCause = true;
         for (double damp : {1.0, 0.5, 0.25}) {
             changed = raise(target, verify, damp);
             if (changed.empty()) return true;
@@ -388,10 +392,11 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             } catch (const TessellationTooLarge& e) {
                 R.rates = before;
                 R.lod.memoryMessage = e.detail;
+                memoryCause = e.memory;
             }
         }
         changed.clear();
-        R.lod.memoryLimited = true;
+        (memoryCause ? R.lod.memoryLimited : R.lod.indexLimited) = true;
         return false;
     };
 
@@ -415,7 +420,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         for (int f = 0; f < nF; ++f)
             if (visible[f]) dirty.push_back(f);
         measure(true, tol);
-        for (int it = 0; it < opts.maxIterations && !R.lod.memoryLimited; ++it) {
+        for (int it = 0; it < opts.maxIterations && !R.lod.memoryLimited && !R.lod.indexLimited; ++it) {
             std::vector<int> changed;
             if (!raiseAndRetessellate(tol, true, changed) || changed.empty()) break;
             ++R.lod.iterations;
@@ -442,7 +447,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             for (int e : L.GetFaceEdges(f)) atCap |= R.rates.edge[e] >= maxRate;
             if (atCap) ++R.lod.facesAtMaxRate;
             else if (stalled[f]) ++R.lod.facesNotConverging;
-            else if (opts.measure) ++R.lod.facesOverAtPassLimit;
+            else if (opts.measure && !R.lod.memoryLimited && !R.lod.indexLimited) ++R.lod.facesOverAtPassLimit;
         }
     }
     // The verify loop measured every visible face with its final rates.
@@ -454,7 +459,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
 
 std::string toleranceWarning(const AdaptiveResult& r, double tolerancePx) {
     const LodStats& l = r.lod;
-    if (l.memoryLimited || !(r.error.maxPx > tolerancePx)) return {};
+    if (l.memoryLimited || l.indexLimited || !(r.error.maxPx > tolerancePx)) return {};
     std::vector<std::string> why;
     auto part = [&](int n, const char* what) {
         if (n > 0) why.push_back(std::to_string(n) + (n == 1 ? " patch " : " patches ") + what);
@@ -473,10 +478,15 @@ std::string toleranceWarning(const AdaptiveResult& r, double tolerancePx) {
 }
 
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx) {
-    if (!r.lod.memoryLimited) return {};
-    char head[160];
-    std::snprintf(head, sizeof head, "refinement stopped at %zu vertices, short of the %g px tolerance: its next pass's ",
-                  r.mesh.numVertices(), tolerancePx);
+    if (!r.lod.memoryLimited && !r.lod.indexLimited) return {};
+    // (Short of the tolerance, or of the contour's tighter one, or of the
+    // estimate's margin: what is measured says which.)
+    char head[200];
+    if (r.error.maxPx > tolerancePx)
+        std::snprintf(head, sizeof head, "refinement stopped at %zu vertices, short of the %g px tolerance (max error %.3g px): its next pass's ",
+                      r.mesh.numVertices(), tolerancePx, r.error.maxPx);
+    else
+        std::snprintf(head, sizeof head, "refinement stopped at %zu vertices: its next pass's ", r.mesh.numVertices());
     return head + r.lod.memoryMessage + " (raise --tolerance, or lower --max-rate or the height scale)";
 }
 

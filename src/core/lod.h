@@ -66,8 +66,10 @@ struct LodStats {
     int facesNotConverging = 0, facesOverAtPassLimit = 0;
     int iterations = 0;       // refinement passes that raised rates
     // The refinement stopped because its next rates would not fit in
-    // LodOptions::memoryLimitBytes; memoryMessage says what they needed.
-    bool memoryLimited = false;
+    // LodOptions::memoryLimitBytes (memoryLimited), or in the mesh's 32-bit
+    // indices or the cache's offsets (indexLimited); memoryMessage says
+    // what they needed.
+    bool memoryLimited = false, indexLimited = false;
     std::string memoryMessage;
     double rateMs = 0, tessellateMs = 0, measureMs = 0;
 };
@@ -84,9 +86,9 @@ struct AdaptiveResult {
 AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& disp, const Camera& cam,
                                   const LodOptions& opts);
 
-// One line for a result whose refinement LodStats::memoryLimited stopped
-// ("refinement stopped at N vertices, short of the 1 px tolerance: ..."),
-// empty otherwise.
+// One line for a result whose refinement a limit stopped (LodStats::
+// memoryLimited or indexLimited: "refinement stopped at N vertices, short of
+// the 1 px tolerance: ..."), empty otherwise.
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx);
 
 // One line for a verified result whose measured error exceeds the tolerance

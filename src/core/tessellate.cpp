@@ -549,7 +549,7 @@ uint64_t machineMemoryBytes() {
 std::string gib(double bytes) {
     char b[32];
     const double g = bytes / double(uint64_t(1) << 30);  // (a 5 MiB limit printed as "0.0 GiB")
-    std::snprintf(b, sizeof b, g < 1 ? "%.2g GiB" : "%.1f GiB", g);
+    std::snprintf(b, sizeof b, g < 0.995 ? "%.2g GiB" : "%.1f GiB", g);
     return b;
 }
 }  // namespace
@@ -702,9 +702,11 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             static_cast<double>(vertexBound) * (TessMesh::kBytesPerVertex + cache * sizeof(VertexData)) +
             static_cast<double>(triangleSum) * ((1 + cache) * 3 * sizeof(uint32_t) + opts.callerBytesPerTriangle);
         if (limit > 0 && need > static_cast<double>(limit))
-            throw tooLarge("about " + std::to_string(vertexBound) + " vertices and " + std::to_string(triangleSum) +
-                           " triangles need " + gib(need) + ", more than the " + gib(static_cast<double>(limit)) +
-                           " of memory " + (opts.memoryLimitBytes ? "allowed" : "allowed (half of this machine's)"));
+            throw TessellationTooLarge("about " + std::to_string(vertexBound) + " vertices and " +
+                                           std::to_string(triangleSum) + " triangles need " + gib(need) +
+                                           ", more than the " + gib(static_cast<double>(limit)) + " of memory " +
+                                           (opts.memoryLimitBytes ? "allowed" : "allowed (half of this machine's)"),
+                                       vertexBound, triangleSum, /*memory=*/true);
     }
     for (int f = 0; f < nF; ++f) {
         if (!work[f] && !sideWork[f]) continue;

@@ -138,13 +138,15 @@ constexpr int64_t kMaxTessVertices = INT32_MAX;
 // what(): "tessellation too large: " + detail + " (lower the rates)".
 struct TessellationTooLarge : std::length_error {
     TessellationTooLarge(int64_t vertices, int64_t triangles);
-    TessellationTooLarge(std::string detail, int64_t vertices, int64_t triangles)
+    TessellationTooLarge(std::string detail, int64_t vertices, int64_t triangles, bool memory = false)
         : std::length_error("tessellation too large: " + detail + " (lower the rates)"),
           detail(std::move(detail)),
           vertices(vertices),
-          triangles(triangles) {}
+          triangles(triangles),
+          memory(memory) {}
     std::string detail;                   // "about N vertices and M triangles need X GiB, more than ..."
     int64_t vertices = 0, triangles = 0;  // about what the rates would make
+    bool memory = false;                  // over the memory limit (else over 32-bit indices or offsets)
 };
 
 class Tessellator {

@@ -52,7 +52,7 @@ std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool hal
                              float lo = -std::numeric_limits<float>::infinity(),
                              float hi = std::numeric_limits<float>::infinity()) {
     constexpr float kHalfMax = 65504.0f;
-    const bool grey = img.channels <= 2;
+    const bool grey = img.channels <= 2 && channels >= 3;  // (a 2-channel upload keeps both)
     std::vector<float> out(static_cast<size_t>(img.width) * img.height * channels);
     for (int y = 0; y < img.height; ++y) {
         int sy = y;

@@ -119,7 +119,7 @@ add_test(NAME cli.stats_empty COMMAND ${EXPECT} 1 "^subdisp: --stats: the path i
 # Past --memory-limit the adaptive rule stops refining, with a warning and
 # "memory_limited" in the stats, instead of being killed by the kernel.
 add_test(NAME cli.memory_limit_stops_refinement
-         COMMAND ${EXPECT} 0 "^subdisp: warning: refinement stopped at [0-9]+ vertices, short of the 1 px tolerance: its next pass's about [0-9]+ vertices and [0-9]+ triangles need [0-9.]+ GiB, more than the 0\\.2 GiB of memory allowed" --
+         COMMAND ${EXPECT} 0 "^subdisp: warning: refinement stopped at [0-9]+ vertices, short of the 1 px tolerance \\(max error [0-9.e+]+ px\\): its next pass's about [0-9]+ vertices and [0-9]+ triangles need [0-9.]+ GiB, more than the 0\\.25 GiB of memory allowed" --
          ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --height-scale 1 --memory-limit 0.25)
 subdisp_cli_error(memory_limit_range "--memory-limit"
                   ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --memory-limit 0)

@@ -237,8 +237,9 @@ void Viewer::drawHud() {
             ImGui::Text("base mesh: %zu triangles", undisplacedGpu_.build->mesh.numTriangles());
         ImGui::Text("patches culled %d frustum, %d back-facing; %d at max rate", b.lod.facesCulledFrustum,
                     b.lod.facesCulledBackfacing, b.lod.facesAtMaxRate);
-        if (b.lod.memoryLimited)
-            ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "refinement stopped: the next pass would not fit in memory");
+        if (b.lod.memoryLimited || b.lod.indexLimited)
+            ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "refinement stopped: the next pass would not fit %s",
+                               b.lod.memoryLimited ? "in memory" : "in 32-bit indices");
         if (b.measured)
             ImGui::Text("max error %.2f px (p99 %.2f, seams %.2f)", b.error.maxPx, b.error.p99Px, b.error.seamMaxPx);
         else if (b.incremental)

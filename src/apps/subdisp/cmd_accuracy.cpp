@@ -287,6 +287,7 @@ Runner addAccuracy(CLI::App& app) {
             if (a->hausdorffSamples > 0) {
                 int L = 0;
                 while (L < 10 && static_cast<double>(base.numFaces()) * std::pow(4.0, L + 1) * 1.1 <= a->referenceVertices) ++L;
+                clearProgress();
                 std::printf("subdisp: %s: reference = uniform L%d\n", spec.name.c_str(), L);
                 ref = tessellate(base, uniformRates(base, 1 << L), disp);
                 refQuery = std::make_unique<ClosestPointQuery>(ref.P, ref.indices, center);
@@ -360,7 +361,7 @@ Runner addAccuracy(CLI::App& app) {
                     lo.threads = threads;
                     auto t0 = Clock::now();
                     AdaptiveResult res = tessellateAdaptive(sd, disp, C, lo);
-                    if (res.lod.memoryLimited) warn(memoryLimitWarning(res, tol));
+                    if (std::string w = memoryLimitWarning(res, tol); !w.empty()) warn(w);
                     Row r;
                     r.method = "adaptive";
                     r.param = tol;

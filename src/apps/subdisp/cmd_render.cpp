@@ -191,7 +191,7 @@ Runner addRender(CLI::App& app) {
             gpuPatches = std::move(g.value());
         } else if (!uniform) {
             geo = tessellateAdaptive(sd, displacedGeometry ? ps.displacement() : Displacement{}, cam.value(), lo);
-            if (geo.lod.memoryLimited) warn(memoryLimitWarning(geo, lo.tolerancePx));
+            if (std::string w = memoryLimitWarning(geo, lo.tolerancePx); !w.empty()) warn(w);
             if (std::string w = toleranceWarning(geo, lo.tolerancePx); !w.empty()) warn(w);
         } else {
             geo.rates = uniformRates(sd, *a->baseRate);

@@ -318,8 +318,8 @@ Runner addSilhouette(CLI::App& app) {
             auto tr = Clock::now();
             auto ref = tessellateScene(ps, view.camera, refLo, true);
             if (!ref) return fail(ref.error().message);
-            if (ref->result.lod.memoryLimited)
-                warn(view.name + ": the reference's " + memoryLimitWarning(ref->result, refLo.tolerancePx));
+            if (std::string w = memoryLimitWarning(ref->result, refLo.tolerancePx); !w.empty())
+                warn(view.name + ": the reference's " + w);
             double refTessMs = msSince(tr);
             step("reference render");
             RenderSettings rs = baseSettings;
@@ -345,7 +345,7 @@ Runner addSilhouette(CLI::App& app) {
             auto td = Clock::now();
             auto disp = tessellateScene(ps, view.camera, lo, true);
             if (!disp) return fail(disp.error().message);
-            if (disp->result.lod.memoryLimited) warn(view.name + ": " + memoryLimitWarning(disp->result, lo.tolerancePx));
+            if (std::string w = memoryLimitWarning(disp->result, lo.tolerancePx); !w.empty()) warn(view.name + ": " + w);
             if (std::string w = toleranceWarning(disp->result, lo.tolerancePx); !w.empty()) warn(view.name + ": " + w);
             double dispMs = msSince(td);
             step("base tessellation");

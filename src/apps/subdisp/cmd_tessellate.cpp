@@ -84,7 +84,7 @@ Runner addTessellate(CLI::App& app) {
             }
         } else {
             res = tessellateAdaptive(sd, disp, cam.value(), lo);
-            if (res.lod.memoryLimited) warn(memoryLimitWarning(res, lo.tolerancePx));
+            if (std::string w = memoryLimitWarning(res, lo.tolerancePx); !w.empty()) warn(w);
             if (std::string w = toleranceWarning(res, lo.tolerancePx); !w.empty()) warn(w);
         }
         double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -137,7 +137,10 @@ Runner addTessellate(CLI::App& app) {
             j["faces_over_at_pass_limit"] = res.lod.facesOverAtPassLimit;
         }
         j["refine_iterations"] = res.lod.iterations;
-        if (!uniform) j["memory_limited"] = res.lod.memoryLimited;
+        if (!uniform) {
+            j["memory_limited"] = res.lod.memoryLimited;
+            j["index_limited"] = res.lod.indexLimited;
+        }
         j["measured"] = lo.measure;
         if (lo.measure) {
             j["max_error_px"] = res.error.maxPx;
