@@ -337,6 +337,12 @@ Runner addAccuracy(CLI::App& app) {
                     }
                     r.rssMb = peakRssMb();
                     rows.push_back(r);
+                    // One stable line per case on stdout as it is done (STYLE.md
+                    // §10; a log's progress, where stderr has no progress line).
+                    clearProgress();
+                    std::printf("%-8s %-10s %-12s %6g %10zu vertices %10.3f px max %9.2f ms\n", r.scene.c_str(),
+                                r.view.c_str(), r.method.c_str(), r.param, r.vertices, r.err.maxPx, r.tessMs);
+                    std::fflush(stdout);
                 };
                 auto timeTess = [&](const Subdivision& s, const TessRates& rates, TessMesh& outMesh) {
                     std::vector<double> t;
@@ -468,9 +474,6 @@ Runner addAccuracy(CLI::App& app) {
                           r.err.meanPx, r.err.p99Px, r.err.seamMaxPx, r.hausdorff, r.hausdorffInView, r.culled, r.atCap);
             csv += csvField(r.scene) + "," + csvField(r.view) + "," + r.method + "," + numbers;
             all.push_back(rowJson(r, threads));
-            // One stable line per case on stdout (STYLE.md §10).
-            std::printf("%-8s %-10s %-12s %6g %10zu vertices %10.3f px max %9.2f ms\n", r.scene.c_str(), r.view.c_str(),
-                        r.method.c_str(), r.param, r.vertices, r.err.maxPx, r.tessMs);
         }
         if (Status s = writeFile(csvPath, csv); !s) return fail(s.error().message);
         const std::string jsonPath = (fs::path(a->out) / "results.json").string();

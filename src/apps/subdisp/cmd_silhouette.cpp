@@ -434,6 +434,11 @@ Runner addSilhouette(CLI::App& app) {
             }
             std::string png = (fs::path(a->out) / ("side_by_side_" + view.name + ".png")).string();
             if (Status s = saveImage(side, png); !s) return fail(s.error().message);
+            // A line per view on stdout as it is done (a log's progress).
+            clearProgress();
+            std::printf("[%zu/%zu] %s done (reference %zu triangles; %.1f s so far)\n", vi + 1, views.size(), view.name.c_str(),
+                        refImg->triangles, msSince(t0) / 1000.0);
+            std::fflush(stdout);
         }
         clearProgress();
         report["views"] = rows;
