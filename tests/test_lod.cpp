@@ -597,19 +597,26 @@ TEST(Lod, FacesBesideATearStopBeingRaisedAndAreCounted) {
         f << "Pf\n1 1\n-1.0\n";
         f.write(reinterpret_cast<const char*>(&one), sizeof one);
     }
+    // A scene at 320 x 180, its patches and camera.
+    auto setUp = [](const Scene& s, glm::dvec3 eye, glm::dvec3 target) {
+        auto ps = prepareScene(s);
+        EXPECT_TRUE(ps.ok()) << (ps.ok() ? "" : ps.error().message);
+        LodRun run{std::move(ps.value()), nullptr, {}};
+        run.sd = run.ps.patches(autoPatchLevel(*run.ps.subdivision)).value();
+        run.cam = Camera::make(eye, target, {0, 1, 0}, 40, 320, 180).value();
+        return run;
+    };
     Scene s;
     s.mesh = std::string(SUBDISP_MODELS) + "/opensubdiv/catmark_single_crease.obj";
     s.height.map = pfm.string();
     s.height.scale = 0.02;
-    auto ps = prepareScene(s);
-    ASSERT_TRUE(ps.ok()) << ps.error().message;
-    const Subdivision& sd = *ps->patches(autoPatchLevel(*ps->subdivision)).value();
-    auto cam = Camera::make({1.5, 2, 2.5}, {0, 0, 0}, {0, 1, 0}, 40, 320, 180);
-    ASSERT_TRUE(cam.ok());
-    const AdaptiveResult r = tessellateAdaptive(sd, ps->displacement(), cam.value(), lod(1.0));
+    const LodRun crease = setUp(s, {1.5, 2, 2.5}, {0, 0, 0});
+    const Subdivision& sd = *crease.sd;
+    const Camera& cam = crease.cam;
+    const AdaptiveResult r = tessellateAdaptive(sd, crease.ps.displacement(), cam, lod(1.0));
     EXPECT_GT(r.lod.facesNotConverging, 0);
     std::vector<float> faceMax;
-    (void)measureError(sd, ps->displacement(), cam.value(), r.mesh, r.rates, MeasureOptions{}, &faceMax);
+    (void)measureError(sd, crease.ps.displacement(), cam, r.mesh, r.rates, MeasureOptions{}, &faceMax);
     const Far::TopologyLevel& L = sd.base();
     int over = 0, besideTear = 0;
     for (int f = 0; f < sd.numFaces(); ++f) {
@@ -635,16 +642,11 @@ TEST(Lod, FacesBesideATearStopBeingRaisedAndAreCounted) {
         plate.height.map = std::string(SUBDISP_MODELS) + kRock;
         plate.height.scale = 0.05;
         plate.height.midlevel = 0.5;
-        auto pp = prepareScene(plate);
-        ASSERT_TRUE(pp.ok()) << pp.error().message;
-        const Subdivision& psd = *pp->patches(autoPatchLevel(*pp->subdivision)).value();
-        auto pc = Camera::make({1, 1, 2.5}, {1, 1, 0}, {0, 1, 0}, 40, 320, 180);
-        ASSERT_TRUE(pc.ok());
-        const AdaptiveResult pr = tessellateAdaptive(psd, pp->displacement(), pc.value(), lod(1.0));
-        EXPECT_EQ(pr.lod.facesNotConverging, 0);
+        const LodRun p = setUp(plate, {1, 1, 2.5}, {1, 1, 0});
+        EXPECT_EQ(tessellateAdaptive(*p.sd, p.ps.displacement(), p.cam, lod(1.0)).lod.facesNotConverging, 0);
     }
     // Without displacement nothing tears and the tolerance is met.
-    const AdaptiveResult flat = tessellateAdaptive(sd, Displacement{}, cam.value(), lod(1.0));
+    const AdaptiveResult flat = tessellateAdaptive(sd, Displacement{}, cam, lod(1.0));
     EXPECT_EQ(flat.lod.facesNotConverging, 0);
     EXPECT_LE(flat.error.maxPx, 1.0);
     EXPECT_TRUE(toleranceWarning(flat, 1.0).empty());
