@@ -318,7 +318,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
     // shared vertex can follow one side only), and raising it only spent
     // vertices (the rule ran to the rate cap at the same error).
     std::vector<double> raisedAt(nF, -1.0);  // the error at its last raise
-    std::vector<uint8_t> flat(nF, 0), stalled(nF, 0);  // raises in a row that did not pay
+    std::vector<uint8_t> flat(nF, 0);  // raises in a row that did not pay
+    auto stalled = [&](int f) { return flat[f] >= 2; };
     // Only where the displaced surface can tear: a face with an infinitely
     // sharp (or non-manifold) edge or an infinitely sharp corner, under
     // displacement. (A smooth surface whose bilinear height map has kinks
@@ -340,7 +341,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         std::vector<int> edgeNew(R.rates.edge);
         std::vector<uint8_t> faceDirty(nF, 0);
         for (int f = 0; f < nF; ++f) {
-            if (!visible[f] || (verify && stalled[f])) continue;
+            if (!visible[f] || (verify && stalled(f))) continue;
             const double err = faceError(f);
             if (err <= target) continue;
             if (verify) raisedAt[f] = err;
@@ -420,7 +421,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
         for (int f = 0; f < nF; ++f)
             if (visible[f]) dirty.push_back(f);
         measure(true, tol);
-        for (int it = 0; it < opts.maxIterations && !R.lod.memoryLimited && !R.lod.indexLimited; ++it) {
+        for (int it = 0; it < opts.maxIterations && !R.lod.limited(); ++it) {
             std::vector<int> changed;
             if (!raiseAndRetessellate(tol, true, changed) || changed.empty()) break;
             ++R.lod.iterations;
@@ -429,7 +430,6 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             for (int f : changed) {
                 if (raisedAt[f] < 0) continue;
                 flat[f] = canTear[f] && faceError(f) > tol && faceError(f) > 0.9 * raisedAt[f] ? flat[f] + 1 : 0;
-                stalled[f] = flat[f] >= 2;
                 raisedAt[f] = -1;
             }
         }
@@ -446,8 +446,8 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
             bool atCap = R.rates.inner[2 * f] >= maxRate || R.rates.inner[2 * f + 1] >= maxRate;
             for (int e : L.GetFaceEdges(f)) atCap |= R.rates.edge[e] >= maxRate;
             if (atCap) ++R.lod.facesAtMaxRate;
-            else if (stalled[f]) ++R.lod.facesNotConverging;
-            else if (opts.measure && !R.lod.memoryLimited && !R.lod.indexLimited) ++R.lod.facesOverAtPassLimit;
+            else if (stalled(f)) ++R.lod.facesNotConverging;
+            else if (opts.measure && !R.lod.limited()) ++R.lod.facesOverAtPassLimit;
         }
     }
     // The verify loop measured every visible face with its final rates.
@@ -459,7 +459,7 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
 
 std::string toleranceWarning(const AdaptiveResult& r, double tolerancePx) {
     const LodStats& l = r.lod;
-    if (l.memoryLimited || l.indexLimited || !(r.error.maxPx > tolerancePx)) return {};
+    if (l.limited() || !(r.error.maxPx > tolerancePx)) return {};
     std::vector<std::string> why;
     auto part = [&](int n, const char* what) {
         if (n > 0) why.push_back(std::to_string(n) + (n == 1 ? " patch " : " patches ") + what);
@@ -478,7 +478,7 @@ std::string toleranceWarning(const AdaptiveResult& r, double tolerancePx) {
 }
 
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx) {
-    if (!r.lod.memoryLimited && !r.lod.indexLimited) return {};
+    if (!r.lod.limited()) return {};
     // (Short of the tolerance, or of the contour's tighter one, or of the
     // estimate's margin: what is measured says which.)
     char head[200];

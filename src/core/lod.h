@@ -71,6 +71,7 @@ struct LodStats {
     // what they needed.
     bool memoryLimited = false, indexLimited = false;
     std::string memoryMessage;
+    bool limited() const { return memoryLimited || indexLimited; }
     double rateMs = 0, tessellateMs = 0, measureMs = 0;
 };
 

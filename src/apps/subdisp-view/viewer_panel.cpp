@@ -237,7 +237,7 @@ void Viewer::drawHud() {
             ImGui::Text("base mesh: %zu triangles", undisplacedGpu_.build->mesh.numTriangles());
         ImGui::Text("patches culled %d frustum, %d back-facing; %d at max rate", b.lod.facesCulledFrustum,
                     b.lod.facesCulledBackfacing, b.lod.facesAtMaxRate);
-        if (b.lod.memoryLimited || b.lod.indexLimited)
+        if (b.lod.limited())
             ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "refinement stopped: the next pass would not fit %s",
                                b.lod.memoryLimited ? "in memory" : "in 32-bit indices");
         if (b.measured)
