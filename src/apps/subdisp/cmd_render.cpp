@@ -191,8 +191,7 @@ Runner addRender(CLI::App& app) {
             gpuPatches = std::move(g.value());
         } else if (!uniform) {
             geo = tessellateAdaptive(sd, displacedGeometry ? ps.displacement() : Displacement{}, cam.value(), lo);
-            if (std::string w = memoryLimitWarning(geo, lo.tolerancePx); !w.empty()) warn(w);
-            if (std::string w = toleranceWarning(geo, lo.tolerancePx); !w.empty()) warn(w);
+            warnLodResult(geo, lo.tolerancePx);
         } else {
             geo.rates = uniformRates(sd, *a->baseRate);
             TessOptions to;
@@ -228,9 +227,7 @@ Runner addRender(CLI::App& app) {
         oo.coverage = true;  // for --mask, and to tell an empty image
         auto images = renderOffscreen(renderer.value(), in, rs, oo);
         if (!images) return fail(images.error().message);
-        if (images->samples < msaa)
-            warn("--msaa " + std::to_string(msaa) + ": this GL driver does at most " + std::to_string(images->samples) +
-                 " samples; rendered with " + std::to_string(images->samples));
+        warnMsaa(msaa, images->samples);
 
         // An image with no surface in it is almost always a mistake (a
         // camera looking away, a height scale that throws the surface out of

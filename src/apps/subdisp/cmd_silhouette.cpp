@@ -329,9 +329,7 @@ Runner addSilhouette(CLI::App& app) {
             refImg->tessMs = refTessMs;
             // The report gives the samples rendered with (the driver's most,
             // where --msaa asked for more), said once as render says it.
-            if (vi == 0 && refImg->samples < msaa)
-                warn("--msaa " + std::to_string(msaa) + ": this GL driver does at most " +
-                     std::to_string(refImg->samples) + " samples; rendered with " + std::to_string(refImg->samples));
+            if (vi == 0) warnMsaa(msaa, refImg->samples);
             report["msaa"] = refImg->samples;
             // With nothing in view there is no silhouette to compare: every
             // method would score an IoU of 1 against the empty reference.
@@ -345,8 +343,7 @@ Runner addSilhouette(CLI::App& app) {
             auto td = Clock::now();
             auto disp = tessellateScene(ps, view.camera, lo, true);
             if (!disp) return fail(disp.error().message);
-            if (std::string w = memoryLimitWarning(disp->result, lo.tolerancePx); !w.empty()) warn(view.name + ": " + w);
-            if (std::string w = toleranceWarning(disp->result, lo.tolerancePx); !w.empty()) warn(view.name + ": " + w);
+            warnLodResult(disp->result, lo.tolerancePx, view.name + ": ");
             double dispMs = msSince(td);
             step("base tessellation");
             auto tb = Clock::now();

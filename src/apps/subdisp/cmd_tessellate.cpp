@@ -84,8 +84,7 @@ Runner addTessellate(CLI::App& app) {
             }
         } else {
             res = tessellateAdaptive(sd, disp, cam.value(), lo);
-            if (std::string w = memoryLimitWarning(res, lo.tolerancePx); !w.empty()) warn(w);
-            if (std::string w = toleranceWarning(res, lo.tolerancePx); !w.empty()) warn(w);
+            warnLodResult(res, lo.tolerancePx);
         }
         double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const TessMesh& tm = res.mesh;

@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/lod.h"
+
 namespace subdisp::cli {
 
 using Runner = std::function<int()>;
@@ -26,5 +28,10 @@ void warn(const std::string& message);
 // failure is one line there (the results go to stdout line by line).
 void progress(const std::string& line);
 void clearProgress();
+// The warnings of an adaptive result (lod.h: a limit stopped the refinement;
+// the tolerance is not met and why), each a line with `prefix` before it.
+void warnLodResult(const AdaptiveResult& r, double tolerancePx, const std::string& prefix = {});
+// "--msaa N: this GL driver does at most M samples; ..." where M < N.
+void warnMsaa(int asked, int used);
 
 }  // namespace subdisp::cli

@@ -41,6 +41,17 @@ void progress(const std::string& line) {
 
 void clearProgress() { endProgress(); }
 
+void warnLodResult(const AdaptiveResult& r, double tolerancePx, const std::string& prefix) {
+    for (const std::string& w : {memoryLimitWarning(r, tolerancePx), toleranceWarning(r, tolerancePx)})
+        if (!w.empty()) warn(prefix + w);
+}
+
+void warnMsaa(int asked, int used) {
+    if (used < asked)
+        warn("--msaa " + std::to_string(asked) + ": this GL driver does at most " + std::to_string(used) +
+             " samples; rendered with " + std::to_string(used));
+}
+
 }  // namespace subdisp::cli
 
 int main(int argc, char** argv) {
