@@ -315,10 +315,10 @@ bool plyIntegerType(const std::string& t, bool& isSigned) {
 Status checkBinaryFaces(std::istream& in, const std::string& path, uint64_t fileSize, bool bigEndian,
                         const PlyElement& vert, const PlyElement& face) {
     bool countSigned = false, indexSigned = false;
-    if (!plyIntegerType(face.listCountType, countSigned) || !plyIntegerType(face.listIndexType, indexSigned))
+    const bool countInteger = plyIntegerType(face.listCountType, countSigned);
+    if (!countInteger || !plyIntegerType(face.listIndexType, indexSigned))
         return makeError(path, "the face list's count and index types must be integer types (not '" +
-                                   (plyIntegerType(face.listCountType, countSigned) ? face.listIndexType : face.listCountType)
-                                       .substr(0, 40) + "')");
+                                   (countInteger ? face.listIndexType : face.listCountType).substr(0, 40) + "')");
     const std::streamoff start = in.tellg();
     if (start < 0) return makeError(path, "cannot find the data after the PLY header");
     uint64_t pos = static_cast<uint64_t>(start) + static_cast<uint64_t>(vert.count) * vert.scalarBytes;

@@ -683,12 +683,13 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
     // The cache's pools have 32-bit offsets: what this run may place there
     // (at most every point and facet anew) must fit too, checked before the
     // first place() so that a throw leaves the pools as they were.
-    auto tooLarge = [&](const std::string& detail) { return TessellationTooLarge(detail, vertexBound, triangleSum); };
     if (!I.oneShot &&
         (I.points.used + static_cast<uint64_t>(vertexBound) > UINT32_MAX ||
          I.facetPool.used + 3 * static_cast<uint64_t>(triangleSum) > UINT32_MAX))
-        throw tooLarge("about " + std::to_string(vertexBound) + " points and " + std::to_string(triangleSum) +
-                       " triangles on top of what the incremental cache holds exceed its 2^32 items");
+        throw TessellationTooLarge("about " + std::to_string(vertexBound) + " points and " +
+                                       std::to_string(triangleSum) +
+                                       " triangles on top of what the incremental cache holds exceed its 2^32 items",
+                                   vertexBound, triangleSum);
     // The output streams and indices (and, incremental, the cached points)
     // must fit in memory: past it the kernel kills the process part way.
     {
