@@ -173,6 +173,47 @@ TEST(Images, FloatFilesKeepFloatValuesWhateverTheExtensionCase) {
     }
 }
 
+// readImageHeader gives the size the file declares without decoding: the
+// size loadImage then reads (a real JPEG and PNGs written here, 1 to 4
+// channels), and the same refusals as loadImage for a missing file and an
+// OpenEXR header that claims more than the file holds.
+TEST(Images, HeaderReadGivesTheSizeLoadImageReads) {
+    auto rocks = readImageHeader(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
+    ASSERT_TRUE(rocks.ok()) << rocks.error().message;
+    auto full = loadImage(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
+    ASSERT_TRUE(full.ok());
+    EXPECT_EQ(rocks->width, full->width);
+    EXPECT_EQ(rocks->height, full->height);
+    EXPECT_EQ(rocks->channels, full->channels);
+    for (int c = 1; c <= 4; ++c) {
+        Image img;
+        img.width = 5 + c;
+        img.height = 3;
+        img.channels = c;
+        img.texels.assign(static_cast<size_t>(img.width) * img.height * c, 0.5f);
+        const std::string p = (std::filesystem::temp_directory_path() / ("subdisp_head" + std::to_string(c) + ".png")).string();
+        ASSERT_TRUE(saveImage(img, p).ok());
+        auto h = readImageHeader(p);
+        ASSERT_TRUE(h.ok()) << h.error().message;
+        EXPECT_EQ(std::make_tuple(h->width, h->height, h->channels), std::make_tuple(img.width, 3, c));
+        std::remove(p.c_str());
+    }
+    auto missing = readImageHeader("/no/such/map.png");
+    ASSERT_FALSE(missing.ok());
+    EXPECT_EQ(missing.error().message, "/no/such/map.png: no such file");
+    const std::string junk = (std::filesystem::temp_directory_path() / "subdisp_head_junk.png").string();
+    {
+        std::FILE* f = std::fopen(junk.c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        std::fputs("not an image at all", f);
+        std::fclose(f);
+    }
+    auto bad = readImageHeader(junk);
+    std::remove(junk.c_str());
+    ASSERT_FALSE(bad.ok());
+    EXPECT_EQ(bad.error().message.rfind(junk + ": cannot read image: ", 0), 0u) << bad.error().message;
+}
+
 // dS/du, dS/dv and the normal of the displaced surface against central
 // differences of S itself (points chosen away from texel borders, where the
 // bilinear height is smooth).

@@ -23,8 +23,18 @@ add_library(subdisp_core STATIC
 )
 target_include_directories(subdisp_core PUBLIC ${SUBDISP_SOURCE_DIR}/src)
 target_link_libraries(subdisp_core
-  PUBLIC OpenSubdiv::osdCPU glm::glm PkgConfig::OIIO TBB::tbb nlohmann_json::nlohmann_json
+  PUBLIC OpenSubdiv::osdCPU glm::glm TBB::tbb nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
   PRIVATE OpenMeshCore embree subdisp_warnings subdisp_sanitize)
+
+# OpenImageIO in a module of its own, opened by image.cpp at the first image
+# read or write (image_codec.h: its 261 shared libraries cost a third of a
+# second at every start-up otherwise). Nothing else links OpenImageIO.
+add_library(subdisp_image MODULE image_codec_oiio.cpp)
+target_include_directories(subdisp_image PRIVATE ${SUBDISP_SOURCE_DIR}/src)
+target_link_libraries(subdisp_image PRIVATE PkgConfig::OIIO subdisp_warnings subdisp_sanitize)
+set_target_properties(subdisp_image PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(subdisp_core PRIVATE SUBDISP_IMAGE_MODULE_PATH="$<TARGET_FILE:subdisp_image>")
+add_dependencies(subdisp_core subdisp_image)
 target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)
 
 # The evaluation hot paths are compiled with -O3 (loop unrolling and

@@ -1,19 +1,24 @@
 #include "core/image.h"
+#include "core/image_codec.h"
 #include "core/input_file.h"
 #include "core/io_write.h"
 
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 
+#include <dlfcn.h>
 #include <unistd.h>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+// The module's path in the build tree (set by src/core/CMakeLists.txt).
+#ifndef SUBDISP_IMAGE_MODULE_PATH
+#define SUBDISP_IMAGE_MODULE_PATH ""
+#endif
 
 namespace subdisp {
 namespace {
@@ -171,63 +176,89 @@ Status checkImageHeader(const std::string& path) {
 }
 
 namespace {
-// OIIO's message, first line, without the file name some decoders append
-// (' ("path")'): the error line names the file already.
-std::string decoderMessage(std::string e, const std::string& path) {
-    e = e.substr(0, e.find('\n'));
-    const std::string tail = " (\"" + path + "\")";
-    if (e.size() > tail.size() && e.compare(e.size() - tail.size(), tail.size(), tail) == 0) e.resize(e.size() - tail.size());
-    return e;
+struct CodecLoad {
+    const codec::Codec* codec = nullptr;
+    std::string error;
+};
+
+// The module named by SUBDISP_IMAGE_MODULE, else the first of: beside the
+// executable, in the build tree. Opened once per process, never closed.
+CodecLoad openCodec() {
+    std::vector<std::string> candidates;
+    const char* env = std::getenv("SUBDISP_IMAGE_MODULE");
+    const bool named = env && *env;
+    if (named) {
+        candidates.push_back(env);
+    } else {
+        std::error_code ec;
+        const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+        if (!ec) candidates.push_back((exe.parent_path() / "libsubdisp_image.so").string());
+        if (*SUBDISP_IMAGE_MODULE_PATH) candidates.push_back(SUBDISP_IMAGE_MODULE_PATH);
+    }
+    std::string why = "no libsubdisp_image.so beside the executable or in the build tree";
+    for (const std::string& p : candidates) {
+        std::error_code ec;
+        if (!named && !std::filesystem::exists(p, ec)) continue;
+        void* h = ::dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!h) {
+            const char* e = ::dlerror();
+            why = e ? e : p + ": dlopen failed";
+            continue;
+        }
+        auto entry = reinterpret_cast<const codec::Codec* (*)()>(::dlsym(h, "subdisp_image_codec"));
+        const codec::Codec* c = entry ? entry() : nullptr;
+        if (c && c->version == codec::kVersion) return {c, {}};
+        why = p + (entry ? ": a module of another version (rebuild it)" : ": not a subdisp image module");
+        ::dlclose(h);
+    }
+    return {nullptr, "the image module (OpenImageIO) did not load: " + why +
+                         (named ? " (SUBDISP_IMAGE_MODULE)" : "")};
+}
+
+const codec::Codec* imageCodec(std::string& error) {
+    static const CodecLoad load = openCodec();
+    error = load.error;
+    return load.codec;
 }
 }  // namespace
+
+Result<ImageHeader> readImageHeader(const std::string& path) {
+    if (Status s = checkInputFile(path); !s) return s.error();
+    if (Status s = checkImageHeader(path); !s) return s.error();
+    std::string e;
+    const codec::Codec* c = imageCodec(e);
+    if (!c) return makeError(path, "cannot read image: " + e);
+    ImageHeader h;
+    if (e = c->probe(path, h.width, h.height, h.channels); !e.empty()) return makeError(path, e);
+    return h;
+}
 
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     if (Status s = checkInputFile(path); !s) return s.error();
     if (Status s = checkImageHeader(path); !s) return s.error();
-    LibpngErrorFilter quiet(opts.quietDecoders);
-    // Values as stored: without this OIIO premultiplies colour by alpha when
-    // a file (PNG with alpha) says its alpha is unassociated.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) {
-        std::string e = OIIO::geterror();
-        if (e.empty()) e = "unreadable image";
-        return makeError(path, "cannot read image: " + decoderMessage(e, path));
-    }
-    const OIIO::ImageSpec& spec = in->spec();
+    std::string e;
+    const codec::Codec* c = imageCodec(e);
+    if (!c) return makeError(path, "cannot read image: " + e);
     Image img;
     img.path = path;
-    img.width = spec.width;
-    img.height = spec.height;
-    img.channels = spec.nchannels;
-    img.bitsPerChannel = static_cast<int>(spec.format.size() * 8);
-    img.isFloat = spec.format.is_floating_point();
-    if (img.width <= 0 || img.height <= 0 || img.channels <= 0)
-        return makeError(path, "image has zero size (" + std::to_string(img.width) + "x" +
-                                   std::to_string(img.height) + ", " + std::to_string(img.channels) + " channels)");
-    // The decoded texels are 4 bytes a value: 5.4e8 values (a 16384 x 8192
-    // RGBA environment, 16384 x 16384 in two channels) is 2.1 GB. A small
-    // file can declare far more (a 30000 x 30000 PNG of 875 KB: 9e8 values
-    // in one channel, 3.6 GB; in RGB 10.8 GB).
-    if (static_cast<double>(img.width) * img.height * img.channels > kMaxImageValues)
-        return makeError(path, "image is too large (" + std::to_string(img.width) + "x" + std::to_string(img.height) +
-                                   ", " + std::to_string(img.channels) + " channels: more than 16384 x 8192 x 4 values)");
-    std::vector<float>& raw = img.texels;
-    raw.resize(static_cast<size_t>(img.width) * img.height * img.channels);
-    if (!in->read_image(0, 0, 0, img.channels, OIIO::TypeDesc::FLOAT, raw.data())) {
-        std::string e = in->geterror();
-        if (e.empty()) e = "read failed";
-        return makeError(path, "cannot decode image: " + decoderMessage(e, path));
+    {
+        LibpngErrorFilter quiet(opts.quietDecoders);
+        e = c->decode(path, img, [](const Image& h) -> std::string {
+            if (h.width <= 0 || h.height <= 0 || h.channels <= 0)
+                return "image has zero size (" + std::to_string(h.width) + "x" + std::to_string(h.height) + ", " +
+                       std::to_string(h.channels) + " channels)";
+            // The decoded texels are 4 bytes a value: 5.4e8 values (a 16384 x
+            // 8192 RGBA environment, 16384 x 16384 in two channels) is 2.1 GB.
+            // A small file can declare far more (a 30000 x 30000 PNG of 875
+            // KB: 9e8 values in one channel, 3.6 GB; in RGB 10.8 GB).
+            if (static_cast<double>(h.width) * h.height * h.channels > kMaxImageValues)
+                return "image is too large (" + std::to_string(h.width) + "x" + std::to_string(h.height) + ", " +
+                       std::to_string(h.channels) + " channels: more than 16384 x 8192 x 4 values)";
+            return {};
+        });
     }
-    // A decoder may report damage and still succeed: libjpeg fills a
-    // truncated or corrupt JPEG with grey, OIIO returns true and keeps the
-    // message ("Premature end of JPEG file"); that image is refused too.
-    // (Not for bytes after the last scan, "N extraneous bytes before
-    // marker": every pixel is there.)
-    if (std::string e = in->geterror(); !e.empty() && e.find("extraneous bytes before marker") == std::string::npos)
-        return makeError(path, "cannot decode image: " + decoderMessage(e, path));
-    in->close();
+    if (!e.empty()) return makeError(path, e);
+    std::vector<float>& raw = img.texels;
     if (opts.rejectNonFinite) {  // before the flip: y counts from the top
         for (size_t i = 0; i < raw.size(); ++i) {
             if (!std::isfinite(raw[i])) {
@@ -251,34 +282,26 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
 
 Status saveImage(const Image& img, const std::string& path) {
     if (img.empty()) return makeError(path, "cannot write an empty image");
-    // The in-memory target first: the writer, destroyed before it, may still
-    // close through it on an early return.
-    std::vector<unsigned char> encoded;
-    OIIO::Filesystem::IOVecOutput memory(encoded);
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) return makeError(path, "no image writer for this extension");
+    std::string e;
+    const codec::Codec* c = imageCodec(e);
+    if (!c) return makeError(path, "cannot write image: " + e);
     std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));  // x.Exr is an EXR
-    bool floatOut = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
-    OIIO::ImageSpec spec(img.width, img.height, img.channels, floatOut ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    // Encoded in memory, then written and closed by writeFile, which checks
-    // the stream: OIIO's PNG writer reports success when its writes fail
-    // (disk full, /dev/full). Writers without I/O proxies write directly.
-    const bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&memory);
-    if (inMemory) {
-        // open() must not create the file: the proxy takes the bytes.
-        if (!out->open(path, spec)) return makeError(path, "cannot encode image: " + out->geterror());
-    } else if (!out->open(path, spec)) {
-        return makeError(path, "cannot create image: " + out->geterror());
-    }
-    size_t rowLen = static_cast<size_t>(img.width) * img.channels;
-    std::vector<float> flipped(img.texels.size());
+    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));  // x.Exr is an EXR
+    const bool floatOut = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
+    Image flipped;  // rows top first, as files store them
+    flipped.width = img.width;
+    flipped.height = img.height;
+    flipped.channels = img.channels;
+    flipped.texels.resize(img.texels.size());
+    const size_t rowLen = static_cast<size_t>(img.width) * img.channels;
     for (int y = 0; y < img.height; ++y)
         std::copy_n(img.texels.data() + static_cast<size_t>(img.height - 1 - y) * rowLen, rowLen,
-                    flipped.data() + static_cast<size_t>(y) * rowLen);
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, flipped.data()))
-        return makeError(path, "cannot write image: " + out->geterror());
-    if (!out->close()) return makeError(path, "cannot finish image: " + out->geterror());
+                    flipped.texels.data() + static_cast<size_t>(y) * rowLen);
+    std::vector<unsigned char> encoded;
+    bool inMemory = false;
+    if (e = c->encode(flipped, path, floatOut, encoded, inMemory); !e.empty()) return makeError(path, e);
+    // Written and closed here, with the stream checked: OIIO's PNG writer
+    // reports success when its writes fail (disk full, /dev/full).
     if (inMemory) return writeFile(path, reinterpret_cast<const char*>(encoded.data()), encoded.size());
     return okStatus();
 }

@@ -1,5 +1,9 @@
 // Images in memory and their loading through OpenImageIO. No GL here: the
 // renderer uploads these, the core samples height maps from them.
+// OpenImageIO itself is in a module of its own, libsubdisp_image.so, opened
+// at the first read or write (image_codec.h): a run that touches no image
+// does not load it. SUBDISP_IMAGE_MODULE names another copy of the module;
+// where none loads, every read and write fails with a message that says so.
 #pragma once
 
 #include <string>
@@ -43,6 +47,13 @@ struct ImageLoadOptions {
 // PNG (8/16-bit), JPEG, TIFF, EXR, HDR, PFM, ... whatever OpenImageIO reads.
 // Runs checkImageHeader() first.
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts = {});
+
+// The size a file declares, from its header (after the checks loadImage
+// makes first); nothing is decoded or allocated.
+struct ImageHeader {
+    int width = 0, height = 0, channels = 0;
+};
+Result<ImageHeader> readImageHeader(const std::string& path);
 
 // What a decoder would trust before reading: for an OpenEXR file (by its
 // magic number, whatever the extension), every header attribute's declared

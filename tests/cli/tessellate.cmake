@@ -130,3 +130,13 @@ add_test(NAME cli.height_empty COMMAND ${EXPECT} 1 "^subdisp: --height: the path
 add_test(NAME cli.height_scale_without_map_warns
          COMMAND ${EXPECT} 0 "^subdisp: warning: height scale 0\\.1 without a height map \\(--height, or the scene's height\\.map\\) displaces nothing$" --
          ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --height-scale 0.1 --uniform 1)
+
+# OpenImageIO is a module opened at the first image read (image_codec.h): not
+# loaded by a run without images, loaded by one with a height map; where it
+# cannot load, an image read is one error line naming the image.
+add_test(NAME cli.image_module_loaded_only_for_images
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_image_module.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}
+                 ${CMAKE_BINARY_DIR}/cli_out)
+subdisp_cli_error(image_module_missing
+                  "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*nonexistent/libsubdisp_image\\.so.* \\(SUBDISP_IMAGE_MODULE\\)$"
+                  /usr/bin/env SUBDISP_IMAGE_MODULE=/nonexistent/libsubdisp_image.so ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --no-measure)

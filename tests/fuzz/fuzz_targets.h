@@ -20,7 +20,6 @@
 
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include "core/image.h"
 #include "core/io_mesh.h"
@@ -108,18 +107,15 @@ inline void image(const uint8_t* data, size_t size) {
     writeFile(path, data + 1, size - 1);
     // OpenImageIO's own open() below would let OpenEXR allocate what a
     // header claims; loadImage() checks the header first, and so must this.
-    if (checkImageHeader(path)) {
-        // A few bytes can declare a 30000 x 30000 image; loadImage() would
-        // then honestly allocate and decode gigabytes (it accepts up to 1e9
-        // values), which only slows the search down. Skip those.
-        auto in = OIIO::ImageInput::open(path);
-        if (in && static_cast<double>(in->spec().width) * in->spec().height * in->spec().nchannels > (1 << 22)) {
-            in.reset();
-            OIIO::geterror();
-            std::remove(path.c_str());
-            return;
-        }
-        if (!in) OIIO::geterror();  // clear the global error; loadImage reports its own
+    // A few bytes can declare a 30000 x 30000 image; loadImage() would then
+    // honestly allocate and decode gigabytes (it accepts up to 5.4e8
+    // values), which only slows the search down. Skip those. (The header
+    // read runs loadImage's checks first: OpenImageIO's own open() would
+    // let OpenEXR allocate what a header claims.)
+    if (auto head = readImageHeader(path);
+        head.ok() && static_cast<double>(head->width) * head->height * head->channels > (1 << 22)) {
+        std::remove(path.c_str());
+        return;
     }
     ImageLoadOptions o;
     o.quietDecoders = false;  // a crash report must not be held back

@@ -246,7 +246,9 @@ Runner addAccuracy(CLI::App& app) {
             if (a->scene.scene.empty() && a->scene.mesh.empty()) return fail("accuracy: give --suite FILE or --scene FILE");
             SceneSpec sc;
             sc.name = fs::path(a->scene.scene.empty() ? a->scene.mesh : a->scene.scene).stem().string();
-            sc.views.push_back(ViewSpec{"view", false});
+            ViewSpec v;
+            v.name = "view";  // the scene's own camera
+            sc.views.push_back(v);
             suite.push_back(sc);
         }
         if (a->quick) {  // what is given explicitly stays (it was replaced silently)
