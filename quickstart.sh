@@ -29,7 +29,12 @@ case "$verb" in
       SUBDISP_CMAKE_ARGS="$SUBDISP_SANITIZE_CMAKE_ARGS" subdisp_setup
     cd "$asan_build"
     skip="${SUBDISP_SANITIZE_SKIP-$SUBDISP_SANITIZE_SLOW}"
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+    # intercept_tls_get_addr=0: LLVM 14's __tls_get_addr interceptor can take a
+    # dlopen'ed library's dynamic TLS block (OpenImageIO's, since the image
+    # module) for a pre-2.25 glibc one and read garbage as its bounds; the leak
+    # check's tracer then dies at exit ("Tracer caught signal 11"), after a
+    # test has passed (seen once in 515; fixed upstream in LLVM 17).
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0 \
     LSAN_OPTIONS="suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j"$(nproc)" \
       ${skip:+-E "$skip"} "$@"

@@ -18,7 +18,7 @@ if ! grep -q "SUBDISP_BUILD_FUZZERS:BOOL=ON" "$build/CMakeCache.txt" 2>/dev/null
 fi
 cmake --build "$build" --target fuzz_obj fuzz_scene fuzz_image fuzz_mesh -j"$(nproc)" >/dev/null || exit 1
 
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0  # see quickstart.sh sanitize
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 each=$(( total / 4 > 1 ? total / 4 : 1 ))
