@@ -222,28 +222,36 @@ const codec::Codec* imageCodec(std::string& error) {
 }
 }  // namespace
 
-Result<ImageHeader> readImageHeader(const std::string& path) {
+namespace {
+// What every read checks before a decoder sees the file: the file itself,
+// an OpenEXR header's claims, and the module.
+Result<const codec::Codec*> codecToRead(const std::string& path) {
     if (Status s = checkInputFile(path); !s) return s.error();
     if (Status s = checkImageHeader(path); !s) return s.error();
     std::string e;
     const codec::Codec* c = imageCodec(e);
     if (!c) return makeError(path, "cannot read image: " + e);
+    return c;
+}
+}  // namespace
+
+Result<ImageHeader> readImageHeader(const std::string& path) {
+    auto c = codecToRead(path);
+    if (!c) return c.error();
     ImageHeader h;
-    if (e = c->probe(path, h.width, h.height, h.channels); !e.empty()) return makeError(path, e);
+    if (std::string e = c.value()->probe(path, h.width, h.height, h.channels); !e.empty()) return makeError(path, e);
     return h;
 }
 
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
-    if (Status s = checkInputFile(path); !s) return s.error();
-    if (Status s = checkImageHeader(path); !s) return s.error();
+    auto c = codecToRead(path);
+    if (!c) return c.error();
     std::string e;
-    const codec::Codec* c = imageCodec(e);
-    if (!c) return makeError(path, "cannot read image: " + e);
     Image img;
     img.path = path;
     {
         LibpngErrorFilter quiet(opts.quietDecoders);
-        e = c->decode(path, img, [](const Image& h) -> std::string {
+        e = c.value()->decode(path, img, [](const Image& h) -> std::string {
             if (h.width <= 0 || h.height <= 0 || h.channels <= 0)
                 return "image has zero size (" + std::to_string(h.width) + "x" + std::to_string(h.height) + ", " +
                        std::to_string(h.channels) + " channels)";
