@@ -31,6 +31,16 @@ if(TARGET subdisp_render)
   endforeach()
 endif()
 
+# Image modules the loader must refuse (tests/cli/tessellate.cmake).
+add_library(fake_image_module_version MODULE fake_image_module.cpp)
+target_compile_definitions(fake_image_module_version PRIVATE FAKE_VERSION)
+add_library(fake_image_module_abi MODULE fake_image_module.cpp)
+target_compile_definitions(fake_image_module_abi PRIVATE SUBDISP_IMAGE_ABI="other sources")
+foreach(m fake_image_module_version fake_image_module_abi)
+  target_include_directories(${m} PRIVATE ${SUBDISP_SOURCE_DIR}/src)
+  target_link_libraries(${m} PRIVATE subdisp_warnings subdisp_sanitize)
+endforeach()
+
 # The command-line tools, end to end (tests/cli/*.cmake register them).
 set(SUBDISP_CLI $<TARGET_FILE:subdisp>)
 set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh)

@@ -175,8 +175,9 @@ TEST(Images, FloatFilesKeepFloatValuesWhateverTheExtensionCase) {
 
 // readImageHeader gives the size the file declares without decoding: the
 // size loadImage then reads (a real JPEG and PNGs written here, 1 to 4
-// channels), and the same refusals as loadImage for a missing file and an
-// OpenEXR header that claims more than the file holds.
+// channels), and the same refusals as loadImage for a missing file and a
+// file that is no image (an OpenEXR header that claims more than the file
+// holds: FuzzRegressions.AnExrHeaderCannotClaimMoreThanTheFileHolds).
 TEST(Images, HeaderReadGivesTheSizeLoadImageReads) {
     auto rocks = readImageHeader(SUBDISP_MODELS "/textures/rocks011/Rocks011_1K-JPG_Displacement.jpg");
     ASSERT_TRUE(rocks.ok()) << rocks.error().message;

@@ -240,13 +240,18 @@ TEST(FuzzRegressions, AnExrHeaderCannotClaimMoreThanTheFileHolds) {
     rusage before{}, after{};
     getrusage(RUSAGE_SELF, &before);
     auto img = loadImage(path);
+    // readImageHeader (the fuzz target's size check before loadImage) makes
+    // the same refusal, before OpenImageIO's open() sees the file.
+    auto head = readImageHeader(path);
     getrusage(RUSAGE_SELF, &after);
     std::remove(path.c_str());
     ASSERT_FALSE(img.ok());
-    const std::string& msg = img.error().message;
-    EXPECT_NE(msg.find("subdisp_exr_claims.exr: malformed OpenEXR header: attribute '"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("bytes, the file has "), std::string::npos) << msg;
-    EXPECT_EQ(msg.find('\n'), std::string::npos);
+    ASSERT_FALSE(head.ok());
+    for (const std::string& msg : {img.error().message, head.error().message}) {
+        EXPECT_NE(msg.find("subdisp_exr_claims.exr: malformed OpenEXR header: attribute '"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("bytes, the file has "), std::string::npos) << msg;
+        EXPECT_EQ(msg.find('\n'), std::string::npos);
+    }
     EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024) << "KiB more peak memory";  // the claim: 1.9 GB
 }
 

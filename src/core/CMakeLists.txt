@@ -33,7 +33,16 @@ add_library(subdisp_image MODULE image_codec_oiio.cpp)
 target_include_directories(subdisp_image PRIVATE ${SUBDISP_SOURCE_DIR}/src)
 target_link_libraries(subdisp_image PRIVATE PkgConfig::OIIO subdisp_warnings subdisp_sanitize)
 set_target_properties(subdisp_image PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_compile_definitions(subdisp_core PRIVATE SUBDISP_IMAGE_MODULE_PATH="$<TARGET_FILE:subdisp_image>")
+# The module and its user must come from the same sources: both get a hash
+# of the two headers they share (configure runs again when either changes),
+# and image.cpp refuses a module whose hash differs.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS image.h image_codec.h)
+file(READ image.h _image_h)
+file(READ image_codec.h _image_codec_h)
+string(SHA1 SUBDISP_IMAGE_ABI "${_image_h}${_image_codec_h}")
+target_compile_definitions(subdisp_image PRIVATE SUBDISP_IMAGE_ABI="${SUBDISP_IMAGE_ABI}")
+target_compile_definitions(subdisp_core PRIVATE SUBDISP_IMAGE_MODULE_PATH="$<TARGET_FILE:subdisp_image>"
+                                                SUBDISP_IMAGE_ABI="${SUBDISP_IMAGE_ABI}")
 add_dependencies(subdisp_core subdisp_image)
 target_link_libraries(subdisp_core INTERFACE subdisp_sanitize)
 

@@ -181,8 +181,11 @@ struct CodecLoad {
     std::string error;
 };
 
-// The module named by SUBDISP_IMAGE_MODULE, else the first of: beside the
-// executable, in the build tree. Opened once per process, never closed.
+// The module named by SUBDISP_IMAGE_MODULE (a path, as dlopen takes it: a
+// name without '/' is looked up in the library path; empty means unset),
+// else the first of: beside the executable, in the build tree. Opened once
+// per process (a function-local static: threads wait for the first), never
+// closed.
 CodecLoad openCodec() {
     std::vector<std::string> candidates;
     const char* env = std::getenv("SUBDISP_IMAGE_MODULE");
@@ -207,8 +210,18 @@ CodecLoad openCodec() {
         }
         auto entry = reinterpret_cast<const codec::Codec* (*)()>(::dlsym(h, "subdisp_image_codec"));
         const codec::Codec* c = entry ? entry() : nullptr;
-        if (c && c->version == codec::kVersion) return {c, {}};
-        why = p + (entry ? ": a module of another version (rebuild it)" : ": not a subdisp image module");
+        if (!c) {
+            why = p + ": not a subdisp image module";
+        } else if (c->version != codec::kVersion) {
+            why = p + ": a module of version " + std::to_string(c->version) + ", this program needs " +
+                  std::to_string(codec::kVersion) + " (rebuild it)";
+        } else {
+            const codec::Layout want = codec::thisLayout(), got = c->layout;
+            if (std::strcmp(got.abi, want.abi) == 0 && got.image == want.image && got.codec == want.codec &&
+                got.string == want.string && got.vector == want.vector)
+                return {c, {}};
+            why = p + ": a module built from other sources (rebuild it)";
+        }
         ::dlclose(h);
     }
     return {nullptr, "the image module (OpenImageIO) did not load: " + why +
@@ -235,11 +248,16 @@ Result<const codec::Codec*> codecToRead(const std::string& path) {
 }
 }  // namespace
 
-Result<ImageHeader> readImageHeader(const std::string& path) {
+Result<ImageHeader> readImageHeader(const std::string& path, const ImageLoadOptions& opts) {
     auto c = codecToRead(path);
     if (!c) return c.error();
     ImageHeader h;
-    if (std::string e = c.value()->probe(path, h.width, h.height, h.channels); !e.empty()) return makeError(path, e);
+    std::string e;
+    {
+        LibpngErrorFilter quiet(opts.quietDecoders);
+        e = c.value()->probe(path, h.width, h.height, h.channels);
+    }
+    if (!e.empty()) return makeError(path, e);
     return h;
 }
 

@@ -2,8 +2,10 @@
 // renderer uploads these, the core samples height maps from them.
 // OpenImageIO itself is in a module of its own, libsubdisp_image.so, opened
 // at the first read or write (image_codec.h): a run that touches no image
-// does not load it. SUBDISP_IMAGE_MODULE names another copy of the module;
-// where none loads, every read and write fails with a message that says so.
+// does not load it. It is looked for beside the executable, then in the
+// build tree; SUBDISP_IMAGE_MODULE (a path; empty means unset) names another
+// copy instead. Where none loads, every read and write fails with a message
+// that says so.
 #pragma once
 
 #include <string>
@@ -49,11 +51,12 @@ struct ImageLoadOptions {
 Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts = {});
 
 // The size a file declares, from its header (after the checks loadImage
-// makes first); nothing is decoded or allocated.
+// makes first); nothing is decoded or allocated. opts.quietDecoders as for
+// loadImage (rejectNonFinite does not apply).
 struct ImageHeader {
     int width = 0, height = 0, channels = 0;
 };
-Result<ImageHeader> readImageHeader(const std::string& path);
+Result<ImageHeader> readImageHeader(const std::string& path, const ImageLoadOptions& opts = {});
 
 // What a decoder would trust before reading: for an OpenEXR file (by its
 // magic number, whatever the extension), every header attribute's declared

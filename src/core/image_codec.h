@@ -6,10 +6,14 @@
 // no image (a mesh without maps, most tests) does not pay for them.
 //
 // Internal: image.cpp is the only user. Both sides are built from the same
-// sources by the same compiler, so C++ types cross the boundary; kVersion
-// guards against a stale module left beside a newer executable.
+// sources by the same compiler, so C++ types cross the boundary. A module
+// left over from other sources is refused, not called: `version` (first,
+// at offset 0 in every version) and then `abi`, a hash of this header and
+// image.h that CMake gives both sides (SUBDISP_IMAGE_ABI), and the sizes of
+// the types that cross.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -18,10 +22,23 @@
 
 namespace subdisp::codec {
 
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: the layout check (2026-12-18)
+
+#ifndef SUBDISP_IMAGE_ABI
+#define SUBDISP_IMAGE_ABI "unknown"
+#endif
+
+struct Codec;
+// What a module and its user must agree on beyond the version.
+struct Layout {
+    const char* abi;  // SUBDISP_IMAGE_ABI
+    size_t image, codec, string, vector;
+};
+inline Layout thisLayout();
 
 struct Codec {
-    int version;
+    int version;  // kVersion; stays the first member
+    Layout layout;
     // The size the file declares (header only, nothing decoded). "" or the
     // decoder's message.
     std::string (*probe)(const std::string& path, int& width, int& height, int& channels);
@@ -39,6 +56,10 @@ struct Codec {
     std::string (*encode)(const Image& img, const std::string& path, bool floatOut, std::vector<unsigned char>& bytes,
                           bool& inMemory);
 };
+
+inline Layout thisLayout() {
+    return {SUBDISP_IMAGE_ABI, sizeof(Image), sizeof(Codec), sizeof(std::string), sizeof(std::vector<float>)};
+}
 
 }  // namespace subdisp::codec
 

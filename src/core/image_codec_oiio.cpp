@@ -92,7 +92,7 @@ std::string encode(const Image& img, const std::string& path, bool floatOut, std
     return {};
 }
 
-const Codec kCodec{kVersion, probe, decode, encode};
+const Codec kCodec{kVersion, thisLayout(), probe, decode, encode};
 
 }  // namespace
 }  // namespace subdisp::codec

@@ -136,7 +136,15 @@ add_test(NAME cli.height_scale_without_map_warns
 # cannot load, an image read is one error line naming the image.
 add_test(NAME cli.image_module_loaded_only_for_images
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_image_module.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}
-                 ${CMAKE_BINARY_DIR}/cli_out)
+                 ${CMAKE_BINARY_DIR}/cli_out $<TARGET_FILE:subdisp_image>)
+# A module of another version, or of this version built from other sources
+# (a stale copy beside a newer executable), is refused, never called.
+subdisp_cli_error(image_module_other_version
+                  "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*libfake_image_module_version\\.so: a module of version 3, this program needs 2 \\(rebuild it\\) \\(SUBDISP_IMAGE_MODULE\\)$"
+                  /usr/bin/env SUBDISP_IMAGE_MODULE=$<TARGET_FILE:fake_image_module_version> ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --no-measure)
+subdisp_cli_error(image_module_other_sources
+                  "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*libfake_image_module_abi\\.so: a module built from other sources \\(rebuild it\\) \\(SUBDISP_IMAGE_MODULE\\)$"
+                  /usr/bin/env SUBDISP_IMAGE_MODULE=$<TARGET_FILE:fake_image_module_abi> ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --no-measure)
 subdisp_cli_error(image_module_missing
                   "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*nonexistent/libsubdisp_image\\.so.* \\(SUBDISP_IMAGE_MODULE\\)$"
                   /usr/bin/env SUBDISP_IMAGE_MODULE=/nonexistent/libsubdisp_image.so ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --no-measure)

@@ -112,13 +112,13 @@ inline void image(const uint8_t* data, size_t size) {
     // values), which only slows the search down. Skip those. (The header
     // read runs loadImage's checks first: OpenImageIO's own open() would
     // let OpenEXR allocate what a header claims.)
-    if (auto head = readImageHeader(path);
+    ImageLoadOptions o;
+    o.quietDecoders = false;  // a crash report must not be held back
+    if (auto head = readImageHeader(path, o);
         head.ok() && static_cast<double>(head->width) * head->height * head->channels > (1 << 22)) {
         std::remove(path.c_str());
         return;
     }
-    ImageLoadOptions o;
-    o.quietDecoders = false;  // a crash report must not be held back
     auto img = loadImage(path, o);
     std::remove(path.c_str());
     if (!img.ok()) return oneLine(img.error());
