@@ -1,6 +1,7 @@
 #include "render/textures.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -48,6 +49,33 @@ Layout layoutFor(const Image& img, const TextureOptions& o) {
 // its range (+-65504), since a larger value -- an HDR sun at 70000, a float
 // albedo of 1e5 -- would be stored as Inf and shade as Inf * 0 = NaN. A
 // grey picture (1 channel, or 2: grey and alpha) fills RGB.
+// srgbToLinear of an 8-bit file's values, tabulated (one pow per texel and
+// channel was a tenth of a second for a 1K colour map): OpenImageIO gives
+// k * (1 / 255.f), which is k / 255.f for about half of the k; each table
+// holds the formula's float for its exact input, and any other value goes
+// through the formula, so the result is the same float either way.
+float srgbDecode(float v) {
+    struct Tables {
+        std::array<float, 256> in[2], out[2];
+    };
+    static const Tables t = [] {
+        Tables r{};
+        for (int k = 0; k < 256; ++k) {
+            r.in[0][k] = k * (1.0f / 255.0f);
+            r.in[1][k] = k / 255.0f;
+            for (int j = 0; j < 2; ++j) r.out[j][k] = static_cast<float>(srgbToLinear(r.in[j][k]));
+        }
+        return r;
+    }();
+    const float k = v * 255.0f;
+    if (k >= 0.0f && k <= 255.0f) {
+        const int i = static_cast<int>(k + 0.5f);
+        for (int j = 0; j < 2; ++j)
+            if (v == t.in[j][i]) return t.out[j][i];
+    }
+    return static_cast<float>(srgbToLinear(v));
+}
+
 std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool half,
                              float lo = -std::numeric_limits<float>::infinity(),
                              float hi = std::numeric_limits<float>::infinity()) {
@@ -62,7 +90,7 @@ std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool hal
                 if (grey) v = c < 3 ? img.at(x, sy, 0) : img.channels == 2 ? img.at(x, sy, 1) : 1.0f;
                 else v = c < img.channels ? img.at(x, sy, c) : (c == 3 ? 1.0f : 0.0f);
                 bool colour = c < 3;
-                if (srgb && colour) v = static_cast<float>(srgbToLinear(v));
+                if (srgb && colour) v = srgbDecode(v);
                 v = std::clamp(v, lo, hi);
                 if (half) v = std::clamp(v, -kHalfMax, kHalfMax);
                 out[(static_cast<size_t>(y) * img.width + x) * channels + c] = v;
