@@ -44,11 +44,6 @@ Layout layoutFor(const Image& img, const TextureOptions& o) {
     return L;
 }
 
-// Texels in the upload layout: `channels` per texel, sRGB-decoded when asked,
-// rows in Image order, clamped to [lo, hi]; for half-float storage also to
-// its range (+-65504), since a larger value -- an HDR sun at 70000, a float
-// albedo of 1e5 -- would be stored as Inf and shade as Inf * 0 = NaN. A
-// grey picture (1 channel, or 2: grey and alpha) fills RGB.
 // srgbToLinear of an 8-bit file's values, tabulated (one pow per texel and
 // channel was a tenth of a second for a 1K colour map): OpenImageIO gives
 // k * (1 / 255.f), which is k / 255.f for about half of the k; each table
@@ -76,6 +71,11 @@ float srgbDecode(float v) {
     return static_cast<float>(srgbToLinear(v));
 }
 
+// Texels in the upload layout: `channels` per texel, sRGB-decoded when asked,
+// rows in Image order, clamped to [lo, hi]; for half-float storage also to
+// its range (+-65504), since a larger value -- an HDR sun at 70000, a float
+// albedo of 1e5 -- would be stored as Inf and shade as Inf * 0 = NaN. A
+// grey picture (1 channel, or 2: grey and alpha) fills RGB.
 std::vector<float> texelsFor(const Image& img, int channels, bool srgb, bool half,
                              float lo = -std::numeric_limits<float>::infinity(),
                              float hi = std::numeric_limits<float>::infinity()) {
