@@ -77,6 +77,10 @@ std::string encode(const Image& img, const std::string& path, bool floatOut, std
     auto out = OIIO::ImageOutput::create(path);
     if (!out) return "no image writer for this extension";
     OIIO::ImageSpec spec(img.width, img.height, img.channels, floatOut ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    // zlib level 3 for PNG (other writers ignore it), not OpenImageIO's 6:
+    // the default scene's 1280 x 720 render is written in 97 instead of
+    // 263 ms, for 7% more bytes.
+    spec.attribute("png:compressionLevel", 3);
     // Encoded in memory, then written and closed by the caller, which checks
     // the stream: OIIO's PNG writer reports success when its writes fail
     // (disk full, /dev/full). Writers without I/O proxies write directly.
