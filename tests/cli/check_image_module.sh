@@ -3,9 +3,9 @@
 # OpenImageIO lives in libsubdisp_image.so, opened at the first image read
 # (src/core/image_codec.h): a run that reads no image must not load it, and a
 # run that reads one must; an executable copied elsewhere with the module
-# beside it loads that copy (not the build tree's). The dynamic loader's own log (LD_DEBUG=files)
-# lists every library a process opens, so the check is independent of
-# subdisp's code.
+# beside it loads that copy (not the build tree's). The dynamic loader's own
+# log (LD_DEBUG=files) lists every library a process opens, so the check is
+# independent of subdisp's code.
 set -u
 cli=$1; models=$2; out=$3; module=$4
 mkdir -p "$out"

@@ -20,7 +20,6 @@
 
 #include <unistd.h>
 
-
 #include "core/image.h"
 #include "core/io_mesh.h"
 #include "core/scene.h"
@@ -105,8 +104,6 @@ inline void image(const uint8_t* data, size_t size) {
     if (size == 0) return;
     const std::string path = scratch(ext[data[0] % 10]);
     writeFile(path, data + 1, size - 1);
-    // OpenImageIO's own open() below would let OpenEXR allocate what a
-    // header claims; loadImage() checks the header first, and so must this.
     // A few bytes can declare a 30000 x 30000 image; loadImage() would then
     // honestly allocate and decode gigabytes (it accepts up to 5.4e8
     // values), which only slows the search down. Skip those. (The header
