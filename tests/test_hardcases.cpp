@@ -11,6 +11,8 @@
 #include <regex>
 #include <sstream>
 
+#include <opensubdiv/bfr/tessellation.h>
+
 #include "core/accuracy.h"
 #include "core/camera.h"
 #include "core/lod.h"
@@ -54,7 +56,10 @@ void checkTessellation(const Subdivision& sd, const TessRates& rates, const Tess
     SCOPED_TRACE(what);
     EXPECT_TRUE(frameIsSound(tm));
     const int64_t expectOpen = expectedBoundaryEdges(sd, rates);
-    EXPECT_EQ(countBoundaryEdges(tm), expectOpen);
+    int64_t overShared = 0;
+    EXPECT_EQ(countBoundaryEdges(tm, &overShared), expectOpen);
+    // No edge of more than two triangles where the cage has none.
+    if (sd.summary().nonManifoldEdges == 0) EXPECT_EQ(overShared, 0);
     // The same, welding by the bits of the positions: a crack of one ulp
     // shows. Only where distinct control vertices do not coincide (else
     // welding merges what the topology keeps apart) and without self-edges
@@ -406,7 +411,9 @@ TEST_P(HardView, AdaptiveOrClearError) {
         if (cull == CullMode::Reduce) {
             // Nothing dropped: every face emits triangles; the only open edges
             // are the mesh's own.
-            EXPECT_EQ(countBoundaryEdges(res.mesh), expectedBoundaryEdges(sd, res.rates));
+            int64_t overShared = 0;
+            EXPECT_EQ(countBoundaryEdges(res.mesh, &overShared), expectedBoundaryEdges(sd, res.rates));
+            if (sd.summary().nonManifoldEdges == 0) EXPECT_EQ(overShared, 0);
             for (int f = 0; f < sd.numFaces(); ++f)
                 EXPECT_GT(res.mesh.faceTriStart[f + 1], res.mesh.faceTriStart[f]) << "face " << f;
         } else {
@@ -492,6 +499,106 @@ TEST(HardFixedBugs, Val2InteriorFaces48And49AreRefusedNotCrashed) {
         TessMesh tm = tessellate(*ok.value(), uniformRates(*ok.value(), 4), Displacement{});
         EXPECT_EQ(tm.faceTriStart.back(), tm.indices.size() / 3);
         EXPECT_TRUE(allFinite(tm));
+    }
+}
+
+// Two faces that share both edges of an interior valence-2 vertex meet
+// there at 180 degrees each. Where Bfr cut such a corner off with an ear
+// (the corner and its two neighbours on the boundary ring), both faces
+// emitted that triangle, wound opposite ways: a fin whose three edges had 4
+// triangles each (val2_interior_uncreased at `--tolerance 1` said "4 edges
+// of more than 2 triangles"; found by the tenth session's audit). Each face
+// now takes the quad's other diagonal (flipCornerEar). Rates vary per edge
+// and face, since ears come from edge rates unlike the inner ones; every
+// path of the tessellator is checked, and its triangles are Bfr's facets
+// after the flips (what the error measurement samples) at the limit surface.
+TEST(HardFixedBugs, ValenceTwoCornersEmitNoTriangleTwice) {
+    for (const char* name : {"valence2_interior", "val2_interior_uncreased"}) {
+        SCOPED_TRACE(name);
+        auto sdr = Subdivision::create(loadCase(entry("meshes", name)));
+        ASSERT_TRUE(sdr.ok()) << sdr.error().message;
+        const Subdivision& sd = *sdr.value();
+        const Far::TopologyLevel& L = sd.base();
+        int twins = 0;
+        for (int f = 0; f < sd.numFaces(); ++f)
+            for (int i = 0; i < L.GetFaceEdges(f).size(); ++i) twins += twinEdgeCorner(L, f, i);
+        EXPECT_EQ(twins % 2, 0);  // one corner in each of the two faces
+        EXPECT_GE(twins, 2);
+        int ears = 0;
+        for (int seed = 0; seed < 6; ++seed) {
+            TessRates r;
+            r.edge.resize(sd.numEdges());
+            for (int e = 0; e < sd.numEdges(); ++e) r.edge[e] = 1 + (7 * e + 3 * seed) % 9;
+            r.inner.resize(2 * static_cast<size_t>(sd.numFaces()));
+            for (int f = 0; f < sd.numFaces(); ++f) {
+                r.inner[2 * f] = 1 + (5 * f + seed) % 7;
+                r.inner[2 * f + 1] = 1 + (3 * f + 2 * seed) % 8;
+            }
+            // On even seeds the faces at such corners get rate 1 (Bfr's
+            // two triangles of a quad have ears at corners 1 and 3), and
+            // every third of their edges rate 4 (a strip, with ears too).
+            if (seed % 2 == 0)
+                for (int f = 0; f < sd.numFaces(); ++f) {
+                    auto fe = L.GetFaceEdges(f);
+                    bool twin = false;
+                    for (int i = 0; i < fe.size(); ++i) twin |= twinEdgeCorner(L, f, i);
+                    if (!twin) continue;
+                    for (int i = 0; i < fe.size(); ++i) r.edge[fe[i]] = seed == 2 && (fe[i] % 3 == 0) ? 4 : 1;
+                    r.inner[2 * f] = r.inner[2 * f + 1] = 1;
+                }
+            TessRates other = uniformRates(sd, 3);  // an incremental run's previous rates
+            for (int path = 0; path < 4; ++path) {
+                TessOptions to;
+                to.threads = 1 + path % 2;
+                to.batch = path != 3;
+                TessMesh tm;
+                if (path < 2 || path == 3) {
+                    tm = tessellate(sd, r, Displacement{}, to);
+                } else {
+                    Tessellator t(sd, Displacement{});
+                    t.run(other, to);
+                    t.run(r, to);
+                    tm = t.takeMesh();
+                }
+                SCOPED_TRACE("seed " + std::to_string(seed) + " path " + std::to_string(path));
+                int64_t over = 0;
+                EXPECT_EQ(countBoundaryEdges(tm, &over), expectedBoundaryEdges(sd, r));
+                EXPECT_EQ(over, 0);
+                // Triangle t of face f is Bfr's facet t after the flips.
+                FaceEvaluator ev(sd);
+                Bfr::Tessellation::Options topts;
+                topts.SetFacetSize(3);
+                for (int f = 0; f < sd.numFaces(); ++f) {
+                    if (!sd.faceHasLimit(f)) continue;
+                    ASSERT_TRUE(ev.bind(f));
+                    auto fe = L.GetFaceEdges(f);
+                    const int n = fe.size();
+                    std::vector<int> rates;
+                    for (int i = 0; i < n; ++i) rates.push_back(r.edge[fe[i]]);
+                    rates.push_back(r.inner[2 * f]);
+                    if (ev.parameterization().GetType() == Bfr::Parameterization::QUAD) rates.push_back(r.inner[2 * f + 1]);
+                    Bfr::Tessellation tess(ev.parameterization(), static_cast<int>(rates.size()), rates.data(), topts);
+                    std::vector<double> coords(2 * static_cast<size_t>(tess.GetNumCoords()));
+                    tess.GetCoords(coords.data());
+                    std::vector<int> facets(3 * static_cast<size_t>(tess.GetNumFacets()));
+                    tess.GetFacets(facets.data());
+                    for (int i = 0; i < n; ++i)
+                        if (twinEdgeCorner(L, f, i))
+                            ears += path == 0 && flipCornerEar(facets.data(), tess.GetNumFacets(), rates.data(), n, i);
+                    if (path != 0)  // (flipped above on path 0 only, to count the ears once)
+                        for (int i = 0; i < n; ++i)
+                            if (twinEdgeCorner(L, f, i)) flipCornerEar(facets.data(), tess.GetNumFacets(), rates.data(), n, i);
+                    ASSERT_EQ(tm.faceTriStart[f + 1] - tm.faceTriStart[f], static_cast<uint32_t>(tess.GetNumFacets()));
+                    for (size_t k = 0; k < facets.size(); ++k) {
+                        const uint32_t v = tm.indices[3 * static_cast<size_t>(tm.faceTriStart[f]) + k];
+                        LimitSample ls;
+                        ev.evaluate(coords[2 * facets[k]], coords[2 * facets[k] + 1], ls, false);
+                        ASSERT_LT(glm::length(tm.P[v] - ls.P), 1e-9) << "face " << f << " corner " << k;
+                    }
+                }
+            }
+        }
+        EXPECT_GT(ears, 0);  // the rates above did make ears, and they were flipped
     }
 }
 

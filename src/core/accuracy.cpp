@@ -290,6 +290,8 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
         tess.GetCoords(w.coords.data());
         w.facets.resize(3 * static_cast<size_t>(nt));
         tess.GetFacets(w.facets.data());
+        for (int i = 0; i < nEdges; ++i)  // as the tessellator did (tessellate.h)
+            if (twinEdgeCorner(sd.base(), f, i)) flipCornerEar(w.facets.data(), nt, w.rates.data(), nEdges, i);
         // Boundary coord -> edge: corner i sits at the start of edge i.
         w.edgeOfBoundary.resize(nb);
         for (int i = 0, b = 0; i < nEdges; ++i) {

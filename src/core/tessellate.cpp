@@ -244,6 +244,62 @@ private:
     size_t n_ = 0;
 };
 
+bool twinEdgeCorner(const Far::TopologyLevel& L, int face, int corner) {
+    auto fe = L.GetFaceEdges(face);
+    const int n = fe.size();
+    if (n < 2 || corner < 0 || corner >= n) return false;
+    const int a = fe[(corner + n - 1) % n], b = fe[corner];
+    if (a == b) return false;
+    auto fa = L.GetEdgeFaces(a), fb = L.GetEdgeFaces(b);
+    if (fa.size() != 2 || fb.size() != 2) return false;
+    const int ga = fa[0] == face ? fa[1] : fa[0], gb = fb[0] == face ? fb[1] : fb[0];
+    return ga == gb && ga != face;
+}
+
+bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner) {
+    int nb = 0, b = 0;
+    for (int i = 0; i < n; ++i) {
+        if (i == corner) b = nb;
+        nb += rates[i];
+    }
+    if (nb < 4) return false;
+    const int V = b, p = (b + 1) % nb, q = (b + nb - 1) % nb;
+    const int after = rates[corner], before = rates[(corner + n - 1) % n];
+    // Ring points of the corner's two edges, their far corners included.
+    auto onCornerEdges = [&](int c) {
+        if (c >= nb) return false;
+        const int d = (c - V + nb) % nb;
+        return d <= after || nb - d <= before;
+    };
+    int t1 = -1, r1 = 0;
+    for (int t = 0; t < nt && t1 < 0; ++t)
+        for (int r = 0; r < 3; ++r) {
+            const int* tri = facets + 3 * t;
+            const int x = tri[(r + 1) % 3], y = tri[(r + 2) % 3];
+            if (tri[r] == V && ((x == p && y == q) || (x == q && y == p))) {
+                t1 = t;
+                r1 = r;
+                break;
+            }
+        }
+    if (t1 < 0) return false;
+    const int x = facets[3 * t1 + (r1 + 1) % 3], y = facets[3 * t1 + (r1 + 2) % 3];
+    for (int t = 0; t < nt; ++t) {
+        if (t == t1) continue;
+        int* tri = facets + 3 * t;
+        for (int r = 0; r < 3; ++r)
+            if (tri[r] == y && tri[(r + 1) % 3] == x) {  // the ear's edge (x, y), the other way round
+                const int X = tri[(r + 2) % 3];
+                if (onCornerEdges(X)) return false;
+                int* ear = facets + 3 * t1;
+                ear[0] = V, ear[1] = x, ear[2] = X;
+                tri[0] = V, tri[1] = X, tri[2] = y;
+                return true;
+            }
+    }
+    return false;
+}
+
 // ---- Tessellator --------------------------------------------------------
 //
 // Static topology (built once): every face corner maps to a corner KEY
@@ -312,6 +368,16 @@ struct Tessellator::Impl {
     std::vector<FaceCache> faces;
     EvaluatorArray evals;  // one per face, bound on first use
     std::vector<uint8_t> evalBound;
+    std::vector<uint8_t> twinCorner, faceHasTwin;  // twinEdgeCorner(), per face corner; any, per face
+
+    // Face f's Bfr facets with the ears at its twin-edge corners flipped
+    // (flipCornerEar); sig: its rates.
+    void flipEars(int f, int* facets, int nt, const int* sig) const {
+        if (!faceHasTwin[f]) return;
+        const int n = static_cast<int>(cornerOff[f + 1] - cornerOff[f]);
+        for (int i = 0; i < n; ++i)
+            if (twinCorner[cornerOff[f] + i]) flipCornerEar(facets, nt, sig, n, i);
+    }
 
     Impl(const Subdivision& s, const Displacement& d) : sd(s), disp(d) { buildTopology(); }
 
@@ -324,6 +390,12 @@ struct Tessellator::Impl {
         for (int f = 0; f < nF; ++f) cornerOff[f + 1] = cornerOff[f] + L.GetFaceVertices(f).size();
         faceKey.assign(cornerOff[nF], -1);
         faceEdgeSide.assign(cornerOff[nF], -1);
+        // Corners at interior valence-2 vertices (flipEars), per face corner.
+        twinCorner.assign(cornerOff[nF], 0);
+        faceHasTwin.assign(nF, 0);
+        for (int f = 0; f < nF; ++f)
+            for (uint32_t i = 0; i < cornerOff[f + 1] - cornerOff[f]; ++i)
+                if (twinEdgeCorner(L, f, static_cast<int>(i))) twinCorner[cornerOff[f] + i] = faceHasTwin[f] = 1;
         // The keys of each base vertex as a list threaded through the keys
         // (first key of the vertex, next key of the same vertex): no
         // allocation per vertex.
@@ -1030,9 +1102,12 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                                            std::to_string(fc.nt) + " counted");
                 int* const idx = reinterpret_cast<int*>(dst);  // (int and uint32_t may alias)
                 oneShotTess->GetFacets(idx);
+                I.flipEars(f, idx, fc.nt, sig);
                 for (int k = 0; k < nidx; ++k) dst[k] = static_cast<uint32_t>(map[idx[k]]);
             } else {
-                std::copy(pat.facets.begin(), pat.facets.begin() + nidx, I.facetPool.at(I.facetBlocks[f]));
+                int* const own = I.facetPool.at(I.facetBlocks[f]);
+                std::copy(pat.facets.begin(), pat.facets.begin() + nidx, own);
+                I.flipEars(f, own, fc.nt, sig);
             }
             count += fc.ni;
             fc.valid = true;

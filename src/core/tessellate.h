@@ -194,4 +194,26 @@ std::vector<glm::vec2> uvScalesFromTriangles(const TessMesh& mesh);
 // scale that is not positive).
 bool allFinite(const TessMesh& mesh);
 
+// Corners whose two edges are both shared with one other face: an interior
+// vertex of valence 2 (OpenSubdiv's catmark_val2_interior has them). The
+// two faces meet there at 180 degrees each, and Bfr may cut such a corner
+// off with an "ear", the triangle of the corner and its two neighbours on
+// the boundary ring. The other face's ear at the same vertex is then the
+// same triangle wound the other way: a fin of no volume whose edges have 4
+// triangles each. twinEdgeCorner() finds the corners (corner i of a face
+// lies between its edges i - 1 and i); flipCornerEar() replaces the ear
+// and the triangle across its third edge by the two triangles of the
+// quad's other diagonal, so the face's triangles keep their count and
+// their outline and meet the corner at a point of their own face.
+// Both the tessellator and the error measurement apply it to Bfr's facets,
+// so triangle t of a face is the same triangle in both.
+bool twinEdgeCorner(const Far::TopologyLevel& L, int face, int corner);
+// facets: Bfr's, 3 per triangle (a ring point as its ring index, an
+// interior point as ring size + its index); rates: the face's n edge rates
+// (Bfr's layout). Returns whether it flipped: false where the corner has
+// no ear, or where the far point of the ear's neighbour lies on one of the
+// corner's two edges (the new triangles would be flat in the parameter
+// plane).
+bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner);
+
 }  // namespace subdisp
