@@ -707,24 +707,32 @@ bool affineGrid(const PatchPoints& cp, double tol) {
     return true;
 }
 
-// Whether the fast kernel `kind` on the points `fast` reproduces Bfr on its
-// own patch points at a test point (position and first derivatives to
-// `tol`, derivatives scaled as the unit parameter domain makes them). What
-// this catches is a kernel that is not the surface Bfr evaluates: the
-// difference is then a non-zero polynomial, and agreement in DIM x 3 values
-// at one generic point does not happen by chance (tests compare every kernel
-// with Bfr on whole grids: Subdivision.FastKernelsAgreeWithBfr).
+// Bfr's surface on its own patch points at one test point: position and
+// first derivatives, the reference agreesWithBfr compares a fast kernel with
+// (evaluated once per surface, however many kernels are tried on it).
 template <int DIM>
-bool agreesWithBfr(const Bfr::Surface<double>& s, const PatchPoints& patch, const double* fast, int kind,
-                   double tol) {
-    static const double kTest[2] = {0.2, 0.7};
-    double P[DIM], Du[DIM], Dv[DIM], q[DIM], qu[DIM], qv[DIM];
-    s.Evaluate(kTest, patch.data(), DIM, P, Du, Dv);
-    if (kind == 1) evalBSpline<DIM>(fast, kTest[0], kTest[1], q, qu, qv, nullptr, nullptr, nullptr);
-    else if (kind == 3) evalAffine<DIM>(fast, kTest[0], kTest[1], q, qu, qv);
-    else evalBilinear<DIM>(fast, kTest[0], kTest[1], q, qu, qv);
+struct BfrReference {
+    static constexpr double kTest[2] = {0.2, 0.7};
+    double P[DIM], Du[DIM], Dv[DIM];
+    BfrReference(const Bfr::Surface<double>& s, const PatchPoints& patch) { s.Evaluate(kTest, patch.data(), DIM, P, Du, Dv); }
+};
+// Whether the fast kernel `kind` on the points `fast` reproduces the
+// reference (position and first derivatives to `tol`, derivatives scaled as
+// the unit parameter domain makes them). What this catches is a kernel that
+// is not the surface Bfr evaluates: the difference is then a non-zero
+// polynomial, and agreement in DIM x 3 values at one generic point does not
+// happen by chance (tests compare every kernel with Bfr on whole grids:
+// Subdivision.FastKernelsAgreeWithBfr).
+template <int DIM>
+bool agreesWithBfr(const BfrReference<DIM>& ref, const double* fast, int kind, double tol) {
+    const double* t = BfrReference<DIM>::kTest;
+    double q[DIM], qu[DIM], qv[DIM];
+    if (kind == 1) evalBSpline<DIM>(fast, t[0], t[1], q, qu, qv, nullptr, nullptr, nullptr);
+    else if (kind == 3) evalAffine<DIM>(fast, t[0], t[1], q, qu, qv);
+    else evalBilinear<DIM>(fast, t[0], t[1], q, qu, qv);
     for (int c = 0; c < DIM; ++c)
-        if (std::abs(P[c] - q[c]) > tol || std::abs(Du[c] - qu[c]) > 8 * tol || std::abs(Dv[c] - qv[c]) > 8 * tol)
+        if (std::abs(ref.P[c] - q[c]) > tol || std::abs(ref.Du[c] - qu[c]) > 8 * tol ||
+            std::abs(ref.Dv[c] - qv[c]) > 8 * tol)
             return false;
     return true;
 }
@@ -806,17 +814,18 @@ int chooseKind(const Bfr::Surface<double>& s, PatchPoints& patch, bool fit, bool
     double scale = 0;
     for (double x : patch) scale = std::max(scale, std::abs(x));
     const double tol = 1e-12 * std::max(scale, 1e-300) + 1e-300;
-    if (kind == 2) return agreesWithBfr<DIM>(s, patch, patch.data(), 2, tol) ? 2 : 0;
-    if (!agreesWithBfr<DIM>(s, patch, patch.data(), 1, tol)) {
+    const BfrReference<DIM> ref(s, patch);  // (before `patch` is replaced by fitted points)
+    if (kind == 2) return agreesWithBfr<DIM>(ref, patch.data(), 2, tol) ? 2 : 0;
+    if (!agreesWithBfr<DIM>(ref, patch.data(), 1, tol)) {
         if (!fit) return 0;
         double q[16 * DIM];
         fitBSpline<DIM>(s, patch, q);
-        if (!agreesWithBfr<DIM>(s, patch, q, 1, tol)) return 0;
+        if (!agreesWithBfr<DIM>(ref, q, 1, tol)) return 0;
         std::copy(q, q + 16 * DIM, patch.begin());
         fitted = true;
     }
     // UVs only: an affine grid of points is the affine function.
-    if (DIM == 2 && affineGrid<DIM>(patch, tol) && agreesWithBfr<DIM>(s, patch, patch.data(), 3, tol)) kind = 3;
+    if (DIM == 2 && affineGrid<DIM>(patch, tol) && agreesWithBfr<DIM>(ref, patch.data(), 3, tol)) kind = 3;
     return kind;
 }
 

@@ -91,8 +91,8 @@ Runner addTessellate(CLI::App& app) {
         int64_t overShared = 0;
         int64_t boundary = countBoundaryEdges(tm, &overShared);
         // Watertight: no crack (no edge of one triangle). Edges of more than
-        // two triangles are counted apart: a non-manifold cage makes them,
-        // and so do triangles emitted twice (docs/hard_cases.md).
+        // two triangles are counted apart: a non-manifold cage makes them
+        // (and a valence-2 corner's doubled ear did: docs/hard_cases.md).
         const bool watertight = boundary == 0;
         bool finite = allFinite(tm);
         if (!finite) return fail(ps->scene.mesh + ": tessellation produced non-finite values or a non-positive UV scale (please report this input)");
