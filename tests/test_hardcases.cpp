@@ -62,9 +62,8 @@ void checkTessellation(const Subdivision& sd, const TessRates& rates, const Tess
     if (sd.summary().nonManifoldEdges == 0) EXPECT_EQ(overShared, 0);
     // The same, welding by the bits of the positions: a crack of one ulp
     // shows. Only where distinct control vertices do not coincide (else
-    // welding merges what the topology keeps apart) and without self-edges
-    // (their folded points coincide, see expectedBoundaryEdges).
-    if (!hasCoincidentVertices(sd.mesh()) && expectedBoundaryEdges(sd, rates, false) == expectOpen) {
+    // welding merges what the topology keeps apart).
+    if (!hasCoincidentVertices(sd.mesh())) {
         EXPECT_EQ(boundaryEdgesByPosition(tm), expectOpen);
     }
     // No face silently dropped: every face with a limit surface emits
@@ -139,14 +138,14 @@ TEST_P(HardMesh, ReadSubdivideTessellateUniform) {
         for (const std::string& w : warnings) warned |= w.find("have no limit surface") != std::string::npos;
         EXPECT_TRUE(warned);
     }
-    const int openEdges = c["open_edges"].get<int>(), selfEdges = c["self_edges"].get<int>();
+    const int openEdges = c["open_edges"].get<int>();
     for (int rate : {1, 2, 5}) {
         TessRates rates = uniformRates(sd, rate);
         // The generator's prediction from the raw face list, and Far's (at
         // rate 1 edges that join the same vertex pair pool their segment).
         if (rate >= 2) {
             EXPECT_EQ(expectedBoundaryEdges(sd, rates),
-                      static_cast<int64_t>(rate) * openEdges + (rate >= 3 ? rate * selfEdges : 0));
+                      static_cast<int64_t>(rate) * openEdges);
         }
         for (bool displaced : {false, true}) {
             Displacement d = displaced ? heightOf(c) : Displacement{};
@@ -604,19 +603,44 @@ TEST(HardFixedBugs, ValenceTwoCornersEmitNoTriangleTwice) {
 
 // A face that lists a vertex twice in a row (`f a b b c`, found in
 // OpenSubdiv's catmark_nonman_edges and catmark_nonman_quadpole64) has a
-// self-edge b-b. tessellate() gives it r segments whose r-1 inner points get
+// self-edge b-b. tessellate() gave it r segments whose r-1 inner points had
 // position ids of their own although point k and point r-k coincide, so the
-// closed repeated_vertex tetrahedron comes out with 5 open edges per face at
-// rate 5 (countBoundaryEdges 20; `subdisp tessellate --uniform 2` says "16
-// boundary edges (open)"), while welding by position finds 0. The fix belongs
-// in src/core/tessellate.cpp (weld the folded points of a self-edge).
-TEST(HardKnownBugs, DISABLED_SelfEdgesFoldShut) {
-    auto sd = Subdivision::create(loadCase(entry("meshes", "repeated_vertex")));
-    ASSERT_TRUE(sd.ok());
-    for (int rate : {3, 4, 5, 8}) {
-        TessMesh tm = tessellate(*sd.value(), uniformRates(*sd.value(), rate), Displacement{});
-        EXPECT_EQ(boundaryEdgesByPosition(tm), 0) << rate;
-        EXPECT_EQ(countBoundaryEdges(tm), 0) << rate;
+// closed repeated_vertex tetrahedron came out with 5 open edges per face at
+// rate 5 (countBoundaryEdges 20; `subdisp tessellate --uniform 2` said "16
+// boundary edges (open)"), while welding by position found 0. The far half
+// of a self-edge now takes the near half's positions and position ids
+// (foldedPoint in tessellate.cpp), on every path of the tessellator.
+TEST(HardFixedBugs, SelfEdgesFoldShut) {
+    auto sdr = Subdivision::create(loadCase(entry("meshes", "repeated_vertex")));
+    ASSERT_TRUE(sdr.ok());
+    const Subdivision& sd = *sdr.value();
+    for (int rate : {2, 3, 4, 5, 8}) {
+        const TessRates r = uniformRates(sd, rate);
+        for (int path = 0; path < 4; ++path) {
+            SCOPED_TRACE("rate " + std::to_string(rate) + " path " + std::to_string(path));
+            TessOptions to;
+            to.threads = 1 + path % 2;
+            to.batch = path != 3;
+            TessMesh tm;
+            if (path == 2) {
+                Tessellator t(sd, Displacement{});
+                t.run(uniformRates(sd, rate == 3 ? 4 : 3), to);  // cached blocks at other rates first
+                t.run(r, to);
+                tm = t.takeMesh();
+            } else {
+                tm = tessellate(sd, r, Displacement{}, to);
+            }
+            EXPECT_EQ(boundaryEdgesByPosition(tm), 0);
+            EXPECT_EQ(countBoundaryEdges(tm), 0);
+            // Position ids: the 4 corners, r - 1 on each of the 6 edges,
+            // r / 2 on each of the 4 folded self-edges, (r - 1)^2 inside each
+            // of the 4 quads; and never fewer distinct positions (by their
+            // bits) than ids would allow: the fold's points are one position.
+            EXPECT_EQ(tm.numPositions, 4 + 6 * (rate - 1) + 4 * (rate / 2) + 4 * (rate - 1) * (rate - 1));
+            std::set<std::array<double, 3>> distinct;
+            for (const glm::dvec3& p : tm.P) distinct.insert({p.x, p.y, p.z});
+            EXPECT_LE(distinct.size(), static_cast<size_t>(tm.numPositions));
+        }
     }
 }
 

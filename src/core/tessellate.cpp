@@ -368,6 +368,10 @@ struct Tessellator::Impl {
     std::vector<FaceCache> faces;
     EvaluatorArray evals;  // one per face, bound on first use
     std::vector<uint8_t> evalBound;
+    // Edges from a vertex to itself (a face that lists a vertex twice in a
+    // row): their points fold back, point j onto point r - j (foldedPoint).
+    std::vector<uint8_t> selfEdge;
+    static int foldedPoint(bool self, int r, int j) { return self ? std::min(j, r - j) : j; }
     std::vector<uint8_t> twinCorner, faceHasTwin;  // twinEdgeCorner(), per face corner; any, per face
 
     // Face f's Bfr facets with the ears at its twin-edge corners flipped
@@ -449,6 +453,8 @@ struct Tessellator::Impl {
         keyData.resize(keys.size());
         keyValid.assign(keys.size(), 0);
         ownerRate.assign(nE, 0);
+        selfEdge.assign(nE, 0);
+        for (int e = 0; e < nE; ++e) selfEdge[e] = L.GetEdgeVertices(e)[0] == L.GetEdgeVertices(e)[1];
         ownerPts.assign(nE, {});
         sideRate.assign(sides.size(), 0);
         sidePts.assign(sides.size(), {});
@@ -945,7 +951,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             if (start >= 0) continue;
             if (edgePos[e] < 0) {
                 edgePos[e] = nextPos;
-                nextPos += r - 1;
+                nextPos += I.selfEdge[e] ? r / 2 : r - 1;  // (foldedPoint)
             }
             start = nextVert;
             nextVert += r - 1;
@@ -1064,6 +1070,18 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         Impl::evalPoints(*ev, f, rc.data(), static_cast<int>(rd.size()), I.disp, opts.batch,
                          [&](int j) -> VertexData& { return *rd[j]; });
         count += static_cast<int64_t>(rd.size());
+        // A self-edge's two halves are one curve: the far half takes the
+        // near half's positions (as a seam side takes its owner's), so the
+        // fold closes to the bit; phase C gives them one position id.
+        for (int i = 0; i < n; ++i) {
+            const int e = fe[i], r = sig[i];
+            if (!I.selfEdge[e] || I.edgeOwner[e] != f || I.ownerRate[e] == r) continue;
+            VertexData* pts = I.points.at(I.ownerPts[e]);
+            for (int j = r / 2 + 1; j < r; ++j) {
+                pts[j - 1].P = pts[r - j - 1].P;
+                pts[j - 1].offset = pts[r - j - 1].offset;
+            }
+        }
         Impl::FaceCache& fc = I.faces[f];
         if (interiorWork[f]) {
             std::copy(sig, sig + newLen[f], I.cachedSig.data() + I.sigOff(f));
@@ -1208,7 +1226,9 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                         const int32_t start = side >= 0 ? sideOut[side] : ownerOut[e];
                         if ((side >= 0 ? sideMaker[side] : ownerMaker[e]) == f) {
                             const VertexData* pts = I.points.at(side >= 0 ? I.sidePts[side] : I.ownerPts[e]);
-                            for (int kk = 1; kk < r; ++kk) put(start + kk - 1, pts[kk - 1], edgePos[e] + kk - 1);
+                            const bool self = I.selfEdge[e] != 0;
+                            for (int kk = 1; kk < r; ++kk)
+                                put(start + kk - 1, pts[kk - 1], edgePos[e] + Impl::foldedPoint(self, r, kk) - 1);
                         }
                     }
                 }

@@ -143,11 +143,13 @@ def adaptive_args(c):
 if KIND == "mesh":
     c = entry("meshes", NAME)
     base = ["--mesh", path(c["file"]), "--scheme", c["scheme"]] + SMALL
-    # Rate 4: each self-edge adds 4 open edges (see hard_support.h); welding
-    # the PLY by position is meaningful without self-edges and coincident
-    # control vertices.
-    weldable = not c["coincident"] and c["self_edges"] == 0
-    uniform = {"faces": c["faces"], "boundary": 4 * (c["open_edges"] + c["self_edges"]), "ply": weldable}
+    # Rate 4 (self-edges fold shut and add none, see hard_support.h);
+    # welding the PLY by position is meaningful without coincident control
+    # vertices. The adaptive path's patch-level refinement splits each
+    # self-edge into two edges with the same two ends, which are not welded
+    # (docs/hard_cases.md): closed only without self-edges.
+    weldable = not c["coincident"]
+    uniform = {"faces": c["faces"], "boundary": 4 * c["open_edges"], "ply": weldable}
     adaptive = {"faces": c["faces"], "limit": c["limit_faces"] == c["faces"]}
     if c["self_edges"] == 0:
         adaptive["closed"] = c["open_edges"] == 0

@@ -118,14 +118,11 @@ inline int64_t boundaryEdgesByPosition(const TessMesh& m) {
 //    join the same two vertices (a face can use a vertex pair twice, as in
 //    OpenSubdiv's catmark_nonman_edges) form one segment, open when exactly
 //    one limit face uses it;
-//  * self-edges (a face that lists a vertex twice in a row, `f 1 2 2 3`) are
-//    counted apart, by `selfEdgeFolds`: tessellate() gives such an edge r
-//    segments whose points all have their own position ids, although they
-//    fold back onto each other (point k and point r-k coincide), so each
-//    self-edge of a limit face adds r open edges for r >= 3 (for r = 2 its
-//    two segments share both ends). Closing them is left to tessellate.cpp
-//    (HardKnownBugs.DISABLED_SelfEdgesFoldShut).
-inline int64_t expectedBoundaryEdges(const Subdivision& sd, const TessRates& rates, bool selfEdgeFolds = true) {
+//  * self-edges (a face that lists a vertex twice in a row, `f 1 2 2 3`)
+//    add none: their points fold back onto each other (point k onto point
+//    r - k), and tessellate() gives each such pair one position id, so the
+//    fold is closed (HardFixedBugs.SelfEdgesFoldShut).
+inline int64_t expectedBoundaryEdges(const Subdivision& sd, const TessRates& rates) {
     const Far::TopologyLevel& L = sd.base();
     int64_t n = 0;
     std::map<std::pair<int, int>, int> rate1Uses;  // vertex pair -> limit faces using it at rate 1
@@ -134,7 +131,7 @@ inline int64_t expectedBoundaryEdges(const Subdivision& sd, const TessRates& rat
         int lim = 0;
         for (int f : L.GetEdgeFaces(e)) lim += sd.faceHasLimit(f) ? 1 : 0;
         if (ev[0] == ev[1]) {
-            if (selfEdgeFolds && lim == 1 && rates.edge[e] >= 3) n += rates.edge[e];
+            continue;
         } else if (rates.edge[e] == 1) {
             rate1Uses[{std::min(ev[0], ev[1]), std::max(ev[0], ev[1])}] += lim;
         } else if (lim == 1) {
