@@ -8,6 +8,7 @@
 // tests see (HardDocs.TableIsCurrent).
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <regex>
 #include <sstream>
 
@@ -59,7 +60,9 @@ void checkTessellation(const Subdivision& sd, const TessRates& rates, const Tess
     int64_t overShared = 0;
     EXPECT_EQ(countBoundaryEdges(tm, &overShared), expectOpen);
     // No edge of more than two triangles where the cage has none.
-    if (sd.summary().nonManifoldEdges == 0) EXPECT_EQ(overShared, 0);
+    if (sd.summary().nonManifoldEdges == 0) {
+        EXPECT_EQ(overShared, 0);
+    }
     // The same, welding by the bits of the positions: a crack of one ulp
     // shows. Only where distinct control vertices do not coincide (else
     // welding merges what the topology keeps apart).
@@ -412,7 +415,9 @@ TEST_P(HardView, AdaptiveOrClearError) {
             // are the mesh's own.
             int64_t overShared = 0;
             EXPECT_EQ(countBoundaryEdges(res.mesh, &overShared), expectedBoundaryEdges(sd, res.rates));
-            if (sd.summary().nonManifoldEdges == 0) EXPECT_EQ(overShared, 0);
+            if (sd.summary().nonManifoldEdges == 0) {
+                EXPECT_EQ(overShared, 0);
+            }
             for (int f = 0; f < sd.numFaces(); ++f)
                 EXPECT_GT(res.mesh.faceTriStart[f + 1], res.mesh.faceTriStart[f]) << "face " << f;
         } else {
@@ -507,21 +512,34 @@ TEST(HardFixedBugs, Val2InteriorFaces48And49AreRefusedNotCrashed) {
 // emitted that triangle, wound opposite ways: a fin whose three edges had 4
 // triangles each (val2_interior_uncreased at `--tolerance 1` said "4 edges
 // of more than 2 triangles"; found by the tenth session's audit). Each face
-// now takes the quad's other diagonal (flipCornerEar). Rates vary per edge
+// now takes the quad's other diagonal (flipCornerEars). Rates vary per edge
 // and face, since ears come from edge rates unlike the inner ones; every
 // path of the tessellator is checked, and its triangles are Bfr's facets
 // after the flips (what the error measurement samples) at the limit surface.
 TEST(HardFixedBugs, ValenceTwoCornersEmitNoTriangleTwice) {
-    for (const char* name : {"valence2_interior", "val2_interior_uncreased"}) {
+    // Besides the two hard cases, a closed two-quad "pillow" (every corner
+    // of both faces is such a corner; found by review: flipping every ear
+    // turned each face's diagonal back and forth, and both faces ended on
+    // the same one).
+    const std::string pillow = ::testing::TempDir() + "subdisp_pillow.obj";
+    {
+        std::ofstream o(pillow);
+        o << "v 0 0 0\nv 1 0 0\nv 1 1 0.2\nv 0 1 0\nf 1 2 3 4\nf 1 4 3 2\n";
+    }
+    for (const std::string name : {"valence2_interior", "val2_interior_uncreased", "pillow"}) {
         SCOPED_TRACE(name);
-        auto sdr = Subdivision::create(loadCase(entry("meshes", name)));
+        auto sdr = Subdivision::create(name == "pillow" ? test::loadMesh(pillow) : loadCase(entry("meshes", name)));
         ASSERT_TRUE(sdr.ok()) << sdr.error().message;
         const Subdivision& sd = *sdr.value();
         const Far::TopologyLevel& L = sd.base();
         int twins = 0;
         for (int f = 0; f < sd.numFaces(); ++f)
             for (int i = 0; i < L.GetFaceEdges(f).size(); ++i) twins += twinEdgeCorner(L, f, i);
-        EXPECT_EQ(twins % 2, 0);  // one corner in each of the two faces
+        if (name == "pillow") {
+            EXPECT_EQ(twins, 4);  // the first face's 4 corners
+        } else {
+            EXPECT_EQ(twins % 2, 0);  // one corner in each of the two faces
+        }
         EXPECT_GE(twins, 2);
         int ears = 0;
         for (int seed = 0; seed < 6; ++seed) {
@@ -581,12 +599,10 @@ TEST(HardFixedBugs, ValenceTwoCornersEmitNoTriangleTwice) {
                     tess.GetCoords(coords.data());
                     std::vector<int> facets(3 * static_cast<size_t>(tess.GetNumFacets()));
                     tess.GetFacets(facets.data());
-                    for (int i = 0; i < n; ++i)
-                        if (twinEdgeCorner(L, f, i))
-                            ears += path == 0 && flipCornerEar(facets.data(), tess.GetNumFacets(), rates.data(), n, i);
-                    if (path != 0)  // (flipped above on path 0 only, to count the ears once)
-                        for (int i = 0; i < n; ++i)
-                            if (twinEdgeCorner(L, f, i)) flipCornerEar(facets.data(), tess.GetNumFacets(), rates.data(), n, i);
+                    std::vector<uint8_t> twin(n);
+                    for (int i = 0; i < n; ++i) twin[i] = twinEdgeCorner(L, f, i);
+                    const int flipped = flipCornerEars(facets.data(), tess.GetNumFacets(), rates.data(), n, twin.data());
+                    if (path == 0) ears += flipped;
                     ASSERT_EQ(tm.faceTriStart[f + 1] - tm.faceTriStart[f], static_cast<uint32_t>(tess.GetNumFacets()));
                     for (size_t k = 0; k < facets.size(); ++k) {
                         const uint32_t v = tm.indices[3 * static_cast<size_t>(tm.faceTriStart[f]) + k];

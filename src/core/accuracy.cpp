@@ -225,6 +225,7 @@ struct Worker {
     std::vector<int> rates, facets;
     std::vector<double> coords;
     std::vector<int> edgeOfBoundary;  // boundary coord -> edge (corners: -1 - corner index)
+    std::vector<uint8_t> twin;        // twinEdgeCorner() per corner of the face
     std::vector<TriSamples> tris;
     SampleQueue queue;
 };
@@ -290,8 +291,11 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
         tess.GetCoords(w.coords.data());
         w.facets.resize(3 * static_cast<size_t>(nt));
         tess.GetFacets(w.facets.data());
-        for (int i = 0; i < nEdges; ++i)  // as the tessellator did (tessellate.h)
-            if (twinEdgeCorner(sd.base(), f, i)) flipCornerEar(w.facets.data(), nt, w.rates.data(), nEdges, i);
+        // The tessellator's flips at valence-2 corners (tessellate.h).
+        w.twin.resize(nEdges);
+        bool anyTwin = false;
+        for (int i = 0; i < nEdges; ++i) anyTwin |= (w.twin[i] = twinEdgeCorner(sd.base(), f, i)) != 0;
+        if (anyTwin) flipCornerEars(w.facets.data(), nt, w.rates.data(), nEdges, w.twin.data());
         // Boundary coord -> edge: corner i sits at the start of edge i.
         w.edgeOfBoundary.resize(nb);
         for (int i = 0, b = 0; i < nEdges; ++i) {

@@ -244,19 +244,37 @@ private:
     size_t n_ = 0;
 };
 
+namespace {
+// The other face of edge e (exactly two faces, one of them `face`), or -1.
+int otherFace(const Far::TopologyLevel& L, int e, int face) {
+    auto fs = L.GetEdgeFaces(e);
+    if (fs.size() != 2) return -1;
+    const int g = fs[0] == face ? fs[1] : fs[0];
+    return g == face ? -1 : g;
+}
+}  // namespace
+
 bool twinEdgeCorner(const Far::TopologyLevel& L, int face, int corner) {
     auto fe = L.GetFaceEdges(face);
     const int n = fe.size();
     if (n < 2 || corner < 0 || corner >= n) return false;
     const int a = fe[(corner + n - 1) % n], b = fe[corner];
     if (a == b) return false;
-    auto fa = L.GetEdgeFaces(a), fb = L.GetEdgeFaces(b);
-    if (fa.size() != 2 || fb.size() != 2) return false;
-    const int ga = fa[0] == face ? fa[1] : fa[0], gb = fb[0] == face ? fb[1] : fb[0];
-    return ga == gb && ga != face;
+    const int g = otherFace(L, a, face);
+    if (g < 0 || otherFace(L, b, face) != g) return false;
+    // Two faces that share all their edges (a closed "pillow"): every corner
+    // of both is such a corner, and two faces flipping alike would end on
+    // the same diagonals; only the first of the two flips.
+    bool all = true;
+    for (int i = 0; i < n && all; ++i) all = otherFace(L, fe[i], face) == g;
+    return !(all && L.GetFaceEdges(g).size() == fe.size() && g < face);
 }
 
-bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner) {
+namespace {
+// flipCornerEars for one corner; a triangle in `locked` (made by an earlier
+// flip of the face) is not flipped again, and the two this flip makes are
+// added to it.
+bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner, std::vector<int>& locked) {
     int nb = 0, b = 0;
     for (int i = 0; i < n; ++i) {
         if (i == corner) b = nb;
@@ -271,6 +289,7 @@ bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner) {
         const int d = (c - V + nb) % nb;
         return d <= after || nb - d <= before;
     };
+    auto isLocked = [&](int t) { return std::find(locked.begin(), locked.end(), t) != locked.end(); };
     int t1 = -1, r1 = 0;
     for (int t = 0; t < nt && t1 < 0; ++t)
         for (int r = 0; r < 3; ++r) {
@@ -282,7 +301,7 @@ bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner) {
                 break;
             }
         }
-    if (t1 < 0) return false;
+    if (t1 < 0 || isLocked(t1)) return false;
     const int x = facets[3 * t1 + (r1 + 1) % 3], y = facets[3 * t1 + (r1 + 2) % 3];
     for (int t = 0; t < nt; ++t) {
         if (t == t1) continue;
@@ -290,14 +309,25 @@ bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner) {
         for (int r = 0; r < 3; ++r)
             if (tri[r] == y && tri[(r + 1) % 3] == x) {  // the ear's edge (x, y), the other way round
                 const int X = tri[(r + 2) % 3];
-                if (onCornerEdges(X)) return false;
+                if (onCornerEdges(X) || isLocked(t)) return false;
                 int* ear = facets + 3 * t1;
                 ear[0] = V, ear[1] = x, ear[2] = X;
                 tri[0] = V, tri[1] = X, tri[2] = y;
+                locked.push_back(t1);
+                locked.push_back(t);
                 return true;
             }
     }
     return false;
+}
+}  // namespace
+
+int flipCornerEars(int* facets, int nt, const int* rates, int n, const uint8_t* corners) {
+    std::vector<int> locked;
+    int flipped = 0;
+    for (int i = 0; i < n; ++i)
+        if (corners[i]) flipped += flipCornerEar(facets, nt, rates, n, i, locked);
+    return flipped;
 }
 
 // ---- Tessellator --------------------------------------------------------
@@ -375,12 +405,10 @@ struct Tessellator::Impl {
     std::vector<uint8_t> twinCorner, faceHasTwin;  // twinEdgeCorner(), per face corner; any, per face
 
     // Face f's Bfr facets with the ears at its twin-edge corners flipped
-    // (flipCornerEar); sig: its rates.
+    // (flipCornerEars); sig: its rates.
     void flipEars(int f, int* facets, int nt, const int* sig) const {
         if (!faceHasTwin[f]) return;
-        const int n = static_cast<int>(cornerOff[f + 1] - cornerOff[f]);
-        for (int i = 0; i < n; ++i)
-            if (twinCorner[cornerOff[f] + i]) flipCornerEar(facets, nt, sig, n, i);
+        flipCornerEars(facets, nt, sig, static_cast<int>(cornerOff[f + 1] - cornerOff[f]), twinCorner.data() + cornerOff[f]);
     }
 
     Impl(const Subdivision& s, const Displacement& d) : sd(s), disp(d) { buildTopology(); }

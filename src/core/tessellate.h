@@ -201,7 +201,9 @@ bool allFinite(const TessMesh& mesh);
 // the boundary ring. The other face's ear at the same vertex is then the
 // same triangle wound the other way: a fin of no volume whose edges have 4
 // triangles each. twinEdgeCorner() finds the corners (corner i of a face
-// lies between its edges i - 1 and i); flipCornerEar() replaces the ear
+// lies between its edges i - 1 and i; of two faces that share all their
+// edges, a closed "pillow", only the first face's corners count, so that
+// the two end on different diagonals); flipCornerEars() replaces each ear
 // and the triangle across its third edge by the two triangles of the
 // quad's other diagonal, so the face's triangles keep their count and
 // their outline and meet the corner at a point of their own face.
@@ -210,10 +212,12 @@ bool allFinite(const TessMesh& mesh);
 bool twinEdgeCorner(const Far::TopologyLevel& L, int face, int corner);
 // facets: Bfr's, 3 per triangle (a ring point as its ring index, an
 // interior point as ring size + its index); rates: the face's n edge rates
-// (Bfr's layout). Returns whether it flipped: false where the corner has
-// no ear, or where the far point of the ear's neighbour lies on one of the
-// corner's two edges (the new triangles would be flat in the parameter
-// plane).
-bool flipCornerEar(int* facets, int nt, const int* rates, int n, int corner);
+// (Bfr's layout); corners[i] != 0: flip at corner i. Returns the number of
+// ears flipped. A corner is left as it is where it has no ear, where the
+// far point of the ear's neighbour lies on one of the corner's two edges
+// (the new triangles would be flat in the parameter plane), or where either
+// triangle was made by an earlier flip of the same face (a face whose
+// corners all flip would otherwise turn its diagonal back and forth).
+int flipCornerEars(int* facets, int nt, const int* rates, int n, const uint8_t* corners);
 
 }  // namespace subdisp
