@@ -714,7 +714,9 @@ template <int DIM>
 struct BfrReference {
     static constexpr double kTest[2] = {0.2, 0.7};
     double P[DIM], Du[DIM], Dv[DIM];
-    BfrReference(const Bfr::Surface<double>& s, const PatchPoints& patch) { s.Evaluate(kTest, patch.data(), DIM, P, Du, Dv); }
+    BfrReference(const Bfr::Surface<double>& s, const PatchPoints& patch) {
+        s.Evaluate(kTest, patch.data(), DIM, P, Du, Dv);
+    }
 };
 // Whether the fast kernel `kind` on the points `fast` reproduces the
 // reference (position and first derivatives to `tol`, derivatives scaled as

@@ -408,7 +408,8 @@ struct Tessellator::Impl {
     // (flipCornerEars); sig: its rates.
     void flipEars(int f, int* facets, int nt, const int* sig) const {
         if (!faceHasTwin[f]) return;
-        flipCornerEars(facets, nt, sig, static_cast<int>(cornerOff[f + 1] - cornerOff[f]), twinCorner.data() + cornerOff[f]);
+        const int n = static_cast<int>(cornerOff[f + 1] - cornerOff[f]);
+        flipCornerEars(facets, nt, sig, n, twinCorner.data() + cornerOff[f]);
     }
 
     Impl(const Subdivision& s, const Displacement& d) : sd(s), disp(d) { buildTopology(); }

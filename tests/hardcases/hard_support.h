@@ -130,9 +130,8 @@ inline int64_t expectedBoundaryEdges(const Subdivision& sd, const TessRates& rat
         auto ev = L.GetEdgeVertices(e);
         int lim = 0;
         for (int f : L.GetEdgeFaces(e)) lim += sd.faceHasLimit(f) ? 1 : 0;
-        if (ev[0] == ev[1]) {
-            continue;
-        } else if (rates.edge[e] == 1) {
+        if (ev[0] == ev[1]) continue;  // a self-edge: folded shut
+        if (rates.edge[e] == 1) {
             rate1Uses[{std::min(ev[0], ev[1]), std::max(ev[0], ev[1])}] += lim;
         } else if (lim == 1) {
             n += rates.edge[e];
