@@ -533,8 +533,13 @@ TEST(HardFixedBugs, ValenceTwoCornersEmitNoTriangleTwice) {
         const Subdivision& sd = *sdr.value();
         const Far::TopologyLevel& L = sd.base();
         int twins = 0;
-        for (int f = 0; f < sd.numFaces(); ++f)
-            for (int i = 0; i < L.GetFaceEdges(f).size(); ++i) twins += twinEdgeCorner(L, f, i);
+        std::vector<std::vector<uint8_t>> twin(sd.numFaces());  // twinEdgeCorners() per face
+        std::vector<uint8_t> hasTwin(sd.numFaces());
+        for (int f = 0; f < sd.numFaces(); ++f) {
+            twin[f].resize(L.GetFaceEdges(f).size());
+            hasTwin[f] = twinEdgeCorners(L, f, twin[f].data());
+            for (uint8_t c : twin[f]) twins += c;
+        }
         if (name == "pillow") {
             EXPECT_EQ(twins, 4);  // the first face's 4 corners
         } else {
@@ -556,10 +561,8 @@ TEST(HardFixedBugs, ValenceTwoCornersEmitNoTriangleTwice) {
             // every third of their edges rate 4 (a strip, with ears too).
             if (seed % 2 == 0)
                 for (int f = 0; f < sd.numFaces(); ++f) {
+                    if (!hasTwin[f]) continue;
                     auto fe = L.GetFaceEdges(f);
-                    bool twin = false;
-                    for (int i = 0; i < fe.size(); ++i) twin |= twinEdgeCorner(L, f, i);
-                    if (!twin) continue;
                     for (int i = 0; i < fe.size(); ++i) r.edge[fe[i]] = seed == 2 && (fe[i] % 3 == 0) ? 4 : 1;
                     r.inner[2 * f] = r.inner[2 * f + 1] = 1;
                 }
@@ -599,9 +602,8 @@ TEST(HardFixedBugs, ValenceTwoCornersEmitNoTriangleTwice) {
                     tess.GetCoords(coords.data());
                     std::vector<int> facets(3 * static_cast<size_t>(tess.GetNumFacets()));
                     tess.GetFacets(facets.data());
-                    std::vector<uint8_t> twin(n);
-                    for (int i = 0; i < n; ++i) twin[i] = twinEdgeCorner(L, f, i);
-                    const int flipped = flipCornerEars(facets.data(), tess.GetNumFacets(), rates.data(), n, twin.data());
+                    const int flipped =
+                        flipCornerEars(facets.data(), tess.GetNumFacets(), rates.data(), n, twin[f].data());
                     if (path == 0) ears += flipped;
                     ASSERT_EQ(tm.faceTriStart[f + 1] - tm.faceTriStart[f], static_cast<uint32_t>(tess.GetNumFacets()));
                     for (size_t k = 0; k < facets.size(); ++k) {

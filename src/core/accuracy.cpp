@@ -225,7 +225,7 @@ struct Worker {
     std::vector<int> rates, facets;
     std::vector<double> coords;
     std::vector<int> edgeOfBoundary;  // boundary coord -> edge (corners: -1 - corner index)
-    std::vector<uint8_t> twin;        // twinEdgeCorner() per corner of the face
+    std::vector<uint8_t> twin;        // twinEdgeCorners() of the face
     std::vector<TriSamples> tris;
     SampleQueue queue;
 };
@@ -293,9 +293,8 @@ void measureFaces(const Subdivision& sd, const Displacement& disp, const Camera&
         tess.GetFacets(w.facets.data());
         // The tessellator's flips at valence-2 corners (tessellate.h).
         w.twin.resize(nEdges);
-        bool anyTwin = false;
-        for (int i = 0; i < nEdges; ++i) anyTwin |= (w.twin[i] = twinEdgeCorner(sd.base(), f, i)) != 0;
-        if (anyTwin) flipCornerEars(w.facets.data(), nt, w.rates.data(), nEdges, w.twin.data());
+        if (twinEdgeCorners(sd.base(), f, w.twin.data()))
+            flipCornerEars(w.facets.data(), nt, w.rates.data(), nEdges, w.twin.data());
         // Boundary coord -> edge: corner i sits at the start of edge i.
         w.edgeOfBoundary.resize(nb);
         for (int i = 0, b = 0; i < nEdges; ++i) {

@@ -254,20 +254,27 @@ int otherFace(const Far::TopologyLevel& L, int e, int face) {
 }
 }  // namespace
 
-bool twinEdgeCorner(const Far::TopologyLevel& L, int face, int corner) {
+bool twinEdgeCorners(const Far::TopologyLevel& L, int face, uint8_t* corners) {
     auto fe = L.GetFaceEdges(face);
     const int n = fe.size();
-    if (n < 2 || corner < 0 || corner >= n) return false;
-    const int a = fe[(corner + n - 1) % n], b = fe[corner];
-    if (a == b) return false;
-    const int g = otherFace(L, a, face);
-    if (g < 0 || otherFace(L, b, face) != g) return false;
+    std::fill(corners, corners + n, uint8_t{0});
+    if (n < 2) return false;
     // Two faces that share all their edges (a closed "pillow"): every corner
     // of both is such a corner, and two faces flipping alike would end on
     // the same diagonals; only the first of the two flips.
-    bool all = true;
-    for (int i = 0; i < n && all; ++i) all = otherFace(L, fe[i], face) == g;
-    return !(all && L.GetFaceEdges(g).size() == fe.size() && g < face);
+    const int g0 = otherFace(L, fe[0], face);
+    bool pillow = g0 >= 0 && g0 < face && L.GetFaceEdges(g0).size() == fe.size();
+    for (int i = 1; i < n && pillow; ++i) pillow = otherFace(L, fe[i], face) == g0;
+    if (pillow) return false;
+    bool any = false;
+    for (int i = 0; i < n; ++i) {
+        const int a = fe[(i + n - 1) % n], b = fe[i];
+        if (a == b) continue;
+        const int g = otherFace(L, a, face);
+        corners[i] = g >= 0 && otherFace(L, b, face) == g;
+        any |= corners[i] != 0;
+    }
+    return any;
 }
 
 namespace {
@@ -402,7 +409,7 @@ struct Tessellator::Impl {
     // row): their points fold back, point j onto point r - j (foldedPoint).
     std::vector<uint8_t> selfEdge;
     static int foldedPoint(bool self, int r, int j) { return self ? std::min(j, r - j) : j; }
-    std::vector<uint8_t> twinCorner, faceHasTwin;  // twinEdgeCorner(), per face corner; any, per face
+    std::vector<uint8_t> twinCorner, faceHasTwin;  // twinEdgeCorners(), per face corner; any, per face
 
     // Face f's Bfr facets with the ears at its twin-edge corners flipped
     // (flipCornerEars); sig: its rates.
@@ -426,9 +433,7 @@ struct Tessellator::Impl {
         // Corners at interior valence-2 vertices (flipEars), per face corner.
         twinCorner.assign(cornerOff[nF], 0);
         faceHasTwin.assign(nF, 0);
-        for (int f = 0; f < nF; ++f)
-            for (uint32_t i = 0; i < cornerOff[f + 1] - cornerOff[f]; ++i)
-                if (twinEdgeCorner(L, f, static_cast<int>(i))) twinCorner[cornerOff[f] + i] = faceHasTwin[f] = 1;
+        for (int f = 0; f < nF; ++f) faceHasTwin[f] = twinEdgeCorners(L, f, twinCorner.data() + cornerOff[f]);
         // The keys of each base vertex as a list threaded through the keys
         // (first key of the vertex, next key of the same vertex): no
         // allocation per vertex.
@@ -1080,6 +1085,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         std::vector<VertexData*>& rd = ringDst.local();
         rc.clear();
         rd.clear();
+        bool folds = false;  // an owned self-edge among them
         for (int i = 0; i < n; ++i) {
             int32_t k = I.faceKey[I.cornerOff[f] + i];
             if (!I.keyValid[k] && I.keys[k].face == f && I.keys[k].primary == k) {
@@ -1089,6 +1095,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
             }
             const int e = fe[i], r = sig[i];
             if (I.edgeOwner[e] == f && I.ownerRate[e] != r) {
+                folds |= I.selfEdge[e] != 0;
                 VertexData* pts = I.points.at(I.ownerPts[e]);
                 const bool forward = fv[i] == L.GetEdgeVertices(e)[0];
                 rc.insert(rc.end(), coords + 2 * (b + 1), coords + 2 * (b + r));
@@ -1102,7 +1109,7 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         // A self-edge's two halves are one curve: the far half takes the
         // near half's positions (as a seam side takes its owner's), so the
         // fold closes to the bit; phase C gives them one position id.
-        for (int i = 0; i < n; ++i) {
+        for (int i = 0; folds && i < n; ++i) {
             const int e = fe[i], r = sig[i];
             if (!I.selfEdge[e] || I.edgeOwner[e] != f || I.ownerRate[e] == r) continue;
             VertexData* pts = I.points.at(I.ownerPts[e]);

@@ -200,7 +200,7 @@ bool allFinite(const TessMesh& mesh);
 // off with an "ear", the triangle of the corner and its two neighbours on
 // the boundary ring. The other face's ear at the same vertex is then the
 // same triangle wound the other way: a fin of no volume whose edges have 4
-// triangles each. twinEdgeCorner() finds the corners (corner i of a face
+// triangles each. twinEdgeCorners() finds the corners (corner i of a face
 // lies between its edges i - 1 and i; of two faces that share all their
 // edges, a closed "pillow", only the first face's corners count, so that
 // the two end on different diagonals); flipCornerEars() replaces each ear
@@ -209,7 +209,9 @@ bool allFinite(const TessMesh& mesh);
 // their outline and meet the corner at a point of their own face.
 // Both the tessellator and the error measurement apply it to Bfr's facets,
 // so triangle t of a face is the same triangle in both.
-bool twinEdgeCorner(const Far::TopologyLevel& L, int face, int corner);
+// corners[i] = 1 for each such corner i of the face (n = its size), else
+// 0; returns whether there is any.
+bool twinEdgeCorners(const Far::TopologyLevel& L, int face, uint8_t* corners);
 // facets: Bfr's, 3 per triangle (a ring point as its ring index, an
 // interior point as ring size + its index); rates: the face's n edge rates
 // (Bfr's layout); corners[i] != 0: flip at corner i. Returns the number of
