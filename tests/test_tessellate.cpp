@@ -630,14 +630,14 @@ TEST(WritePly, FileIsTheRecordsInOrder) {
                        std::to_string(m.numVertices()) +
                        "\nproperty double x\nproperty double y\nproperty double z\nproperty float nx\n"
                        "property float ny\nproperty float nz\nproperty float s\nproperty float t\n"
-                       "property int base_face\nproperty double pu\nproperty double pv\nelement face " +
+                       "property int base_face\nproperty double pu\nproperty double pv\nproperty int pos_id\nelement face " +
                        std::to_string(m.numTriangles()) + "\nproperty list uchar int vertex_indices\nend_header\n";
     auto put = [&](auto v) { want.append(reinterpret_cast<const char*>(&v), sizeof v); };
     for (size_t i = 0; i < m.numVertices(); ++i) {
         put(m.P[i].x), put(m.P[i].y), put(m.P[i].z), put(m.N[i].x), put(m.N[i].y), put(m.N[i].z);
         put(m.UV[i].x), put(m.UV[i].y);
         const glm::dvec2 uv = s.toBaseParam(m.face[i], glm::dvec2(m.param[i]));
-        put(static_cast<int32_t>(s.baseFaceOf(m.face[i]))), put(uv.x), put(uv.y);
+        put(static_cast<int32_t>(s.baseFaceOf(m.face[i]))), put(uv.x), put(uv.y), put(m.posId[i]);
     }
     for (size_t t = 0; t < m.numTriangles(); ++t) {
         put(static_cast<uint8_t>(3));

@@ -43,12 +43,15 @@ Status writePly(const TessMesh& m, const std::string& path, const Subdivision* s
     header += "property float nx\nproperty float ny\nproperty float nz\n";
     header += "property float s\nproperty float t\n";
     header += "property int base_face\nproperty double pu\nproperty double pv\n";
+    // The welded position id: vertices that a UV seam duplicates share it
+    // (and their x y z bits), so a reader can weld the mesh by it.
+    header += "property int pos_id\n";
     header += "element face " + std::to_string(m.numTriangles()) + "\n";
     header += "property list uchar int vertex_indices\nend_header\n";
     // Fixed-size records, so every vertex and triangle has its place in the
     // buffer and both loops run in parallel (the writer was a serial append
     // per field: 0.2 s of a 1.9 M-vertex tessellation's 0.45 s of writing).
-    constexpr size_t kVertex = 3 * 8 + 3 * 4 + 2 * 4 + 4 + 2 * 8, kFace = 1 + 3 * 4;
+    constexpr size_t kVertex = 3 * 8 + 3 * 4 + 2 * 4 + 4 + 2 * 8 + 4, kFace = 1 + 3 * 4;
     const size_t nv = m.numVertices(), nt = m.numTriangles();
     NoInitVector<char> buf(header.size() + nv * kVertex + nt * kFace);
     std::memcpy(buf.data(), header.data(), header.size());
@@ -69,6 +72,7 @@ Status writePly(const TessMesh& m, const std::string& path, const Subdivision* s
             p = putAt(p, m.UV[i].x), p = putAt(p, m.UV[i].y);
             p = putAt(p, f);
             p = putAt(p, uv.x), p = putAt(p, uv.y);
+            p = putAt(p, m.posId[i]);
         }
     });
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nt, 16384), [&](const tbb::blocked_range<size_t>& r) {

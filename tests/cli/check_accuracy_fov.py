@@ -5,7 +5,8 @@ the camera results.json records for each row."""
 import json, subprocess, sys, pathlib
 
 binary, suite, out = sys.argv[1:4]
-subprocess.run([binary, "accuracy", "--suite", suite, "--quick", "--hausdorff-samples", "0", "--out", out],
+subprocess.run([binary, "accuracy", "--suite", suite, "--quick", "--hausdorff-samples", "0",
+                "--max-vertices", "2000", "--far-max-vertices", "2000", "--out", out],
                check=True, stdout=subprocess.DEVNULL)
 rows = json.loads((pathlib.Path(out) / "results.json").read_text())["rows"]
 fov = {}

@@ -39,6 +39,9 @@ def entry(section, name):
 
 
 def ply_boundary_edges(fn):
+    """Boundary edges of a written PLY, welded by position (x y z bits) and
+    by its pos_id property; vertices that share a pos_id must share their
+    position bits."""
     data = open(fn, "rb").read()
     end = data.index(b"end_header\n") + len(b"end_header\n")
     header = data[:end].decode()
@@ -46,32 +49,41 @@ def ply_boundary_edges(fn):
     nf = int(header.split("element face ")[1].split()[0])
     props = [l.split()[1:] for l in header.splitlines() if l.startswith("property ") and "list" not in l]
     fmt = "<" + "".join({"double": "d", "float": "f", "int": "i", "uint": "I", "uchar": "B"}[t] for t, _ in props)
+    pos_field = [n for _, n in props].index("pos_id")
     size = struct.calcsize(fmt)
-    ids, vid = {}, []
+    ids, vid, pid, xyz_of = {}, [], [], {}
     off = end
     for i in range(nv):
         v = struct.unpack_from(fmt, data, off)
         off += size
         if not all(math.isfinite(x) for x in v):
             failures.append("%s: vertex %d not finite" % (fn, i))
-        vid.append(ids.setdefault(data[off - size:off - size + 24], len(ids)))  # x, y, z doubles
-    uses = collections.Counter()
-    for t in range(nf):
-        cnt, a, b, c = struct.unpack_from("<Biii", data, off)
-        off += 13
-        tri = [vid[a], vid[b], vid[c]]
-        for k in range(3):
-            p, q = tri[k], tri[(k + 1) % 3]
-            if p != q:
-                uses[(min(p, q), max(p, q))] += 1
-    return sum(1 for u in uses.values() if u == 1)
+        xyz = data[off - size:off - size + 24]  # x, y, z doubles
+        vid.append(ids.setdefault(xyz, len(ids)))
+        pid.append(v[pos_field])
+        if xyz_of.setdefault(v[pos_field], xyz) != xyz:
+            failures.append("%s: vertex %d has pos_id %d and another position" % (fn, i, v[pos_field]))
+    counts = []
+    for weld in (vid, pid):
+        uses = collections.Counter()
+        o = off
+        for t in range(nf):
+            cnt, a, b, c = struct.unpack_from("<Biii", data, o)
+            o += 13
+            tri = [weld[a], weld[b], weld[c]]
+            for k in range(3):
+                p, q = tri[k], tri[(k + 1) % 3]
+                if p != q:
+                    uses[(min(p, q), max(p, q))] += 1
+        counts.append(sum(1 for u in uses.values() if u == 1))
+    return counts
 
 
 def run(label, args, expect, regex=None, check=None):
     with tempfile.TemporaryDirectory() as tmp:
         stats = os.path.join(tmp, "s.json")
         cmd = [BIN, "tessellate"] + args + ["--stats", stats]
-        if check and check.get("ply"):
+        if check:
             cmd += ["--out", os.path.join(tmp, "o.ply")]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=240)
         where = "%s [%s]" % (NAME, label)
@@ -113,10 +125,13 @@ def run(label, args, expect, regex=None, check=None):
             failures.append("%s: %d boundary edges, expected %d" % (where, s["boundary_edges"], check["boundary"]))
         if "closed" in check and s["watertight"] != check["closed"]:
             failures.append("%s: watertight = %s, expected %s" % (where, s["watertight"], check["closed"]))
-        if check.get("ply"):
-            b = ply_boundary_edges(os.path.join(tmp, "o.ply"))  # welded by position
-            if b != check["boundary"]:
-                failures.append("%s: written PLY has %d boundary edges by position, expected %d" % (where, b,
+        if os.path.exists(os.path.join(tmp, "o.ply")):
+            by_pos, by_id = ply_boundary_edges(os.path.join(tmp, "o.ply"))
+            if by_id != s["boundary_edges"]:
+                failures.append("%s: written PLY has %d boundary edges by pos_id, the stats %d" % (where, by_id,
+                                                                                                 s["boundary_edges"]))
+            if check.get("ply") and by_pos != check["boundary"]:
+                failures.append("%s: written PLY has %d boundary edges by position, expected %d" % (where, by_pos,
                                                                                                     check["boundary"]))
 
 
@@ -135,8 +150,8 @@ def height_args(c):
 
 
 def adaptive_args(c):
-    # Loop meshes stay on their control faces: the default patch level
-    # crashes in Subdivision::refined() (hard.cli.known_loop_adaptive_patches).
+    # Loop meshes stay on their control faces (the patch-level path for Loop
+    # meshes has its own test, hard.cli.loop_adaptive_patches).
     return ["--patch-level", "0"] if c["scheme"] == "loop" else []
 
 
