@@ -286,6 +286,107 @@ TEST(Off, CommentsColoursAndTheirPlacesReadTheSameQuad) {
     EXPECT_NE(shortFace.error().message.find("short.off:7: face declares 4 vertices but lists 3"), std::string::npos) << shortFace.error().message;
 }
 
+// Every PLY layout is checked record by record, not only "vertex element,
+// then a face element of the index list": a face that also carries a UV
+// list or a scalar before its indices, and an element besides the two
+// (found by the thirteenth session's audit: such files went to OpenMesh
+// unchecked, which took "abc" for index 0 and allocated 8 GB for a count
+// of 2e9). Valid files of each layout read the same quad; each kind of bad
+// record is one error naming it.
+namespace {
+// A PLY of the unit quad (vertices 0..3, one face 0 1 2 3): `faceProps`
+// are the face element's property lines, `face` its record's text (ASCII)
+// or bytes (binary); `extra` an element after the faces.
+std::string plyQuad(const std::string& format, const std::string& faceProps, const std::string& face,
+                    const std::string& extraHeader = "", const std::string& extraData = "") {
+    std::string h = "ply\nformat " + format + " 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\n" + faceProps + extraHeader + "end_header\n";
+    const float xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    if (format == "ascii") {
+        for (const auto& v : xyz)
+            h += std::to_string(static_cast<int>(v[0])) + " " + std::to_string(static_cast<int>(v[1])) + " 0\n";
+        return h + face + "\n" + extraData;
+    }
+    for (const auto& v : xyz) h.append(reinterpret_cast<const char*>(v), sizeof v);
+    return h + face + extraData;
+}
+template <class T>
+std::string bytesOf(std::initializer_list<T> values) {
+    std::string b;
+    for (T v : values) b.append(reinterpret_cast<const char*>(&v), sizeof v);
+    return b;
+}
+}  // namespace
+
+TEST(Ply, EveryLayoutIsCheckedRecordByRecord) {
+    const std::string idx = "property list uchar int vertex_indices\n";
+    const std::string uvs = "property list uchar float texcoord\n";
+    const std::string flags = "property uchar flags\n";
+    const std::string edgeHeader = "element edge 1\nproperty int vertex1\nproperty int vertex2\n";
+    const std::string quad = std::string(1, '\4') + bytesOf<int32_t>({0, 1, 2, 3});
+    const std::string quadUV = std::string(1, '\10') + bytesOf<float>({0, 0, 1, 0, 1, 1, 0, 1});
+    const std::pair<const char*, std::string> good[] = {
+        {"ascii, face UVs", plyQuad("ascii", idx + uvs, "4 0 1 2 3 8 0 0 1 0 1 1 0 1")},
+        {"ascii, a scalar after", plyQuad("ascii", idx + flags, "4 0 1 2 3 7")},
+        {"ascii, an edge element", plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, "0 1\n")},
+        {"binary, face UVs", plyQuad("binary_little_endian", idx + uvs, quad + quadUV)},
+        {"binary, a scalar after", plyQuad("binary_little_endian", idx + flags, quad + "\7")},
+        {"binary, an edge element", plyQuad("binary_little_endian", idx, quad, edgeHeader, bytesOf<int32_t>({0, 1}))},
+    };
+    for (const auto& [name, text] : good) {
+        auto r = readMesh(tempFile("layout.ply", text));
+        ASSERT_TRUE(r.ok()) << name << ": " << r.error().message;
+        EXPECT_EQ(r->mesh.faceVerts, (std::vector<int32_t>{0, 1, 2, 3})) << name;
+        EXPECT_EQ(r->mesh.positions[2], glm::dvec3(1, 1, 0)) << name;
+        // Per-corner UVs are not read (OpenMesh's reader has none), and a
+        // warning says so.
+        const bool faceList = std::string(name).find("UVs") != std::string::npos;
+        EXPECT_TRUE(r->mesh.faceUVs.empty()) << name;
+        ASSERT_EQ(r->warnings.size(), faceList ? 1u : 0u) << name;
+        if (faceList)
+            EXPECT_NE(r->warnings[0].find("layout.ply: the faces' 'texcoord' list is not read"), std::string::npos)
+                << r->warnings[0];
+    }
+    const std::string huge = std::string(1, '\4') + bytesOf<int32_t>({0, 1, 2, 3}) + bytesOf<int32_t>({2000000000});
+    const std::pair<std::string, std::string> bad[] = {
+        {plyQuad("ascii", idx + uvs, "4 0 1 abc 3 0"), ":15: vertex index 'abc' is not an integer"},
+        {plyQuad("ascii", idx, "4 0 1 abc 3", edgeHeader, "0 1\n"), ":17: vertex index 'abc' is not an integer"},
+        {plyQuad("ascii", idx, "4 0 1 2 3 9", edgeHeader, "0 1\n"), ":17: face declares 4 vertices but the line has 1 more values"},
+        {plyQuad("ascii", idx + uvs, "4 0 1 2 3 8 0 0 1"), ":15: 'texcoord' list declares 8 values but lists 3"},
+        {plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, "0 x\n"), ":18: unparsable number 'x'"},
+        {plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, ""), "truncated: header declares 4 vertices and 1 faces but the file has 4 and 1"},
+        {plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, "0 1\n5 5\n"), ":19: data after the 4 vertices and 1 faces the header declares"},
+        {plyQuad("ascii", uvs, "4 0 1 2 3"), "the face element has no 'vertex_indices' list"},
+        {plyQuad("binary_little_endian", idx + "property list int float texcoord\n", quad + huge.substr(17)),
+         "face 0: 'texcoord' list declares 2000000000 values, more than the file's"},
+        {plyQuad("binary_little_endian", "property list int int vertex_indices\n" + uvs, bytesOf<int32_t>({-5})),
+         "face 0 declares -5 vertices"},
+        {plyQuad("binary_little_endian", "property list int int vertex_indices\n" + flags,
+                 bytesOf<int32_t>({2000000000, 0, 1, 2, 3})),
+         "face 0 declares 2000000000 vertices, more than the file's"},
+        {plyQuad("binary_little_endian", flags + idx, "\7" + quad),
+         "the face element's 'flags' comes before its 'vertex_indices' list (not supported: put the list first)"},
+        {plyQuad("ascii", flags + idx, "7 4 0 1 2 3"),
+         "the face element's 'flags' comes before its 'vertex_indices' list"},
+        {plyQuad("binary_little_endian", idx + uvs, quad + std::string(1, '\10') + bytesOf<float>({0, 0})),
+         "truncated: face 0 is cut short"},
+        {plyQuad("binary_little_endian", idx + flags, std::string(1, '\4') + bytesOf<int32_t>({0, 1, 9, 3}) + "\7"),
+         "face 0: vertex index 9 out of range (4 vertices)"},
+        {plyQuad("binary_little_endian", idx, quad, edgeHeader, bytesOf<int32_t>({0})),
+         "truncated: the 1 'edge' records do not fit in the file"},
+        {plyQuad("binary_little_endian", idx, quad, edgeHeader, bytesOf<int32_t>({0, 1, 2})),
+         "data after the 4 vertices and 1 faces the header declares"},
+        {plyQuad("binary_little_endian", idx + "property list float float texcoord\n", quad),
+         "the count type of the list 'texcoord' must be an integer type (not 'float')"},
+    };
+    for (const auto& [text, what] : bad) {
+        auto r = readMesh(tempFile("layout_bad.ply", text));
+        ASSERT_FALSE(r.ok()) << what;
+        EXPECT_NE(r.error().message.find("layout_bad.ply"), std::string::npos) << r.error().message;
+        EXPECT_NE(r.error().message.find(what), std::string::npos) << r.error().message;
+    }
+}
+
 TEST(Ply, ListPropertyOnVerticesIsRefused) {
     auto r = readMesh(tempFile("vlist.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
                                             "property float z\nproperty list uchar float extra\nelement face 1\n"

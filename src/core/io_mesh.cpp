@@ -201,25 +201,48 @@ std::string lowerExt(const std::string& path) {
 //   OFF (ASCII) is read here, record by record (readOffFile); binary OFF is
 //     not supported;
 //   PLY is checked before OpenMesh reads it (checkPly): a strict header
-//     (printable lines, one format line, one vertex element then at most
-//     one face element); ASCII: every data line parses -- a vertex line as
-//     finite numbers, a face line as its count then that many indices in
-//     [0, vertices) -- and the file has exactly the declared records;
-//     binary: the declared records fit in the file (at their smallest);
-//     for a vertex element of scalars then a face element of the index
-//     list (then scalars), every face's count and indices are read: a count
-//     is not negative and its indices fit in the file, an index is in
-//     [0, vertices), and the file ends with the last face (OpenMesh takes
-//     a count of -1 or 2e9 at its word and allocates gigabytes).
+//     (printable lines, one format line, one vertex element before the one
+//     face element, any other elements anywhere; the face element's index
+//     list named vertex_indices or vertex_index); then every record of
+//     every element, in the header's order, each property in turn: ASCII,
+//     one record a line, each value parses (integer types as integers), a
+//     vertex's values are finite, a list's count is a count and the line
+//     holds exactly its values; binary, a list's count is of an integer
+//     type, not negative, and its values fit in the file; both, a face's
+//     indices are in [0, vertices), and the file ends with the last record
+//     (OpenMesh takes "abc" for 0, a count of -1 or 2e9 at its word and
+//     allocates gigabytes, and stops silently at a short face).
 // The first problem, with its line, is the error.
+struct PlyProperty {
+    std::string name;
+    bool list = false;
+    std::string countType, type;  // type: the scalar's, or the list items'
+    int countBytes = 0, bytes = 0;
+};
 struct PlyElement {
     std::string name;
     long long count = 0;
-    int scalars = 0, scalarBytes = 0;  // scalar properties, their bytes
-    bool faceList = false;             // a list property (face indices)
-    int otherLists = 0;                // list properties besides the face indices
-    int listCountBytes = 0, listIndexBytes = 0;
-    std::string listCountType, listIndexType;
+    std::vector<PlyProperty> props;
+    int indexList = -1;  // the face element's vertex_indices
+    int lists() const {
+        int n = 0;
+        for (const PlyProperty& p : props) n += p.list;
+        return n;
+    }
+    int scalarBytes() const {
+        int n = 0;
+        for (const PlyProperty& p : props) n += p.list ? 0 : p.bytes;
+        return n;
+    }
+    // The smallest binary record: its scalars, each list's count (a face's
+    // index list with 3 indices).
+    int smallestBytes() const {
+        int n = 0;
+        for (size_t k = 0; k < props.size(); ++k)
+            n += props[k].list ? props[k].countBytes + (static_cast<int>(k) == indexList ? 3 * props[k].bytes : 0)
+                               : props[k].bytes;
+        return n;
+    }
 };
 
 int plyTypeBytes(const std::string& t) {
@@ -230,6 +253,11 @@ int plyTypeBytes(const std::string& t) {
     return 0;
 }
 
+bool plyIntegerType(const std::string& t, bool& isSigned) {
+    isSigned = t == "char" || t == "int8" || t == "short" || t == "int16" || t == "int" || t == "int32";
+    return isSigned || t == "uchar" || t == "uint8" || t == "ushort" || t == "uint16" || t == "uint" || t == "uint32";
+}
+
 std::vector<std::string> tokens(const std::string& line) {
     std::vector<std::string> t;
     std::istringstream ls(line);
@@ -237,26 +265,23 @@ std::vector<std::string> tokens(const std::string& line) {
     return t;
 }
 
-// Checks the data lines [vertices, then faces] of an ASCII file; `line` is
-// the line number of the first data line minus one, `vertexTokens` the exact
-// token count of a vertex line (-1: at least 3), `exactFace` whether a face
-// line holds its indices only. With `mesh`, the records are also stored
-// there (positions: a vertex line's first three values; with `texcoords`, its
-// last two are the vertex's UV; faces with their line numbers).
-Status checkAsciiRecords(std::istream& in, const std::string& path, int line, long long nv, long long nf,
-                         int vertexTokens, bool exactFace, const char* commentChars, ControlMesh* mesh = nullptr,
-                         bool texcoords = false) {
+// Checks the data lines [vertices, then faces] of an ASCII OFF file; `line`
+// is the line number of the first data line minus one. The records are
+// also stored in `mesh` (positions: a vertex line's first three values;
+// with `texcoords`, its last two are the vertex's UV; faces with their line
+// numbers).
+Status checkOffRecords(std::istream& in, const std::string& path, int line, long long nv, long long nf,
+                       ControlMesh& mesh, bool texcoords) {
     std::string s;
     long long vertices = 0, faces = 0;
     while (std::getline(in, s)) {
         ++line;
-        if (size_t h = s.find_first_of(commentChars); h != std::string::npos) s.resize(h);
+        if (size_t h = s.find('#'); h != std::string::npos) s.resize(h);
         std::vector<std::string> t = tokens(s);
         if (t.empty()) continue;
         if (vertices < nv) {
-            if (vertexTokens >= 0 ? static_cast<int>(t.size()) != vertexTokens : t.size() < 3)
-                return makeError(path, line, "vertex line has " + std::to_string(t.size()) + " values, expected " +
-                                                 (vertexTokens >= 0 ? std::to_string(vertexTokens) : "3 or more"));
+            if (t.size() < 3)
+                return makeError(path, line, "vertex line has " + std::to_string(t.size()) + " values, expected 3 or more");
             if (texcoords && t.size() < 5) return makeError(path, line, "vertex line needs x y z ... s t");
             double x[3], st[2] = {0, 0};
             for (size_t k = 0; k < t.size(); ++k) {
@@ -266,10 +291,8 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
                 if (k < 3) x[k] = d;
                 if (texcoords && k + 2 >= t.size()) st[k + 2 - t.size()] = d;
             }
-            if (mesh) {
-                mesh->positions.push_back({x[0], x[1], x[2]});
-                if (texcoords) mesh->uvs.push_back({st[0], st[1]});
-            }
+            mesh.positions.push_back({x[0], x[1], x[2]});
+            if (texcoords) mesh.uvs.push_back({st[0], st[1]});
             ++vertices;
         } else if (faces < nf) {
             long long n;
@@ -278,21 +301,16 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
             if (static_cast<long long>(t.size()) - 1 < n)
                 return makeError(path, line, "face declares " + std::to_string(n) + " vertices but lists " +
                                                  std::to_string(t.size() - 1));
-            if (exactFace && static_cast<long long>(t.size()) - 1 > n)
-                return makeError(path, line, "face declares " + std::to_string(n) + " vertices but the line has " +
-                                                 std::to_string(t.size() - 1 - n) + " more values");
             for (long long k = 1; k <= n; ++k) {
                 long long v;
                 if (!parseInt(t[k], v)) return makeError(path, line, "vertex index '" + t[k].substr(0, 40) + "' is not an integer");
                 if (v < 0 || v >= nv)
                     return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
                                                      std::to_string(nv) + " vertices)");
-                if (mesh) mesh->faceVerts.push_back(static_cast<int32_t>(v));
+                mesh.faceVerts.push_back(static_cast<int32_t>(v));
             }
-            if (mesh) {
-                mesh->faceSizes.push_back(static_cast<int32_t>(n));
-                mesh->faceLines.push_back(line);
-            }
+            mesh.faceSizes.push_back(static_cast<int32_t>(n));
+            mesh.faceLines.push_back(line);
             ++faces;
         } else {
             return makeError(path, line, "data after the " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
@@ -306,73 +324,193 @@ Status checkAsciiRecords(std::istream& in, const std::string& path, int line, lo
     return okStatus();
 }
 
-bool plyIntegerType(const std::string& t, bool& isSigned) {
-    isSigned = t == "char" || t == "int8" || t == "short" || t == "int16" || t == "int" || t == "int32";
-    return isSigned || t == "uchar" || t == "uint8" || t == "ushort" || t == "uint16" || t == "uint" || t == "uint32";
+// The "data after" and "truncated" messages of both PLY formats.
+std::string plyCounts(const std::vector<PlyElement>& els) {
+    long long nv = 0, nf = 0;
+    for (const PlyElement& e : els) {
+        if (e.name == "vertex") nv = e.count;
+        if (e.name == "face") nf = e.count;
+    }
+    return std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces";
 }
 
-// The binary face records (see above); `in` is at the first data byte.
-Status checkBinaryFaces(std::istream& in, const std::string& path, uint64_t fileSize, bool bigEndian,
-                        const PlyElement& vert, const PlyElement& face) {
-    bool countSigned = false, indexSigned = false;
-    const bool countInteger = plyIntegerType(face.listCountType, countSigned);
-    if (!countInteger || !plyIntegerType(face.listIndexType, indexSigned))
-        return makeError(path, "the face list's count and index types must be integer types (not '" +
-                                   (countInteger ? face.listIndexType : face.listCountType).substr(0, 40) + "')");
-    const std::streamoff start = in.tellg();
-    if (start < 0) return makeError(path, "cannot find the data after the PLY header");
-    uint64_t pos = static_cast<uint64_t>(start) + static_cast<uint64_t>(vert.count) * vert.scalarBytes;
-    if (pos > fileSize) return makeError(path, "truncated: the " + std::to_string(vert.count) + " vertices do not fit in the file");
-    in.seekg(static_cast<std::streamoff>(pos));
-    // Buffered reads: a face is a few bytes.
-    std::vector<unsigned char> buf(size_t(1) << 16);
+// Every ASCII record (see above); `line` is the header's last line.
+Status checkAsciiPly(std::istream& in, const std::string& path, int line, const std::vector<PlyElement>& els,
+                     long long nv) {
+    std::string s;
+    auto nextLine = [&](std::vector<std::string>& t) {
+        while (std::getline(in, s)) {
+            ++line;
+            t = tokens(s);
+            if (!t.empty()) return true;
+        }
+        return false;
+    };
+    std::vector<std::string> t;
+    long long readV = 0, readF = 0;  // records read
+    for (const PlyElement& e : els) {
+        const bool isVertex = e.name == "vertex", isFace = e.name == "face";
+        const std::string what = isVertex ? "vertex" : isFace ? "face" : "'" + e.name.substr(0, 40) + "'";
+        for (long long r = 0; r < e.count; ++r) {
+            if (!nextLine(t))
+                return makeError(path, "truncated: header declares " + plyCounts(els) + " but the file has " +
+                                           std::to_string(readV) + " and " + std::to_string(readF));
+            if (isVertex && t.size() != e.props.size())
+                return makeError(path, line, "vertex line has " + std::to_string(t.size()) + " values, expected " +
+                                                 std::to_string(e.props.size()));
+            size_t at = 0;
+            for (size_t k = 0; k < e.props.size(); ++k) {
+                const PlyProperty& p = e.props[k];
+                bool isSigned = false;
+                if (!p.list) {
+                    if (at >= t.size())
+                        return makeError(path, line, what + " line has " + std::to_string(t.size()) +
+                                                         " values, too few for its properties");
+                    double d;
+                    long long i;
+                    const std::string& w = t[at++];
+                    if (plyIntegerType(p.type, isSigned) ? !parseInt(w, i) : !parseDouble(w, d))
+                        return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
+                    if (isVertex && !std::isfinite(d))
+                        return makeError(path, line, "vertex value " + w.substr(0, 40) + " is not finite");
+                    continue;
+                }
+                const bool index = static_cast<int>(k) == e.indexList;
+                long long n;
+                if (at >= t.size() || !parseInt(t[at], n) || n < 0)
+                    return makeError(path, line, (index ? std::string("face vertex count '")
+                                                        : "'" + p.name.substr(0, 40) + "' list count '") +
+                                                     (at < t.size() ? t[at].substr(0, 40) : "") + "' is not a count");
+                ++at;
+                if (static_cast<long long>(t.size() - at) < n)
+                    return makeError(path, line, (index ? std::string("face") : "'" + p.name.substr(0, 40) + "' list") +
+                                                     " declares " + std::to_string(n) + (index ? " vertices" : " values") +
+                                                     " but lists " + std::to_string(t.size() - at));
+                for (long long j = 0; j < n; ++j) {
+                    const std::string& w = t[at++];
+                    long long v;
+                    double d;
+                    if (index) {
+                        if (!parseInt(w, v)) return makeError(path, line, "vertex index '" + w.substr(0, 40) + "' is not an integer");
+                        if (v < 0 || v >= nv)
+                            return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
+                                                             std::to_string(nv) + " vertices)");
+                    } else if (plyIntegerType(p.type, isSigned) ? !parseInt(w, v) : !parseDouble(w, d)) {
+                        return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
+                    }
+                }
+                if (index && k + 1 == e.props.size() && at < t.size())
+                    return makeError(path, line, "face declares " + std::to_string(n) + " vertices but the line has " +
+                                                     std::to_string(t.size() - at) + " more values");
+            }
+            if (at < t.size())
+                return makeError(path, line, what + " line has " + std::to_string(t.size() - at) +
+                                                 " more values than its properties");
+            readV += isVertex;
+            readF += isFace;
+        }
+    }
+    if (nextLine(t)) return makeError(path, line, "data after the " + plyCounts(els) + " the header declares");
+    return okStatus();
+}
+
+// Every binary record (see above); `in` is at the first data byte.
+Status checkBinaryPly(std::istream& in, const std::string& path, uint64_t fileSize, bool bigEndian,
+                      const std::vector<PlyElement>& els, long long nv) {
+    for (const PlyElement& e : els)
+        for (const PlyProperty& p : e.props) {
+            bool isSigned = false;
+            if (p.list && !plyIntegerType(p.countType, isSigned))
+                return makeError(path, "the count type of the list '" + p.name.substr(0, 40) +
+                                           "' must be an integer type (not '" + p.countType.substr(0, 40) + "')");
+            if (static_cast<int>(&p - e.props.data()) == e.indexList && !plyIntegerType(p.type, isSigned))
+                return makeError(path, "the face list's index type must be an integer type (not '" +
+                                           p.type.substr(0, 40) + "')");
+        }
+    std::vector<unsigned char> buf(size_t(1) << 16);  // buffered reads: a record is a few bytes
     size_t have = 0, at = 0;
+    auto fill = [&](size_t bytes) {
+        if (at + bytes <= have) return true;
+        std::copy(buf.begin() + at, buf.begin() + have, buf.begin());
+        have -= at;
+        at = 0;
+        in.read(reinterpret_cast<char*>(buf.data() + have), static_cast<std::streamsize>(buf.size() - have));
+        have += static_cast<size_t>(in.gcount());
+        return at + bytes <= have;
+    };
     auto take = [&](int bytes, bool isSigned, long long& out) {
-        if (at + bytes > have) {
-            std::copy(buf.begin() + at, buf.begin() + have, buf.begin());
-            have -= at;
-            at = 0;
-            in.read(reinterpret_cast<char*>(buf.data() + have), static_cast<std::streamsize>(buf.size() - have));
-            have += static_cast<size_t>(in.gcount());
-            if (at + bytes > have) return false;
-        }
+        if (!fill(bytes)) return false;
         uint64_t v = 0;
-        for (int k = 0; k < bytes; ++k) {
-            const uint64_t byte = buf[at + (bigEndian ? k : bytes - 1 - k)];
-            v = (v << 8) | byte;
-        }
+        for (int k = 0; k < bytes; ++k) v = (v << 8) | buf[at + (bigEndian ? k : bytes - 1 - k)];
         at += bytes;
         if (isSigned && bytes < 8 && (v >> (8 * bytes - 1)) & 1) v |= ~uint64_t(0) << (8 * bytes);
         out = static_cast<long long>(v);
         return true;
     };
-    for (long long f = 0; f < face.count; ++f) {
-        long long n = 0, idx = 0, unused = 0;
-        if (!take(face.listCountBytes, countSigned, n))
-            return makeError(path, "truncated: face " + std::to_string(f) + " of " + std::to_string(face.count) + " is missing");
-        if (n < 0) return makeError(path, "face " + std::to_string(f) + " declares " + std::to_string(n) + " vertices");
-        const uint64_t bytes = static_cast<uint64_t>(n) * face.listIndexBytes + face.scalarBytes;
-        if (bytes > fileSize)
-            return makeError(path, "face " + std::to_string(f) + " declares " + std::to_string(n) +
-                                       " vertices, more than the file's " + std::to_string(fileSize) + " bytes can hold");
-        for (long long k = 0; k < n; ++k) {
-            if (!take(face.listIndexBytes, indexSigned, idx))
-                return makeError(path, "truncated: face " + std::to_string(f) + " lists fewer than its " + std::to_string(n) +
-                                           " vertices");
-            if (idx < 0 || idx >= vert.count)
-                return makeError(path, "face " + std::to_string(f) + ": vertex index " + std::to_string(idx) +
-                                           " out of range (" + std::to_string(vert.count) + " vertices)");
+    auto skip = [&](uint64_t bytes) {  // past bytes that need no check
+        const uint64_t inBuf = std::min<uint64_t>(bytes, have - at);
+        at += inBuf;
+        bytes -= inBuf;
+        if (!bytes) return true;
+        const std::streamoff pos = in.tellg();
+        if (pos < 0 || static_cast<uint64_t>(pos) + bytes > fileSize) return false;
+        in.seekg(static_cast<std::streamoff>(pos + static_cast<std::streamoff>(bytes)));
+        return static_cast<bool>(in);
+    };
+    for (const PlyElement& e : els) {
+        const bool isFace = e.name == "face";
+        const std::string what = e.name == "vertex" ? "vertex" : isFace ? "face" : "'" + e.name.substr(0, 40) + "' record";
+        if (!e.lists()) {  // fixed-size records
+            if (!skip(static_cast<uint64_t>(e.count) * e.scalarBytes()))
+                return makeError(path, "truncated: the " + std::to_string(e.count) + " " +
+                                           (e.name == "vertex" ? "vertices" : "'" + e.name.substr(0, 40) + "' records") +
+                                           " do not fit in the file");
+            continue;
         }
-        for (int k = 0; k < face.scalarBytes; ++k)
-            if (!take(1, false, unused)) return makeError(path, "truncated: face " + std::to_string(f) + " is cut short");
+        for (long long r = 0; r < e.count; ++r) {
+            const std::string rec = what + " " + std::to_string(r);
+            for (size_t k = 0; k < e.props.size(); ++k) {
+                const PlyProperty& p = e.props[k];
+                if (!p.list) {
+                    if (!skip(p.bytes)) return makeError(path, "truncated: " + rec + " is cut short");
+                    continue;
+                }
+                const bool index = static_cast<int>(k) == e.indexList;
+                bool countSigned = false, itemSigned = false;
+                plyIntegerType(p.countType, countSigned);
+                plyIntegerType(p.type, itemSigned);
+                long long n = 0;
+                if (!take(p.countBytes, countSigned, n))
+                    return makeError(path, "truncated: " + what + " " + std::to_string(r) + " of " +
+                                               std::to_string(e.count) + " is missing");
+                const std::string list = index ? rec : rec + ": '" + p.name.substr(0, 40) + "' list";
+                const std::string items = index ? " vertices" : " values";
+                if (n < 0) return makeError(path, list + " declares " + std::to_string(n) + items);
+                if (static_cast<uint64_t>(n) * p.bytes > fileSize)
+                    return makeError(path, list + " declares " + std::to_string(n) + items + ", more than the file's " +
+                                               std::to_string(fileSize) + " bytes can hold");
+                if (!index) {
+                    if (!skip(static_cast<uint64_t>(n) * p.bytes)) return makeError(path, "truncated: " + rec + " is cut short");
+                    continue;
+                }
+                for (long long j = 0; j < n; ++j) {
+                    long long idx = 0;
+                    if (!take(p.bytes, itemSigned, idx))
+                        return makeError(path, "truncated: " + rec + " lists fewer than its " + std::to_string(n) + " vertices");
+                    if (idx < 0 || idx >= nv)
+                        return makeError(path, rec + ": vertex index " + std::to_string(idx) + " out of range (" +
+                                                   std::to_string(nv) + " vertices)");
+                }
+            }
+        }
     }
     if (at < have || in.peek() != std::char_traits<char>::eof())
-        return makeError(path, "data after the " + std::to_string(vert.count) + " vertices and " +
-                                   std::to_string(face.count) + " faces the header declares");
+        return makeError(path, "data after the " + plyCounts(els) + " the header declares");
     return okStatus();
 }
 
-Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long long& nf) {
+Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long long& nf,
+                std::vector<std::string>* warnings) {
     std::ifstream in(path, std::ios::binary);
     std::string s;
     int line = 0;
@@ -408,26 +546,27 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
         } else if (t[0] == "property") {
             if (els.empty()) return makeError(path, line, "property before any element");
             PlyElement& e = els.back();
+            PlyProperty p;
             if (t.size() == 5 && t[1] == "list") {
-                const int cb = plyTypeBytes(t[2]), ib = plyTypeBytes(t[3]);
-                if (!cb || !ib) return makeError(path, line, "unknown property type '" + (cb ? t[3] : t[2]).substr(0, 40) + "'");
-                if (e.name == "face" && !e.faceList && e.scalars == 0) {
-                    e.faceList = true;
-                    e.listCountBytes = cb;
-                    e.listIndexBytes = ib;
-                    e.listCountType = t[2];
-                    e.listIndexType = t[3];
-                } else {
-                    ++e.otherLists;  // the record's size is then unknown
-                }
+                p.list = true;
+                p.countType = t[2];
+                p.type = t[3];
+                p.name = t[4];
+                p.countBytes = plyTypeBytes(t[2]);
+                p.bytes = plyTypeBytes(t[3]);
+                if (!p.countBytes || !p.bytes)
+                    return makeError(path, line, "unknown property type '" + (p.countBytes ? t[3] : t[2]).substr(0, 40) + "'");
+                if (e.name == "face" && e.indexList < 0 && (p.name == "vertex_indices" || p.name == "vertex_index"))
+                    e.indexList = static_cast<int>(e.props.size());
             } else if (t.size() == 3) {
-                const int b = plyTypeBytes(t[1]);
-                if (!b) return makeError(path, line, "unknown property type '" + t[1] + "'");
-                e.scalars += 1;
-                e.scalarBytes += b;
+                p.type = t[1];
+                p.name = t[2];
+                p.bytes = plyTypeBytes(t[1]);
+                if (!p.bytes) return makeError(path, line, "unknown property type '" + t[1].substr(0, 40) + "'");
             } else {
                 return makeError(path, line, "bad property line (expected 'property TYPE NAME' or 'property list TYPE TYPE NAME')");
             }
+            e.props.push_back(std::move(p));
         } else if (t[0] == "end_header") {
             ended = true;
             break;
@@ -451,7 +590,22 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
     if (!vert) return makeError(path, "PLY header declares no vertex element");
     nv = vert->count;
     nf = face ? face->count : 0;
-    if (vert->otherLists) return makeError(path, "a list property on the vertex element is not supported");
+    if (vert->lists()) return makeError(path, "a list property on the vertex element is not supported");
+    if (face && face->indexList < 0)
+        return makeError(path, "the face element has no 'vertex_indices' list");
+    // OpenMesh skips a face's properties before its index list and then
+    // misreads the record (a scalar first: its value taken as the count).
+    if (face && face->indexList > 0)
+        return makeError(path, "the face element's '" + face->props[0].name.substr(0, 40) +
+                                   "' comes before its 'vertex_indices' list (not supported: put the list first)");
+    // OpenMesh reads a face's index list only (UVs from the vertices' s t or
+    // u v): say so for what else a face carries, per-corner UVs included.
+    if (face && warnings)
+        for (size_t k = 0; k < face->props.size(); ++k)
+            if (face->props[k].list && static_cast<int>(k) != face->indexList)
+                warnings->push_back(path + ": the faces' '" + face->props[k].name.substr(0, 40) +
+                                    "' list is not read (per-corner PLY attributes are not supported; "
+                                    "UVs are read from the vertices' s t or u v, or use OBJ)");
     if (format == "ascii") {
         // Each record's properties are at least a token and a separator (2
         // bytes; a record without properties its line's end): an element
@@ -460,31 +614,23 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
         // 2,030,971,788 records in a 345-byte file kept OpenMesh's reader
         // busy for 27 s under ASan).
         for (const PlyElement& e : els) {
-            const int props = e.scalars + (e.faceList ? 1 : 0) + e.otherLists;
+            const size_t props = e.props.size();
             if (static_cast<double>(e.count) * (props ? 2 * props : 1) - 1 > static_cast<double>(fileSize))
                 return makeError(path, "header declares " + std::to_string(e.count) + " '" + e.name.substr(0, 40) +
                                            "' records, more than the file's " + std::to_string(fileSize) +
                                            " bytes can hold");
         }
-        // Only vertex then face elements are checked record by record.
-        if (els.size() > 2 || els[0].name != "vertex" || vert->otherLists || (face && (!face->faceList || face->otherLists)))
-            return okStatus();
-        return checkAsciiRecords(in, path, line, vert->count, face ? face->count : 0, vert->scalars,
-                                 face && face->scalars == 0 && !face->otherLists, "");
+        return checkAsciiPly(in, path, line, els, nv);
     }
     // Binary: the smallest record of each element (a face of 3 indices),
     // times its count, must fit in the file.
     double need = 0;
-    for (const PlyElement& e : els)
-        need += static_cast<double>(e.count) * ((e.otherLists ? 1 : e.scalarBytes) +
-                                                (e.faceList ? e.listCountBytes + 3 * e.listIndexBytes : 0));
+    for (const PlyElement& e : els) need += static_cast<double>(e.count) * e.smallestBytes();
     if (need > static_cast<double>(fileSize))
         return makeError(path, "header declares " + std::to_string(vert->count) + " vertices and " +
                                    std::to_string(face ? face->count : 0) + " faces, more than the file's " +
                                    std::to_string(fileSize) + " bytes can hold");
-    if (els.size() == 2 && els[0].name == "vertex" && face && face->faceList && !face->otherLists)
-        return checkBinaryFaces(in, path, fileSize, format == "binary_big_endian", *vert, *face);
-    return okStatus();
+    return checkBinaryPly(in, path, fileSize, format == "binary_big_endian", els, nv);
 }
 
 // ASCII OFF, read here in full (OpenMesh's reader takes no comments, no
@@ -515,21 +661,21 @@ Status readOffFile(const std::string& path, ControlMesh& mesh) {
         if (t.size() - k < 2 || !parseInt(t[k], nv) || !parseInt(t[k + 1], nf) ||
             (t.size() - k > 2 && !parseInt(t[k + 2], ne)) || nv < 0 || nf < 0)
             return makeError(path, line, "expected the counts 'VERTICES FACES [EDGES]' (non-negative integers)");
-        return checkAsciiRecords(in, path, line, nv, nf, -1, false, "#", &mesh, texcoords);
+        return checkOffRecords(in, path, line, nv, nf, mesh, texcoords);
     }
     return makeError(path, "empty OFF file");
 }
 
 // PLY through OpenMesh (its readers handle the properties, binary and
 // ASCII), after checkPly; the UVs per face corner or per vertex.
-Status readPly(const std::string& path, ControlMesh& mesh) {
+Status readPly(const std::string& path, ControlMesh& mesh, std::vector<std::string>* warnings) {
     VerbatimImporter imp(mesh);
     OpenMesh::IO::Options ropt = OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::FaceTexCoord;
     std::error_code ec;
     const uint64_t fileSize = std::filesystem::file_size(path, ec);
     if (ec) return makeError(path, "cannot read file size");
     long long declaredVertices = -1, declaredFaces = -1;
-    if (Status s = checkPly(path, fileSize, declaredVertices, declaredFaces); !s) return s.error();
+    if (Status s = checkPly(path, fileSize, declaredVertices, declaredFaces, warnings); !s) return s.error();
     // OpenMesh prints its complaints on std::cerr and omerr: they are
     // caught, and the first one ends our message instead.
     std::ostringstream said;
@@ -585,7 +731,7 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
     if (lowerExt(path) == ".off") {
         if (Status st = readOffFile(path, out.mesh); !st) return st.error();
         if (!out.mesh.uvs.empty()) out.mesh.faceUVs = out.mesh.faceVerts;  // STOFF: per-vertex UVs
-    } else if (Status st = readPly(path, out.mesh); !st) {
+    } else if (Status st = readPly(path, out.mesh, &out.warnings); !st) {
         return st.error();
     }
     if (out.mesh.faceSizes.empty())
