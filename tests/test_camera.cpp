@@ -61,3 +61,21 @@ TEST(Camera, DegenerateCamerasAreRejectedWithAReason) {
     auto nan = Camera::make({0, NAN, 5}, {0, 0, 0}, {0, 1, 0}, 40, 100, 100);
     ASSERT_FALSE(nan.ok());
 }
+
+// The up vector's size does not matter, however large or small (1e200
+// overflowed when normalised and was called parallel to the view; 1e-200
+// was called zero; found by the thirteenth session's audit).
+TEST(Camera, UpVectorOfAnySizeGivesTheSameView) {
+    auto ref = Camera::make({0, 0, 5}, {0, 0, 0}, {1, 1, 0}, 40, 100, 100);
+    ASSERT_TRUE(ref.ok());
+    for (glm::dvec3 up : {glm::dvec3(1e200, 1e200, 0), glm::dvec3(1e-200, 1e-200, 0), glm::dvec3(3e-308, 3e-308, 0)}) {
+        auto c = Camera::make({0, 0, 5}, {0, 0, 0}, up, 40, 100, 100);
+        ASSERT_TRUE(c.ok()) << up.x << ": " << c.error().message;
+        const glm::dmat4 a = ref->view(), b = c->view();
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) EXPECT_NEAR(a[i][j], b[i][j], 1e-12) << up.x;
+    }
+    auto zero = Camera::make({0, 0, 5}, {0, 0, 0}, {0, 0, 0}, 40, 100, 100);
+    ASSERT_FALSE(zero.ok());
+    EXPECT_NE(zero.error().message.find("up vector is zero"), std::string::npos);
+}

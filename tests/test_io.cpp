@@ -412,6 +412,37 @@ TEST(SceneFile, LightDirectionIsScaledOrRejected) {
     EXPECT_NE(zero.error().message.find("'light.direction' is zero"), std::string::npos) << zero.error().message;
 }
 
+// A scene's camera is an eye and a target, or neither (framed, with "fov"
+// alone allowed): one without the other got the default of the other
+// (found by the thirteenth session's audit). And a file nested deeper than
+// any scene is refused as it is read (40,000 levels took 10 s and 3 GB).
+TEST(SceneFile, PartialCamerasAndDeepNestingAreRefused) {
+    for (const char* camera : {R"({"eye": [0, 0, 5]})", R"({"target": [3, 0, 0]})", R"({"up": [1, 0, 0]})",
+                               R"({"target": [0, 0, 0], "up": [0, 1, 0]})"}) {
+        auto r = loadScene(tempFile("partial_camera.json", std::string(R"({"mesh": "m.obj", "camera": )") + camera + "}"));
+        ASSERT_FALSE(r.ok()) << camera;
+        EXPECT_NE(r.error().message.find("partial_camera.json: 'camera' needs both 'eye' and 'target'"),
+                  std::string::npos) << r.error().message;
+    }
+    auto framed = loadScene(tempFile("framed_camera.json", R"({"mesh": "m.obj", "camera": {"fov": 30}})"));
+    ASSERT_TRUE(framed.ok()) << framed.error().message;
+    EXPECT_FALSE(framed->camera.given);
+    EXPECT_EQ(framed->camera.fov, 30);
+    auto full = loadScene(tempFile("full_camera.json", R"({"mesh": "m.obj", "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}})"));
+    ASSERT_TRUE(full.ok()) << full.error().message;
+    EXPECT_TRUE(full->camera.given);
+    const std::string deep = std::string(40000, '[') + std::string(40000, ']');
+    auto d = loadScene(tempFile("deep.json", deep));
+    ASSERT_FALSE(d.ok());
+    EXPECT_NE(d.error().message.find("deep.json: invalid JSON: nested more than 64 levels deep"), std::string::npos)
+        << d.error().message;
+    // 64 levels are still read (and then refused for what they are).
+    auto ok64 = loadScene(tempFile("deep64.json", "{\"mesh\": \"m.obj\", \"x\": " + std::string(63, '[') +
+                                                     std::string(63, ']') + "}"));
+    ASSERT_FALSE(ok64.ok());
+    EXPECT_NE(ok64.error().message.find("unknown key 'x'"), std::string::npos) << ok64.error().message;
+}
+
 // A key given twice in one object is an error naming where (the last one
 // used to win silently); the same key in two objects, or in two elements of
 // an array, is not a duplicate.

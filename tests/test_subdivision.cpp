@@ -369,3 +369,47 @@ TEST(Subdivision, FastKernelsAgreeWithBfr) {
     std::printf("kernels: positions bspline %d bilinear %d bfr %d; UVs bspline %d bilinear %d affine %d bfr %d\n",
                 used[1][0], used[2][0], used[0][0], used[1][1], used[2][1], used[3][1], used[0][1]);
 }
+
+// A vertex of very high valence, or a very large face, is said to be slow
+// before the wait (OpenSubdiv's irregular patches there cost O(n^3) to set
+// up: 2,000 faces around one vertex took a minute with no word; found by
+// the thirteenth session's audit), and a mesh below the threshold is not.
+TEST(Subdivision, VerySlowPolesAndFacesAreWarnedAbout) {
+    auto fan = [](int n) {  // n triangles around vertex 0, an open fan
+        ControlMesh m;
+        m.positions.push_back({0, 0, 0});
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * M_PI * i / n;
+            m.positions.push_back({std::cos(a), std::sin(a), 0});
+        }
+        for (int i = 0; i + 1 < n; ++i) {
+            m.faceSizes.push_back(3);
+            m.faceVerts.insert(m.faceVerts.end(), {0, i + 1, i + 2});
+        }
+        return m;
+    };
+    auto ngon = [](int n) {
+        ControlMesh m;
+        for (int i = 0; i < n; ++i) {
+            const double a = 2 * M_PI * i / n;
+            m.positions.push_back({std::cos(a), std::sin(a), 0});
+            m.faceVerts.push_back(i);
+        }
+        m.faceSizes.push_back(n);
+        return m;
+    };
+    auto warned = [](const ControlMesh& m, const std::string& what) {
+        std::vector<std::string> w;
+        auto sd = Subdivision::create(m, &w);
+        EXPECT_TRUE(sd.ok());
+        for (const std::string& line : w)
+            if (line.find(what) != std::string::npos && line.find("growing with the cube") != std::string::npos)
+                return true;
+        return false;
+    };
+    const int slow = Subdivision::kSlowValence;
+    EXPECT_TRUE(warned(fan(slow + 10), "a vertex with " + std::to_string(slow + 10) + " edges"));
+    EXPECT_FALSE(warned(fan(slow - 10), "edges"));
+    EXPECT_TRUE(warned(ngon(slow + 1), "a face of " + std::to_string(slow + 1) + " sides"));
+    EXPECT_FALSE(warned(ngon(slow), "sides"));
+}

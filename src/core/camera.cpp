@@ -23,8 +23,13 @@ Result<Camera> Camera::make(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, do
     double dl = glm::length(d);
     if (!(dl > 1e-12 * std::max(1.0, glm::length(eye))))
         return makeError("camera", "eye (" + vec(eye) + ") and target (" + vec(target) + ") coincide");
-    if (!(glm::length(up) > 0)) return makeError("camera", "up vector is zero");
-    if (glm::length(glm::cross(d / dl, glm::normalize(up))) < 1e-6)
+    // The up vector has a sense, not a size: scaled by its largest component
+    // before it is normalised (1e200 overflowed to "parallel", 1e-200
+    // underflowed to "zero").
+    const double upMax = std::max({std::abs(up.x), std::abs(up.y), std::abs(up.z)});
+    if (!(upMax > 0)) return makeError("camera", "up vector is zero");
+    const glm::dvec3 unitUp = glm::normalize(up / upMax);
+    if (glm::length(glm::cross(d / dl, unitUp)) < 1e-6)
         return makeError("camera", "up (" + vec(up) + ") is parallel to the view direction");
     if (!(fovyDeg > 0.0 && fovyDeg < 180.0))
         return makeError("camera", "field of view " + formatNumber(fovyDeg) + " is outside (0, 180) degrees");
@@ -37,7 +42,7 @@ Result<Camera> Camera::make(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, do
     Camera c;
     c.eye = eye;
     c.target = target;
-    c.up = up;
+    c.up = unitUp;
     c.fovyDeg = fovyDeg;
     c.width = width;
     c.height = height;

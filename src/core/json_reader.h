@@ -36,11 +36,19 @@ public:
     struct Found {
         std::string path;  // 'scenes[1].views[0].fov'
     };
+    // Scene and suite files nest a few levels; a file nested deeper than
+    // this is refused as it is read (40,000 levels took 10 s and 3 GB: each
+    // level keeps its path).
+    static constexpr int kMaxDepth = 64;
+    struct TooDeep {};
     bool operator()(int, nlohmann::json::parse_event_t e, nlohmann::json& parsed) {
         using E = nlohmann::json::parse_event_t;
         switch (e) {
         case E::object_start:
-        case E::array_start: stack_.push_back({e == E::array_start, childPath(), {}, {}, 0}); break;
+        case E::array_start:
+            if (stack_.size() >= kMaxDepth) throw TooDeep{};
+            stack_.push_back({e == E::array_start, childPath(), {}, {}, 0});
+            break;
         case E::key: {
             Frame& f = stack_.back();
             f.key = parsed.get<std::string>();
@@ -89,6 +97,9 @@ inline Result<nlohmann::json> parseJsonFile(const std::string& path) {
             true, /*ignore_comments=*/true);
     } catch (const detail::DuplicateKeyCheck::Found& d) {
         return makeError(path, "duplicate key '" + d.path + "'");
+    } catch (const detail::DuplicateKeyCheck::TooDeep&) {
+        return makeError(path, "invalid JSON: nested more than " + std::to_string(detail::DuplicateKeyCheck::kMaxDepth) +
+                                   " levels deep");
     } catch (const nlohmann::json::exception& e) {
         std::string w = e.what();
         size_t p = w.find("] ");

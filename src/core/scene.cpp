@@ -147,7 +147,13 @@ Result<Scene> loadScene(const std::string& path) {
     }
     if (j.contains("camera") && r.keys(j["camera"], "camera", {"eye", "target", "up", "fov"})) {
         const json& c = j["camera"];
-        s.camera.given = true;
+        // A view is an eye and a target (the CLI's --eye and --target, a
+        // suite's views): one without the other used to get the default of
+        // the other, whatever the model; only "fov" keeps the framed view.
+        const bool eye = c.contains("eye"), target = c.contains("target");
+        if (eye != target || (c.contains("up") && !eye))
+            r.fail("'camera' needs both 'eye' and 'target' (and optionally 'up'), or neither (a framed view)");
+        s.camera.given = eye && target;
         r.vec<3>(c, "eye", s.camera.eye, "camera.", -kMaxCameraCoordinate, kMaxCameraCoordinate);
         r.vec<3>(c, "target", s.camera.target, "camera.", -kMaxCameraCoordinate, kMaxCameraCoordinate);
         r.vec<3>(c, "up", s.camera.up, "camera.");

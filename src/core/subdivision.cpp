@@ -255,6 +255,16 @@ Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& inpu
         if (S.nonManifoldVertices)
             warnings->push_back(makeError(p, std::to_string(S.nonManifoldVertices) +
                                                  " non-manifold vertices (kept; treated as sharp)").message);
+        // OpenSubdiv's irregular patches around a vertex of valence n (or in
+        // an n-gon) cost O(n^2) per face to set up, so O(n^3) in all: here
+        // 500 faces around a vertex take 1 s, 1,000 take 6 s, 2,000 a minute.
+        // Said before the wait rather than refused (such poles are valid).
+        if (S.maxValence > kSlowValence || S.maxFaceSize > kSlowValence)
+            warnings->push_back(makeError(p, (S.maxValence >= S.maxFaceSize
+                                                  ? "a vertex with " + std::to_string(S.maxValence) + " edges"
+                                                  : "a face of " + std::to_string(S.maxFaceSize) + " sides") +
+                                                 ": OpenSubdiv's patches there take time growing with the cube of "
+                                                 "that (about 6 s at 1,000 here, a minute at 2,000)").message);
         int noLimit = S.facesWithoutLimit - S.holes;
         if (noLimit > 0)
             warnings->push_back(makeError(p, std::to_string(noLimit) +

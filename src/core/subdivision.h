@@ -65,6 +65,9 @@ struct PatchMap {
 class Subdivision {
 public:
     static constexpr int kApproxLevelSmooth = 4;  // Bfr approximation level near extraordinary vertices
+    // A valence or face size past this is warned about (create()): its
+    // patches are slow to set up.
+    static constexpr int kSlowValence = 512;
     static Result<std::unique_ptr<Subdivision>> create(const ControlMesh& mesh,
                                                        std::vector<std::string>* warnings = nullptr);
     // The same limit surface over a cage refined `level` times (Far uniform
