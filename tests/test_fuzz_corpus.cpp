@@ -73,6 +73,14 @@ TEST(FuzzRegressions, ControlCharactersInAQuotedKeyAreEscaped) {
         << r.error().message;
     EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
     EXPECT_EQ(makeError("a\tb.obj", 3, "x\x7f").message, "a\\tb.obj:3: x\\x7f");
+    // Bytes that are not well-formed UTF-8 are escaped too (a 0xff in a
+    // scene file reached the terminal raw; the thirteenth session's audit);
+    // well-formed UTF-8 is not: a 2-, 3- and 4-byte character, then a lone
+    // continuation byte, a truncated sequence, an overlong form, a surrogate.
+    EXPECT_EQ(makeError("mod\xc3\xa8le.obj", "\xe2\x82\xac \xf0\x9f\x98\x80 \xff\xfe").message,
+              "mod\xc3\xa8le.obj: \xe2\x82\xac \xf0\x9f\x98\x80 \\xff\\xfe");
+    EXPECT_EQ(makeError("", "\x80 \xe2\x82 \xc0\xaf \xed\xa0\x80").message,
+              "\\x80 \\xe2\\x82 \\xc0\\xaf \\xed\\xa0\\x80");
 }
 
 // Found while fuzzing fuzz_obj: a sharpness beyond float's range (1e300) was

@@ -16,20 +16,50 @@ struct Error {
     std::string message;
 };
 
-// The message with its control characters written as escapes (\n, \t,
-// \xNN), so that a name quoted from the input -- a JSON key or a path holding
-// a newline -- cannot break the one-line contract.
+// The message with its control characters, and any byte that is not part
+// of a well-formed UTF-8 sequence, written as escapes (\n, \t, \xNN), so
+// that a name quoted from the input -- a JSON key or a path holding a
+// newline or a stray 0xff -- cannot break the one-line, readable contract;
+// well-formed UTF-8 (a path named "modèle.obj") passes unchanged.
 inline std::string escapeControls(const std::string& s) {
     std::string out;
     out.reserve(s.size());
-    for (unsigned char c : s) {
-        if (c >= 0x20 && c != 0x7f) { out += static_cast<char>(c); continue; }
-        static const char* hex = "0123456789abcdef";
+    static const char* hex = "0123456789abcdef";
+    auto escape = [&](unsigned char c) {
         switch (c) {
             case '\n': out += "\\n"; break;
             case '\r': out += "\\r"; break;
             case '\t': out += "\\t"; break;
             default: out += "\\x"; out += hex[c >> 4]; out += hex[c & 15];
+        }
+    };
+    // The length of the well-formed UTF-8 sequence at i (0: none).
+    auto sequence = [&](size_t i) -> size_t {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
+        size_t n = 0;
+        unsigned char lo = 0x80, hi = 0xbf;  // the second byte's range
+        if (c >= 0xc2 && c <= 0xdf) n = 2;
+        else if (c >= 0xe0 && c <= 0xef) n = 3, lo = c == 0xe0 ? 0xa0 : 0x80, hi = c == 0xed ? 0x9f : 0xbf;
+        else if (c >= 0xf0 && c <= 0xf4) n = 4, lo = c == 0xf0 ? 0x90 : 0x80, hi = c == 0xf4 ? 0x8f : 0xbf;
+        if (!n || i + n > s.size()) return 0;
+        for (size_t k = 1; k < n; ++k) {
+            const unsigned char b = static_cast<unsigned char>(s[i + k]);
+            if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xbf)) return 0;
+        }
+        return n;
+    };
+    for (size_t i = 0; i < s.size();) {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
+        if (c < 0x80) {
+            if (c >= 0x20 && c != 0x7f) out += static_cast<char>(c);
+            else escape(c);
+            ++i;
+        } else if (size_t n = sequence(i)) {
+            out.append(s, i, n);
+            i += n;
+        } else {
+            escape(c);
+            ++i;
         }
     }
     return out;
