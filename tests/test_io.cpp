@@ -378,6 +378,11 @@ TEST(Ply, EveryLayoutIsCheckedRecordByRecord) {
          "data after the 4 vertices and 1 faces the header declares"},
         {plyQuad("binary_little_endian", idx + "property list float float texcoord\n", quad),
          "the count type of the list 'texcoord' must be an integer type (not 'float')"},
+        {plyQuad("binary_little_endian", "property list ushort int vertex_indices\n",
+                 bytesOf<uint16_t>({4}) + bytesOf<int32_t>({0, 1, 2, 3})),
+         "the face list's count type 'ushort' is not supported here (use uchar or uint8)"},
+        {plyQuad("ascii", "property list short int vertex_indices\n", "4 0 1 2 3"),
+         "the face list's count type 'short' is not supported here (use uchar or uint8 or int)"},
     };
     for (const auto& [text, what] : bad) {
         auto r = readMesh(tempFile("layout_bad.ply", text));

@@ -509,6 +509,20 @@ Status checkBinaryPly(std::istream& in, const std::string& path, uint64_t fileSi
     return okStatus();
 }
 
+// OpenMesh 9 reads a face list's count only in some types (binary: uchar;
+// ASCII: uchar or int; "could not parse" for the rest): a file that is
+// otherwise well-formed is told which.
+Status supportedFaceCount(const std::string& path, const PlyElement* face, std::initializer_list<const char*> types) {
+    if (!face) return okStatus();
+    const std::string& t = face->props[face->indexList].countType;
+    std::string names;
+    for (const char* ok : types) {
+        if (t == ok) return okStatus();
+        names += std::string(names.empty() ? "" : " or ") + ok;
+    }
+    return makeError(path, "the face list's count type '" + t.substr(0, 40) + "' is not supported here (use " + names + ")");
+}
+
 Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long long& nf,
                 std::vector<std::string>* warnings) {
     std::ifstream in(path, std::ios::binary);
@@ -620,7 +634,8 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
                                            "' records, more than the file's " + std::to_string(fileSize) +
                                            " bytes can hold");
         }
-        return checkAsciiPly(in, path, line, els, nv);
+        if (Status st = checkAsciiPly(in, path, line, els, nv); !st) return st;
+        return supportedFaceCount(path, face, {"uchar", "uint8", "int"});
     }
     // Binary: the smallest record of each element (a face of 3 indices),
     // times its count, must fit in the file.
@@ -630,7 +645,8 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
         return makeError(path, "header declares " + std::to_string(vert->count) + " vertices and " +
                                    std::to_string(face ? face->count : 0) + " faces, more than the file's " +
                                    std::to_string(fileSize) + " bytes can hold");
-    return checkBinaryPly(in, path, fileSize, format == "binary_big_endian", els, nv);
+    if (Status st = checkBinaryPly(in, path, fileSize, format == "binary_big_endian", els, nv); !st) return st;
+    return supportedFaceCount(path, face, {"uchar", "uint8"});
 }
 
 // ASCII OFF, read here in full (OpenMesh's reader takes no comments, no
