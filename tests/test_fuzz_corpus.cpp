@@ -81,6 +81,10 @@ TEST(FuzzRegressions, ControlCharactersInAQuotedKeyAreEscaped) {
               "mod\xc3\xa8le.obj: \xe2\x82\xac \xf0\x9f\x98\x80 \\xff\\xfe");
     EXPECT_EQ(makeError("", "\x80 \xe2\x82 \xc0\xaf \xed\xa0\x80").message,
               "\\x80 \\xe2\\x82 \\xc0\\xaf \\xed\\xa0\\x80");
+    // ... and so are the characters that would still break or reorder the
+    // line: a C1 control (NEL), the line separator, a bidi override.
+    EXPECT_EQ(makeError("", "a\xc2\x85 b\xe2\x80\xa8 c\xe2\x80\xae d\xc2\xa0").message,
+              "a\\xc2\\x85 b\\xe2\\x80\\xa8 c\\xe2\\x80\\xae d\xc2\xa0");
 }
 
 // Found while fuzzing fuzz_obj: a sharpness beyond float's range (1e300) was

@@ -324,65 +324,69 @@ TEST(Ply, EveryLayoutIsCheckedRecordByRecord) {
     const std::string flags = "property uchar flags\n";
     const std::string edgeHeader = "element edge 1\nproperty int vertex1\nproperty int vertex2\n";
     const std::string quad = std::string(1, '\4') + bytesOf<int32_t>({0, 1, 2, 3});
-    const std::string quadUV = std::string(1, '\10') + bytesOf<float>({0, 0, 1, 0, 1, 1, 0, 1});
     const std::pair<const char*, std::string> good[] = {
-        {"ascii, face UVs", plyQuad("ascii", idx + uvs, "4 0 1 2 3 8 0 0 1 0 1 1 0 1")},
         {"ascii, a scalar after", plyQuad("ascii", idx + flags, "4 0 1 2 3 7")},
         {"ascii, an edge element", plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, "0 1\n")},
-        {"binary, face UVs", plyQuad("binary_little_endian", idx + uvs, quad + quadUV)},
         {"binary, a scalar after", plyQuad("binary_little_endian", idx + flags, quad + "\7")},
         {"binary, an edge element", plyQuad("binary_little_endian", idx, quad, edgeHeader, bytesOf<int32_t>({0, 1}))},
+        {"binary, uint16 counts", plyQuad("binary_little_endian", "property list uint16 int vertex_indices\n",
+                                          bytesOf<uint16_t>({4}) + bytesOf<int32_t>({0, 1, 2, 3}))},
     };
     for (const auto& [name, text] : good) {
         auto r = readMesh(tempFile("layout.ply", text));
         ASSERT_TRUE(r.ok()) << name << ": " << r.error().message;
         EXPECT_EQ(r->mesh.faceVerts, (std::vector<int32_t>{0, 1, 2, 3})) << name;
         EXPECT_EQ(r->mesh.positions[2], glm::dvec3(1, 1, 0)) << name;
-        // Per-corner UVs are not read (OpenMesh's reader has none), and a
-        // warning says so.
-        const bool faceList = std::string(name).find("UVs") != std::string::npos;
-        EXPECT_TRUE(r->mesh.faceUVs.empty()) << name;
-        ASSERT_EQ(r->warnings.size(), faceList ? 1u : 0u) << name;
-        if (faceList)
-            EXPECT_NE(r->warnings[0].find("layout.ply: the faces' 'texcoord' list is not read"), std::string::npos)
-                << r->warnings[0];
     }
-    const std::string huge = std::string(1, '\4') + bytesOf<int32_t>({0, 1, 2, 3}) + bytesOf<int32_t>({2000000000});
+    const std::string intCountIdx = "property list int int vertex_indices\n";
+    // A file whose header ends after a comment (binary).
+    std::string commented = plyQuad("binary_little_endian", idx, quad);
+    commented.insert(commented.find("end_header"), "comment the data follows\n");
     const std::pair<std::string, std::string> bad[] = {
-        {plyQuad("ascii", idx + uvs, "4 0 1 abc 3 0"), ":15: vertex index 'abc' is not an integer"},
+        {plyQuad("ascii", idx + flags, "4 0 1 abc 3 7"), ":15: vertex index 'abc' is not an integer"},
         {plyQuad("ascii", idx, "4 0 1 abc 3", edgeHeader, "0 1\n"), ":17: vertex index 'abc' is not an integer"},
         {plyQuad("ascii", idx, "4 0 1 2 3 9", edgeHeader, "0 1\n"), ":17: face declares 4 vertices but the line has 1 more values"},
-        {plyQuad("ascii", idx + uvs, "4 0 1 2 3 8 0 0 1"), ":15: 'texcoord' list declares 8 values but lists 3"},
+        {plyQuad("ascii", idx + flags, "4 0 1 2 3"), ":15: face line has 5 values, too few for its properties"},
         {plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, "0 x\n"), ":18: unparsable number 'x'"},
         {plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, ""), "truncated: header declares 4 vertices and 1 faces but the file has 4 and 1"},
         {plyQuad("ascii", idx, "4 0 1 2 3", edgeHeader, "0 1\n5 5\n"), ":19: data after the 4 vertices and 1 faces the header declares"},
+        {plyQuad("ascii", idx + flags, "4 0 1 2 3 99999999999"), ":15: value 99999999999 does not fit the property's type 'uchar'"},
+        {plyQuad("ascii", idx + "property float q\n", "4 0 1 2 3 1e39"), ":15: value 1e39 does not fit the property's type 'float'"},
         {plyQuad("ascii", uvs, "4 0 1 2 3"), "the face element has no 'vertex_indices' list"},
-        {plyQuad("binary_little_endian", idx + "property list int float texcoord\n", quad + huge.substr(17)),
-         "face 0: 'texcoord' list declares 2000000000 values, more than the file's"},
-        {plyQuad("binary_little_endian", "property list int int vertex_indices\n" + uvs, bytesOf<int32_t>({-5})),
+        // Lists OpenMesh does not read (it then misreads every later face).
+        {plyQuad("ascii", idx + uvs, "4 0 1 2 3 8 0 0 1 0 1 1 0 1"),
+         "the 'face' element's list 'texcoord' is not supported (OpenMesh misreads the records after it"},
+        {plyQuad("binary_little_endian", idx + uvs, quad + std::string(1, '\10') + bytesOf<float>({0, 0, 1, 0, 1, 1, 0, 1})),
+         "the 'face' element's list 'texcoord' is not supported"},
+        {plyQuad("ascii", idx, "4 0 1 2 3", "element edge 1\nproperty list uchar int vids\n", "2 0 1\n"),
+         "the 'edge' element's list 'vids' is not supported"},
+        {plyQuad("ascii", idx, "4 0 1 2 3", "element foo 3\n", ""), "the 'foo' element has no properties"},
+        {plyQuad("binary_little_endian", idx, quad, "element foo 99999999999\n", ""), "the 'foo' element has no properties"},
+        {plyQuad("binary_little_endian", "property list int int vertex_indices\n" + flags, bytesOf<int32_t>({-5})),
          "face 0 declares -5 vertices"},
-        {plyQuad("binary_little_endian", "property list int int vertex_indices\n" + flags,
-                 bytesOf<int32_t>({2000000000, 0, 1, 2, 3})),
+        {plyQuad("binary_little_endian", intCountIdx + flags, bytesOf<int32_t>({2000000000, 0, 1, 2, 3})),
          "face 0 declares 2000000000 vertices, more than the file's"},
         {plyQuad("binary_little_endian", flags + idx, "\7" + quad),
          "the face element's 'flags' comes before its 'vertex_indices' list (not supported: put the list first)"},
         {plyQuad("ascii", flags + idx, "7 4 0 1 2 3"),
          "the face element's 'flags' comes before its 'vertex_indices' list"},
-        {plyQuad("binary_little_endian", idx + uvs, quad + std::string(1, '\10') + bytesOf<float>({0, 0})),
-         "truncated: face 0 is cut short"},
+        {plyQuad("binary_little_endian", idx + flags, std::string(1, '\4') + bytesOf<int32_t>({0, 1, 2})),
+         "truncated: face 0 lists fewer than its 4 vertices"},
+        {plyQuad("binary_little_endian", idx + "property double w\n", quad + "\1\2"), "truncated: face 0 is cut short"},
         {plyQuad("binary_little_endian", idx + flags, std::string(1, '\4') + bytesOf<int32_t>({0, 1, 9, 3}) + "\7"),
          "face 0: vertex index 9 out of range (4 vertices)"},
         {plyQuad("binary_little_endian", idx, quad, edgeHeader, bytesOf<int32_t>({0})),
          "truncated: the 1 'edge' records do not fit in the file"},
         {plyQuad("binary_little_endian", idx, quad, edgeHeader, bytesOf<int32_t>({0, 1, 2})),
          "data after the 4 vertices and 1 faces the header declares"},
-        {plyQuad("binary_little_endian", idx + "property list float float texcoord\n", quad),
-         "the count type of the list 'texcoord' must be an integer type (not 'float')"},
+        {plyQuad("binary_little_endian", "property list float int vertex_indices\n", quad),
+         "the count type of the list 'vertex_indices' must be an integer type (not 'float')"},
         {plyQuad("binary_little_endian", "property list ushort int vertex_indices\n",
                  bytesOf<uint16_t>({4}) + bytesOf<int32_t>({0, 1, 2, 3})),
-         "the face list's count type 'ushort' is not supported here (use uchar or uint8)"},
+         "the face list's count type 'ushort' is not supported here (use uchar or uint8 or uint16 or int)"},
         {plyQuad("ascii", "property list short int vertex_indices\n", "4 0 1 2 3"),
          "the face list's count type 'short' is not supported here (use uchar or uint8 or int)"},
+        {commented, "a binary PLY's 'end_header' must directly follow a property or element line"},
     };
     for (const auto& [text, what] : bad) {
         auto r = readMesh(tempFile("layout_bad.ply", text));
@@ -390,6 +394,13 @@ TEST(Ply, EveryLayoutIsCheckedRecordByRecord) {
         EXPECT_NE(r.error().message.find("layout_bad.ply"), std::string::npos) << r.error().message;
         EXPECT_NE(r.error().message.find(what), std::string::npos) << r.error().message;
     }
+    // OpenMesh reads vertex coordinates as floats only: an integer x is refused.
+    std::string intX = plyQuad("ascii", idx, "4 0 1 2 3");
+    intX.replace(intX.find("property float x"), 16, "property int x");
+    auto r = readMesh(tempFile("layout_bad.ply", intX));
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("vertex property 'x' has type 'int' (float or double needed)"), std::string::npos)
+        << r.error().message;
 }
 
 TEST(Ply, ListPropertyOnVerticesIsRefused) {
@@ -441,6 +452,11 @@ TEST(SceneFile, PartialCamerasAndDeepNestingAreRefused) {
     ASSERT_FALSE(d.ok());
     EXPECT_NE(d.error().message.find("deep.json: invalid JSON: nested more than 64 levels deep"), std::string::npos)
         << d.error().message;
+    auto deep65 = loadScene(tempFile("deep65.json", "{\"mesh\": \"m.obj\", \"x\": " + std::string(64, '[') +
+                                                       std::string(64, ']') + "}"));
+    ASSERT_FALSE(deep65.ok());
+    EXPECT_NE(deep65.error().message.find("nested more than 64 levels deep"), std::string::npos)
+        << deep65.error().message;
     // 64 levels are still read (and then refused for what they are).
     auto ok64 = loadScene(tempFile("deep64.json", "{\"mesh\": \"m.obj\", \"x\": " + std::string(63, '[') +
                                                      std::string(63, ']') + "}"));

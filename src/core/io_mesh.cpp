@@ -3,6 +3,8 @@
 #include "core/parse_number.h"
 
 #include <algorithm>
+#include <iterator>
+#include <limits>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
@@ -334,6 +336,29 @@ std::string plyCounts(const std::vector<PlyElement>& els) {
     return std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces";
 }
 
+// One ASCII value of a property of type `type`: it parses, and fits the
+// type (OpenMesh reads with >>, and an overflow fails its stream, so that
+// every later value reads as nothing); a vertex's values are finite.
+Status checkAsciiValue(const std::string& path, int line, const std::string& w, const std::string& type, bool vertex) {
+    bool isSigned = false;
+    if (plyIntegerType(type, isSigned)) {
+        long long i;
+        if (!parseInt(w, i)) return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
+        const int bits = 8 * plyTypeBytes(type);
+        const long long lo = isSigned ? -(1LL << (bits - 1)) : 0;
+        const long long hi = isSigned ? (1LL << (bits - 1)) - 1 : (1LL << bits) - 1;
+        if (i < lo || i > hi)
+            return makeError(path, line, "value " + w.substr(0, 40) + " does not fit the property's type '" + type + "'");
+        return okStatus();
+    }
+    double d;
+    if (!parseDouble(w, d)) return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
+    if (vertex && !std::isfinite(d)) return makeError(path, line, "vertex value " + w.substr(0, 40) + " is not finite");
+    if ((type == "float" || type == "float32") && std::isfinite(d) && std::abs(d) > std::numeric_limits<float>::max())
+        return makeError(path, line, "value " + w.substr(0, 40) + " does not fit the property's type '" + type + "'");
+    return okStatus();
+}
+
 // Every ASCII record (see above); `line` is the header's last line.
 Status checkAsciiPly(std::istream& in, const std::string& path, int line, const std::vector<PlyElement>& els,
                      long long nv) {
@@ -361,18 +386,12 @@ Status checkAsciiPly(std::istream& in, const std::string& path, int line, const 
             size_t at = 0;
             for (size_t k = 0; k < e.props.size(); ++k) {
                 const PlyProperty& p = e.props[k];
-                bool isSigned = false;
                 if (!p.list) {
                     if (at >= t.size())
                         return makeError(path, line, what + " line has " + std::to_string(t.size()) +
                                                          " values, too few for its properties");
-                    double d;
-                    long long i;
                     const std::string& w = t[at++];
-                    if (plyIntegerType(p.type, isSigned) ? !parseInt(w, i) : !parseDouble(w, d))
-                        return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
-                    if (isVertex && !std::isfinite(d))
-                        return makeError(path, line, "vertex value " + w.substr(0, 40) + " is not finite");
+                    if (Status st = checkAsciiValue(path, line, w, p.type, isVertex); !st) return st;
                     continue;
                 }
                 const bool index = static_cast<int>(k) == e.indexList;
@@ -389,14 +408,13 @@ Status checkAsciiPly(std::istream& in, const std::string& path, int line, const 
                 for (long long j = 0; j < n; ++j) {
                     const std::string& w = t[at++];
                     long long v;
-                    double d;
                     if (index) {
                         if (!parseInt(w, v)) return makeError(path, line, "vertex index '" + w.substr(0, 40) + "' is not an integer");
                         if (v < 0 || v >= nv)
                             return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
                                                              std::to_string(nv) + " vertices)");
-                    } else if (plyIntegerType(p.type, isSigned) ? !parseInt(w, v) : !parseDouble(w, d)) {
-                        return makeError(path, line, "unparsable number '" + w.substr(0, 40) + "'");
+                    } else if (Status st = checkAsciiValue(path, line, w, p.type, false); !st) {
+                        return st;
                     }
                 }
                 if (index && k + 1 == e.props.size() && at < t.size())
@@ -509,8 +527,9 @@ Status checkBinaryPly(std::istream& in, const std::string& path, uint64_t fileSi
     return okStatus();
 }
 
-// OpenMesh 9 reads a face list's count only in some types (binary: uchar;
-// ASCII: uchar or int; "could not parse" for the rest): a file that is
+// OpenMesh 9 reads a face list's count only in some types (binary: uchar,
+// uint8, uint16 or int; ASCII: uchar, uint8 or int, as tried here; "could
+// not parse" for the rest): a file that is
 // otherwise well-formed is told which.
 Status supportedFaceCount(const std::string& path, const PlyElement* face, std::initializer_list<const char*> types) {
     if (!face) return okStatus();
@@ -523,8 +542,7 @@ Status supportedFaceCount(const std::string& path, const PlyElement* face, std::
     return makeError(path, "the face list's count type '" + t.substr(0, 40) + "' is not supported here (use " + names + ")");
 }
 
-Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long long& nf,
-                std::vector<std::string>* warnings) {
+Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long long& nf) {
     std::ifstream in(path, std::ios::binary);
     std::string s;
     int line = 0;
@@ -532,7 +550,7 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
     ++line;
     std::string format;
     std::vector<PlyElement> els;
-    bool ended = false;
+    bool ended = false, binaryDataMisplaced = false;
     while (std::getline(in, s)) {
         ++line;
         // Header lines are printable text (OpenMesh's header parser never
@@ -541,6 +559,17 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
             if ((c < 0x20 && c != '\t' && c != '\r') || c > 0x7e)
                 return makeError(path, line, "PLY header line holds a byte that is not printable text");
         std::vector<std::string> t = tokens(s);
+        if (!t.empty() && t[0] == "end_header") {
+            ended = true;
+            break;
+        }
+        // OpenMesh finds binary data by the end of the last property or
+        // element line plus "\nend_header\n": anything else in between
+        // shifts it.
+        std::string bare = s;
+        if (!bare.empty() && bare.back() == '\r') bare.pop_back();
+        binaryDataMisplaced = t.empty() || t[0] == "comment" || t[0] == "obj_info" ||
+                              (!bare.empty() && (bare.back() == ' ' || bare.back() == '\t'));
         if (t.empty()) continue;
         if (t[0] == "format") {
             if (!format.empty() || !els.empty()) return makeError(path, line, "the format line must come once, before the elements");
@@ -581,9 +610,6 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
                 return makeError(path, line, "bad property line (expected 'property TYPE NAME' or 'property list TYPE TYPE NAME')");
             }
             e.props.push_back(std::move(p));
-        } else if (t[0] == "end_header") {
-            ended = true;
-            break;
         } else if (t[0] != "comment" && t[0] != "obj_info") {
             return makeError(path, line, "unknown PLY header line '" + t[0].substr(0, 40) + "'");
         }
@@ -612,14 +638,35 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
     if (face && face->indexList > 0)
         return makeError(path, "the face element's '" + face->props[0].name.substr(0, 40) +
                                    "' comes before its 'vertex_indices' list (not supported: put the list first)");
-    // OpenMesh reads a face's index list only (UVs from the vertices' s t or
-    // u v): say so for what else a face carries, per-corner UVs included.
-    if (face && warnings)
-        for (size_t k = 0; k < face->props.size(); ++k)
-            if (face->props[k].list && static_cast<int>(k) != face->indexList)
-                warnings->push_back(path + ": the faces' '" + face->props[k].name.substr(0, 40) +
-                                    "' list is not read (per-corner PLY attributes are not supported; "
-                                    "UVs are read from the vertices' s t or u v, or use OBJ)");
+    // OpenMesh skips a list it does not read as one value (ASCII) or one
+    // item (binary), not as its count and items, and then reads every later
+    // record shifted (faces silently wrong); it reads x y z, normals and UVs
+    // as floats only, and finds binary data only right after a property or
+    // element line. Such layouts are refused rather than misread.
+    // (after the size checks, which name a count the file cannot hold first)
+    auto layout = [&]() -> Status {
+        for (const PlyElement& e : els) {
+            if (e.props.empty())
+                return makeError(path, "the '" + e.name.substr(0, 40) + "' element has no properties");
+            for (size_t k = 0; k < e.props.size(); ++k) {
+                const PlyProperty& p = e.props[k];
+                if (p.list && !(&e == face && static_cast<int>(k) == face->indexList))
+                    return makeError(path, "the '" + e.name.substr(0, 40) + "' element's list '" + p.name.substr(0, 40) +
+                                               "' is not supported (OpenMesh misreads the records after it; give UVs "
+                                               "as the vertices' s t or u v, or use OBJ)");
+                static const char* const floats[] = {"x", "y", "z", "nx", "ny", "nz", "s", "t", "u", "v"};
+                if (&e == vert && !p.list && std::find(std::begin(floats), std::end(floats), p.name) != std::end(floats) &&
+                    p.type != "float" && p.type != "float32" && p.type != "double" && p.type != "float64")
+                    return makeError(path, "vertex property '" + p.name + "' has type '" + p.type.substr(0, 40) +
+                                               "' (float or double needed)");
+            }
+        }
+        if (format != "ascii" && binaryDataMisplaced)
+            return makeError(path, "a binary PLY's 'end_header' must directly follow a property or element line "
+                                   "(no comment, blank line or trailing space before it: OpenMesh would read the data "
+                                   "shifted)");
+        return okStatus();
+    };
     if (format == "ascii") {
         // Each record's properties are at least a token and a separator (2
         // bytes; a record without properties its line's end): an element
@@ -634,6 +681,7 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
                                            "' records, more than the file's " + std::to_string(fileSize) +
                                            " bytes can hold");
         }
+        if (Status st = layout(); !st) return st;
         if (Status st = checkAsciiPly(in, path, line, els, nv); !st) return st;
         return supportedFaceCount(path, face, {"uchar", "uint8", "int"});
     }
@@ -645,8 +693,9 @@ Status checkPly(const std::string& path, uint64_t fileSize, long long& nv, long 
         return makeError(path, "header declares " + std::to_string(vert->count) + " vertices and " +
                                    std::to_string(face ? face->count : 0) + " faces, more than the file's " +
                                    std::to_string(fileSize) + " bytes can hold");
+    if (Status st = layout(); !st) return st;
     if (Status st = checkBinaryPly(in, path, fileSize, format == "binary_big_endian", els, nv); !st) return st;
-    return supportedFaceCount(path, face, {"uchar", "uint8"});
+    return supportedFaceCount(path, face, {"uchar", "uint8", "uint16", "int"});
 }
 
 // ASCII OFF, read here in full (OpenMesh's reader takes no comments, no
@@ -684,14 +733,14 @@ Status readOffFile(const std::string& path, ControlMesh& mesh) {
 
 // PLY through OpenMesh (its readers handle the properties, binary and
 // ASCII), after checkPly; the UVs per face corner or per vertex.
-Status readPly(const std::string& path, ControlMesh& mesh, std::vector<std::string>* warnings) {
+Status readPly(const std::string& path, ControlMesh& mesh) {
     VerbatimImporter imp(mesh);
     OpenMesh::IO::Options ropt = OpenMesh::IO::Options::VertexTexCoord | OpenMesh::IO::Options::FaceTexCoord;
     std::error_code ec;
     const uint64_t fileSize = std::filesystem::file_size(path, ec);
     if (ec) return makeError(path, "cannot read file size");
     long long declaredVertices = -1, declaredFaces = -1;
-    if (Status s = checkPly(path, fileSize, declaredVertices, declaredFaces, warnings); !s) return s.error();
+    if (Status s = checkPly(path, fileSize, declaredVertices, declaredFaces); !s) return s.error();
     // OpenMesh prints its complaints on std::cerr and omerr: they are
     // caught, and the first one ends our message instead.
     std::ostringstream said;
@@ -747,7 +796,7 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
     if (lowerExt(path) == ".off") {
         if (Status st = readOffFile(path, out.mesh); !st) return st.error();
         if (!out.mesh.uvs.empty()) out.mesh.faceUVs = out.mesh.faceVerts;  // STOFF: per-vertex UVs
-    } else if (Status st = readPly(path, out.mesh, &out.warnings); !st) {
+    } else if (Status st = readPly(path, out.mesh); !st) {
         return st.error();
     }
     if (out.mesh.faceSizes.empty())

@@ -20,7 +20,7 @@ struct Error {
 // of a well-formed UTF-8 sequence, written as escapes (\n, \t, \xNN), so
 // that a name quoted from the input -- a JSON key or a path holding a
 // newline or a stray 0xff -- cannot break the one-line, readable contract;
-// well-formed UTF-8 (a path named "modèle.obj") passes unchanged.
+// other well-formed UTF-8 (a path named "modèle.obj") passes unchanged.
 inline std::string escapeControls(const std::string& s) {
     std::string out;
     out.reserve(s.size());
@@ -55,7 +55,18 @@ inline std::string escapeControls(const std::string& s) {
             else escape(c);
             ++i;
         } else if (size_t n = sequence(i)) {
-            out.append(s, i, n);
+            // C1 controls (U+0080-U+009F), the line and paragraph separators
+            // and the bidirectional overrides and isolates would still
+            // break or reorder the line: escaped byte by byte.
+            const unsigned char b1 = static_cast<unsigned char>(s[i + 1]);
+            const unsigned char b2 = n > 2 ? static_cast<unsigned char>(s[i + 2]) : 0;
+            const bool hidden = (c == 0xc2 && b1 <= 0x9f) ||
+                                (c == 0xe2 && b1 == 0x80 && b2 >= 0xa8 && b2 <= 0xae) ||
+                                (c == 0xe2 && b1 == 0x81 && b2 >= 0xa6 && b2 <= 0xa9);
+            if (hidden)
+                for (size_t k = 0; k < n; ++k) escape(static_cast<unsigned char>(s[i + k]));
+            else
+                out.append(s, i, n);
             i += n;
         } else {
             escape(c);
