@@ -207,11 +207,12 @@ std::string lowerExt(const std::string& path) {
 //     face element, any other elements anywhere; the face element's index
 //     list named vertex_indices or vertex_index); then every record of
 //     every element, in the header's order, each property in turn: ASCII,
-//     one record a line, each value parses (integer types as integers), a
-//     vertex's values are finite, a list's count is a count and the line
-//     holds exactly its values; binary, a list's count is of an integer
-//     type, not negative, and its values fit in the file; both, a face's
-//     indices are in [0, vertices), and the file ends with the last record
+//     one record a line, each value parses and fits its type, a vertex's
+//     values are finite, the line holds exactly its values; binary, the
+//     index list's count is of an integer type, not negative, and its
+//     indices fit in the file; both, a face's indices are in [0, vertices),
+//     and the file ends with the last record; what OpenMesh would misread
+//     (other lists among them) is refused first (layout(), in checkPly)
 //     (OpenMesh takes "abc" for 0, a count of -1 or 2e9 at its word and
 //     allocates gigabytes, and stops silently at a short face).
 // The first problem, with its line, is the error.
@@ -394,30 +395,24 @@ Status checkAsciiPly(std::istream& in, const std::string& path, int line, const 
                     if (Status st = checkAsciiValue(path, line, w, p.type, isVertex); !st) return st;
                     continue;
                 }
-                const bool index = static_cast<int>(k) == e.indexList;
+                // The one list layout() lets through: the faces' indices.
                 long long n;
                 if (at >= t.size() || !parseInt(t[at], n) || n < 0)
-                    return makeError(path, line, (index ? std::string("face vertex count '")
-                                                        : "'" + p.name.substr(0, 40) + "' list count '") +
-                                                     (at < t.size() ? t[at].substr(0, 40) : "") + "' is not a count");
+                    return makeError(path, line, "face vertex count '" + (at < t.size() ? t[at].substr(0, 40) : "") +
+                                                     "' is not a count");
                 ++at;
                 if (static_cast<long long>(t.size() - at) < n)
-                    return makeError(path, line, (index ? std::string("face") : "'" + p.name.substr(0, 40) + "' list") +
-                                                     " declares " + std::to_string(n) + (index ? " vertices" : " values") +
-                                                     " but lists " + std::to_string(t.size() - at));
+                    return makeError(path, line, "face declares " + std::to_string(n) + " vertices but lists " +
+                                                     std::to_string(t.size() - at));
                 for (long long j = 0; j < n; ++j) {
                     const std::string& w = t[at++];
                     long long v;
-                    if (index) {
-                        if (!parseInt(w, v)) return makeError(path, line, "vertex index '" + w.substr(0, 40) + "' is not an integer");
-                        if (v < 0 || v >= nv)
-                            return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
-                                                             std::to_string(nv) + " vertices)");
-                    } else if (Status st = checkAsciiValue(path, line, w, p.type, false); !st) {
-                        return st;
-                    }
+                    if (!parseInt(w, v)) return makeError(path, line, "vertex index '" + w.substr(0, 40) + "' is not an integer");
+                    if (v < 0 || v >= nv)
+                        return makeError(path, line, "vertex index " + std::to_string(v) + " out of range (" +
+                                                         std::to_string(nv) + " vertices)");
                 }
-                if (index && k + 1 == e.props.size() && at < t.size())
+                if (k + 1 == e.props.size() && at < t.size())
                     return makeError(path, line, "face declares " + std::to_string(n) + " vertices but the line has " +
                                                      std::to_string(t.size() - at) + " more values");
             }
@@ -435,16 +430,17 @@ Status checkAsciiPly(std::istream& in, const std::string& path, int line, const 
 // Every binary record (see above); `in` is at the first data byte.
 Status checkBinaryPly(std::istream& in, const std::string& path, uint64_t fileSize, bool bigEndian,
                       const std::vector<PlyElement>& els, long long nv) {
+    // The one list layout() lets through: the faces' indices.
+    const PlyProperty* indices = nullptr;
     for (const PlyElement& e : els)
-        for (const PlyProperty& p : e.props) {
-            bool isSigned = false;
-            if (p.list && !plyIntegerType(p.countType, isSigned))
-                return makeError(path, "the count type of the list '" + p.name.substr(0, 40) +
-                                           "' must be an integer type (not '" + p.countType.substr(0, 40) + "')");
-            if (static_cast<int>(&p - e.props.data()) == e.indexList && !plyIntegerType(p.type, isSigned))
-                return makeError(path, "the face list's index type must be an integer type (not '" +
-                                           p.type.substr(0, 40) + "')");
-        }
+        if (e.indexList >= 0) indices = &e.props[e.indexList];
+    bool countSigned = false, itemSigned = false;
+    if (indices && !plyIntegerType(indices->countType, countSigned))
+        return makeError(path, "the count type of the list '" + indices->name.substr(0, 40) +
+                                   "' must be an integer type (not '" + indices->countType.substr(0, 40) + "')");
+    if (indices && !plyIntegerType(indices->type, itemSigned))
+        return makeError(path, "the face list's index type must be an integer type (not '" +
+                                   indices->type.substr(0, 40) + "')");
     std::vector<unsigned char> buf(size_t(1) << 16);  // buffered reads: a record is a few bytes
     size_t have = 0, at = 0;
     auto fill = [&](size_t bytes) {
@@ -493,24 +489,14 @@ Status checkBinaryPly(std::istream& in, const std::string& path, uint64_t fileSi
                     if (!skip(p.bytes)) return makeError(path, "truncated: " + rec + " is cut short");
                     continue;
                 }
-                const bool index = static_cast<int>(k) == e.indexList;
-                bool countSigned = false, itemSigned = false;
-                plyIntegerType(p.countType, countSigned);
-                plyIntegerType(p.type, itemSigned);
                 long long n = 0;
                 if (!take(p.countBytes, countSigned, n))
                     return makeError(path, "truncated: " + what + " " + std::to_string(r) + " of " +
                                                std::to_string(e.count) + " is missing");
-                const std::string list = index ? rec : rec + ": '" + p.name.substr(0, 40) + "' list";
-                const std::string items = index ? " vertices" : " values";
-                if (n < 0) return makeError(path, list + " declares " + std::to_string(n) + items);
+                if (n < 0) return makeError(path, rec + " declares " + std::to_string(n) + " vertices");
                 if (static_cast<uint64_t>(n) * p.bytes > fileSize)
-                    return makeError(path, list + " declares " + std::to_string(n) + items + ", more than the file's " +
+                    return makeError(path, rec + " declares " + std::to_string(n) + " vertices, more than the file's " +
                                                std::to_string(fileSize) + " bytes can hold");
-                if (!index) {
-                    if (!skip(static_cast<uint64_t>(n) * p.bytes)) return makeError(path, "truncated: " + rec + " is cut short");
-                    continue;
-                }
                 for (long long j = 0; j < n; ++j) {
                     long long idx = 0;
                     if (!take(p.bytes, itemSigned, idx))
@@ -529,8 +515,8 @@ Status checkBinaryPly(std::istream& in, const std::string& path, uint64_t fileSi
 
 // OpenMesh 9 reads a face list's count only in some types (binary: uchar,
 // uint8, uint16 or int; ASCII: uchar, uint8 or int, as tried here; "could
-// not parse" for the rest): a file that is
-// otherwise well-formed is told which.
+// not parse" for the rest): a file that is otherwise well-formed is told
+// which.
 Status supportedFaceCount(const std::string& path, const PlyElement* face, std::initializer_list<const char*> types) {
     if (!face) return okStatus();
     const std::string& t = face->props[face->indexList].countType;

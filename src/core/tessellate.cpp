@@ -70,9 +70,9 @@ inline float toScale(double s) {
 
 // Tessellator::Impl::writeStreams' loops, one copy per instruction set
 // (simd_dispatch.h): the conversions to float and the interleaving of the
-// records vectorise 4 or 8 points wider than in the baseline copy, so 0.97x
-// the time of a one-shot tessellation (the same bits: conversions round
-// alike in every copy).
+// records vectorise 4 or 8 points wider than in the baseline copy: 0.97x to
+// 1.00x the time of a one-shot tessellation, paired (docs/performance.md;
+// the same bits: conversions round alike in every copy).
 SUBDISP_BATCH_KERNEL void writeBatchStreams(const SurfaceBatch& __restrict b, const double* __restrict u,
                                             const double* __restrict v, int n, int f, glm::dvec3* __restrict P,
                                             glm::vec3* __restrict N, glm::vec4* __restrict T, glm::vec2* __restrict UV,
