@@ -17,6 +17,7 @@ case "$verb" in
     ;;
   test)
     subdisp_setup
+    scripts/ctest_costs.sh seed "$SUBDISP_BUILD" test  # the slowest tests first (see the script)
     cd "$SUBDISP_BUILD"
     ctest --output-on-failure -j"$(nproc)" "$@"
     ;;
@@ -27,6 +28,7 @@ case "$verb" in
     asan_build="${SUBDISP_BUILD:-build-asan}"
     SUBDISP_BUILD="$asan_build" SUBDISP_CMAKE_ENV="env CC=clang CXX=clang++" \
       SUBDISP_CMAKE_ARGS="$SUBDISP_SANITIZE_CMAKE_ARGS" subdisp_setup
+    scripts/ctest_costs.sh seed "$asan_build" sanitize
     cd "$asan_build"
     skip="${SUBDISP_SANITIZE_SKIP-$SUBDISP_SANITIZE_SLOW}"
     # intercept_tls_get_addr=0: LLVM 14's __tls_get_addr interceptor can take a
