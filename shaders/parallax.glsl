@@ -26,12 +26,17 @@ struct ParallaxHit {
     float z;       // height of the hit above the base point
 };
 
+// +1 on the front side of the surface; -1 seen from behind, where the frame's
+// z axis is the reversed normal and the same field lies at -z (surface.frag).
+float g_heightSign = 1.0;
+
 float zAt(vec2 uv, vec2 dx, vec2 dy) {
-    return u_heightScale * (textureGrad(u_heightMap, uv, dx, dy).r - u_heightMid);
+    return g_heightSign * u_heightScale * (textureGrad(u_heightMap, uv, dx, dy).r - u_heightMid);
 }
 
 void heightSlab(out float zTop, out float zBot) {
-    float a = u_heightScale * (u_heightMin - u_heightMid), b = u_heightScale * (u_heightMax - u_heightMid);
+    float sc = g_heightSign * u_heightScale;
+    float a = sc * (u_heightMin - u_heightMid), b = sc * (u_heightMax - u_heightMid);
     zTop = max(a, b);
     zBot = min(a, b);
 }

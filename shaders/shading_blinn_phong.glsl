@@ -19,10 +19,14 @@ struct ShadeInputs {
 
 vec3 blinnPhongLight(ShadeInputs s, vec3 l, vec3 Il) {
     float ndl = dot(s.n, l);
-    vec3 h = normalize(l + s.v);
-    float ndh = max(dot(s.n, h), 0.0);
+    // As the CPU: no half vector when the light is exactly opposite the
+    // viewer (normalize(0) is NaN), and x^0 = 1 for every x (GLSL leaves
+    // pow(0, 0) undefined).
+    vec3 hv = l + s.v;
+    float hl = dot(hv, hv);
+    float ndh = hl > 1e-24 ? max(dot(s.n, hv * inversesqrt(hl)), 0.0) : 0.0;
     vec3 I = u_kd * Il * s.albedo * max(ndl, 0.0) * s.aoDiffuse;
-    if (ndl > 0.0) I += s.ks * Il * pow(ndh, s.exponent);
+    if (ndl > 0.0) I += s.ks * Il * (s.exponent > 0.0 ? pow(ndh, s.exponent) : 1.0);
     return I;
 }
 

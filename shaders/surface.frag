@@ -32,14 +32,20 @@ layout(location = 0) out vec4 o_color;
 layout(location = 1) out float o_coverage;
 
 void main() {
-    vec3 N = normalize(fs_in.normal);
+    vec3 Nf = normalize(fs_in.normal);  // the surface's own (front) normal
     vec3 V = normalize(u_eye - fs_in.position);
-    // Two-sided: open meshes show their inside.
-    if (!gl_FrontFacing) N = -N;
-    vec3 T = fs_in.tangent.xyz - N * dot(N, fs_in.tangent.xyz);
-    T = dot(T, T) > 1e-12 ? normalize(T) : normalize(abs(N.x) < 0.9 ? cross(N, vec3(1, 0, 0)) : cross(N, vec3(0, 1, 0)));
+    vec3 T = fs_in.tangent.xyz - Nf * dot(Nf, fs_in.tangent.xyz);
+    T = dot(T, T) > 1e-12 ? normalize(T) : normalize(abs(Nf.x) < 0.9 ? cross(Nf, vec3(1, 0, 0)) : cross(Nf, vec3(0, 1, 0)));
     float w = fs_in.tangent.w < 0.0 ? -1.0 : 1.0;
-    vec3 B = w * cross(N, T);
+    vec3 B = w * cross(Nf, T);  // the front frame (T, B, Nf)
+    // Two-sided: open meshes show their inside. Seen from behind, the frame
+    // keeps T and B where they lie on the surface and turns its normal
+    // around (a reflection, not a rotation about T): the maps then describe
+    // the same surface from its other side, where a bump is a dent, the
+    // mapped normal is the front one reversed, and the height field is
+    // negated (g_heightSign).
+    float side = gl_FrontFacing ? 1.0 : -1.0;
+    vec3 N = side * Nf;
 
     g_uvDx = dFdx(fs_in.uv);
     g_uvDy = dFdy(fs_in.uv);
@@ -49,6 +55,7 @@ void main() {
     float shadow = 1.0;
 
 #ifdef MODE_PARALLAX
+    g_heightSign = side;
     vec2 dx = g_uvDx, dy = g_uvDy;
     vec2 uvScale = max(fs_in.uvScale, vec2(1e-12));
     vec3 Vt = vec3(dot(V, T), dot(V, B), dot(V, N));
@@ -73,10 +80,13 @@ void main() {
 #endif
 
     if (u_useNormalMap) {
-        // On top of the surface's own normal: re-orthogonalise the frame to n.
-        vec3 Tn = T - n * dot(n, T);
+        // On top of the surface's own normal, on its front side (nf):
+        // re-orthogonalise the frame to it; seen from behind, the mapped
+        // normal is then turned around.
+        vec3 nf = side * n;
+        vec3 Tn = T - nf * dot(nf, T);
         Tn = dot(Tn, Tn) > 1e-12 ? normalize(Tn) : T;
-        n = applyNormalMap(uv, Tn, w * cross(n, Tn), n);
+        n = side * applyNormalMap(uv, Tn, w * cross(nf, Tn), nf);
     }
 
     o_coverage = 1.0;

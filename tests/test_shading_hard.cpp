@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -94,6 +95,68 @@ TEST(ShadingHard, SphereAndEquirectPolesAndExtremes) {
     // The equirect seam (+Z, u = 0|1) from either side.
     EXPECT_NEAR(equirectUV({1e-12, 0, 1}).x, 1.0, 1e-9);
     EXPECT_NEAR(equirectUV({-1e-12, 0, 1}).x, 0.0, 1e-9);
+}
+
+// Infinite components (a reflection of an overflowed normal): the direction
+// they tend to, finite answers; NaN gives a defined answer too.
+TEST(ShadingHard, InfiniteAndNaNDirectionsGiveFiniteLookups) {
+    const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+    struct Case {
+        glm::dvec3 r, limit;  // limit: the finite direction r tends to
+    };
+    for (const Case& c : {Case{{inf, 0, 0}, {1, 0, 0}}, Case{{inf, 3, -2}, {1, 0, 0}}, Case{{inf, inf, 0}, {1, 1, 0}},
+                          Case{{0, -inf, 5}, {0, -1, 0}}, Case{{-inf, inf, -inf}, {-1, 1, -1}}, Case{{1, 2, -inf}, {0, 0, -1}}}) {
+        const glm::dvec2 a = sphereMapUV(c.r), b = equirectUV(c.r), a0 = sphereMapUV(c.limit), b0 = equirectUV(c.limit);
+        const CubeLookup q = cubeFaceLookup(c.r), q0 = cubeFaceLookup(c.limit);
+        ASSERT_TRUE(finite(a) && finite(b) && std::isfinite(q.u) && std::isfinite(q.v))
+            << c.r.x << "," << c.r.y << "," << c.r.z;
+        EXPECT_EQ(a, a0);
+        EXPECT_EQ(b, b0);
+        EXPECT_EQ(q.face, q0.face);
+        EXPECT_EQ(q.u, q0.u);
+        EXPECT_EQ(q.v, q0.v);
+    }
+    for (glm::dvec3 r : {glm::dvec3(nan, 0, 1), glm::dvec3(inf, nan, 0), glm::dvec3(nan, nan, nan)}) {
+        const CubeLookup q = cubeFaceLookup(r);
+        EXPECT_TRUE(finite(sphereMapUV(r)) && finite(equirectUV(r)) && std::isfinite(q.u) && std::isfinite(q.v));
+    }
+}
+
+// Every face's u and v signs against the OpenGL 4.5 specification's cube
+// map table (8.19: the face by the largest |component|, then sc, tc, ma),
+// transcribed here on its own, with v = 1 - t (the faces are stored bottom
+// row first, so that v is up on the side faces).
+TEST(ShadingHard, CubeFacesFollowTheGlTable) {
+    uint64_t state = 12345;
+    auto rnd = [&] {  // uniform in [-1, 1)
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<double>(state >> 11) / 4503599627370496.0 - 1.0;
+    };
+    int seen[6] = {};
+    for (int i = 0; i < 20000; ++i) {
+        const glm::dvec3 r(rnd(), rnd(), rnd());
+        const double ax = std::abs(r.x), ay = std::abs(r.y), az = std::abs(r.z);
+        if (std::abs(ax - ay) < 1e-9 || std::abs(ay - az) < 1e-9 || std::abs(ax - az) < 1e-9) continue;  // edges: either face
+        int face;
+        double sc, tc, ma;
+        if (ax > ay && ax > az) {
+            face = r.x > 0 ? CubePosX : CubeNegX, ma = ax;
+            sc = r.x > 0 ? -r.z : r.z, tc = -r.y;
+        } else if (ay > az) {
+            face = r.y > 0 ? CubePosY : CubeNegY, ma = ay;
+            sc = r.x, tc = r.y > 0 ? r.z : -r.z;
+        } else {
+            face = r.z > 0 ? CubePosZ : CubeNegZ, ma = az;
+            sc = r.z > 0 ? r.x : -r.x, tc = -r.y;
+        }
+        const double s = (sc / ma + 1) / 2, t = (tc / ma + 1) / 2;
+        const CubeLookup c = cubeFaceLookup(r);
+        ASSERT_EQ(c.face, face) << r.x << "," << r.y << "," << r.z;
+        EXPECT_NEAR(c.u, s, 1e-12) << "face " << face;
+        EXPECT_NEAR(c.v, 1 - t, 1e-12) << "face " << face;
+        ++seen[face];
+    }
+    for (int f = 0; f < 6; ++f) EXPECT_GT(seen[f], 2000) << "face " << f;
 }
 
 TEST(ShadingHard, NormalMapZeroAndExtremeStrength) {

@@ -26,6 +26,24 @@ struct CubeLookup {
     double u = 0.5, v = 0.5;  // in [0, 1] on that face's image
 };
 
+// r divided by its largest |component| (a power of two near it, so the
+// direction is unchanged bit for bit in its ratios): |r| of 1e300 or 1e-310
+// would overflow or underflow in glm::length. Zero stays zero; infinite
+// components become +-1 and the finite ones 0 (the direction they tend to);
+// NaN stays NaN (each lookup gives it a defined value of its own).
+inline glm::dvec3 rescaled(glm::dvec3 r) {
+    double m = std::max({std::abs(r.x), std::abs(r.y), std::abs(r.z)});
+    const bool anyNaN = std::isnan(r.x) || std::isnan(r.y) || std::isnan(r.z);
+    if (!anyNaN && std::isinf(m)) {
+        auto unit = [](double c) { return std::isinf(c) ? std::copysign(1.0, c) : 0.0; };
+        return {unit(r.x), unit(r.y), unit(r.z)};
+    }
+    if (!(m > 0) || !std::isfinite(m)) return r;
+    int e;
+    std::frexp(m, &e);
+    return {std::ldexp(r.x, -e), std::ldexp(r.y, -e), std::ldexp(r.z, -e)};
+}
+
 // The lecture's rule: the face is the axis of the largest |component|; u, v
 // are the other two components divided by it, remapped from [-1,1] to
 // [0,1]. E.g. r = (0.6, 0.3, 0.8): +Z, u = (0.6/0.8 + 1)/2 = 0.875,
@@ -43,6 +61,8 @@ struct CubeLookup {
 // Y over Z. Both faces meet there, so the (u, v) on either face names the
 // same point of the cube (cubeFaceDirection inverts); a GPU may pick either.
 inline CubeLookup cubeFaceLookup(glm::dvec3 r) {
+    r = rescaled(r);  // (infinite components: inf / inf would be NaN)
+    if (std::isnan(r.x) || std::isnan(r.y) || std::isnan(r.z)) return {};  // the centre of +Z, as zero
     double ax = std::abs(r.x), ay = std::abs(r.y), az = std::abs(r.z);
     CubeLookup c;
     double sc = 0, tc = 0, ma = 0;
@@ -81,17 +101,6 @@ inline glm::dvec3 cubeFaceDirection(int face, double u, double v) {
         case CubePosZ: return {a, b, 1};
         default: return {-a, b, -1};
     }
-}
-
-// r divided by its largest |component| (a power of two near it, so the
-// direction is unchanged bit for bit in its ratios): |r| of 1e300 or 1e-310
-// would overflow or underflow in glm::length. Zero stays zero.
-inline glm::dvec3 rescaled(glm::dvec3 r) {
-    double m = std::max({std::abs(r.x), std::abs(r.y), std::abs(r.z)});
-    if (!(m > 0) || !std::isfinite(m)) return r;
-    int e;
-    std::frexp(m, &e);
-    return {std::ldexp(r.x, -e), std::ldexp(r.y, -e), std::ldexp(r.z, -e)};
 }
 
 // Sphere map in polar coordinates (the mirror-ball picture): a direction at

@@ -106,9 +106,15 @@ TEST(Parallax, MidlevelFieldGivesTheImageWithoutParallax) {
 
 TEST(Parallax, ConstantFieldEqualsTheDisplacedPlane) {
     ASSERT_TRUE(context());
-    Fixture f;
-    const double scale = 0.25, mid = 0.5;
+    for (bool behind : {false, true})  // from behind: the same plane, seen from its other side
     for (double value : {0.9, 0.1}) {  // above and below the base surface
+        Fixture f;
+        if (behind) {
+            f.cam = test::lookAt({0.9, 0.6, -2.6}, {0, 0, 0}, 40, kSize, kSize);
+            f.lights.direction = {-0.3, 0.5, -0.8};
+        }
+        SCOPED_TRACE(behind ? "seen from behind" : "seen from the front");
+        const double scale = 0.25, mid = 0.5;
         double z = scale * (value - mid);
         HeightTexture h = constantHeight(value, scale, mid);
         // Truth: the quad moved by z along its normal (same UVs).
@@ -216,14 +222,19 @@ TEST(Parallax, ShadowsDarkenBehindARidge) {
     off.parallaxShadows = false;
     OffscreenImages a = render(f, test::quadMesh(4, 0.8), on, &h.value());
     OffscreenImages b = render(f, test::quadMesh(4, 0.8), off, &h.value());
-    double darker = 0, brighter = 0;
+    double darker = 0, brighter = 0, darkerLit = 0;  // darkerLit: on the light's side of the ridge
     for (size_t i = 0; i < a.color.texels.size(); i += 4) {
         double da = a.color.texels[i] - b.color.texels[i];
         if (da < 0) darker -= da;
         else brighter += da;
+        // (the camera looks down -Z with +X to the right: the ridge, x = 0,
+        // is the middle column; the light is toward -X, on the left)
+        if (da < 0 && static_cast<int>((i / 4) % kSize) < kSize / 2 - 2) darkerLit -= da;
     }
     EXPECT_GT(darker, 1.0);
     EXPECT_LT(brighter, 1e-3);
+    // The shadow falls away from the light, behind the ridge, not before it.
+    EXPECT_LT(darkerLit, 0.02 * darker) << darkerLit << " of " << darker;
 }
 
 TEST(Parallax, NeedsAHeightMap) {

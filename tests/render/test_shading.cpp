@@ -253,6 +253,66 @@ TEST(NormalMap, ShadedWithTheDecodedNormalMatchesCpu) {
     checkQuad(q, RenderMode::NormalMap, 2.0);
 }
 
+// The highlight needs the light above the surface: here n.l < 0 while n.h
+// > 0 (a light just below the horizon, the viewer head-on), so only the
+// ambient term is left. And an exponent of 0 is x^0 = 1 everywhere the light
+// is above (GLSL leaves pow(0, 0) undefined; the shader does not use it).
+TEST(Shading, NoHighlightFromBelowTheHorizonAndExponentZero) {
+    QuadScene below = litScene();
+    below.params.ks = 1.0f;
+    below.lights.direction = {0.9, 0.0, -0.1};
+    checkQuad(below, RenderMode::Displaced, 2.0);
+    QuadScene flat = litScene();
+    flat.useMaps = false;
+    flat.params.shininess = 0;
+    flat.params.ks = 0.3f;
+    flat.lights.direction = {0.2, -0.3, 0.9};
+    checkQuad(flat, RenderMode::Displaced, 2.0);
+}
+
+// The normal map's frame, seen from either side and with either handedness,
+// through the normals debug view at the centre of the quad (T = dS/ds, B =
+// dS/dt, N = +Z): a mirrored frame (s running along -X: T = -X, w = -1)
+// turns the map's x; seen from behind, the mapped normal is the front one
+// reversed (the maps describe one surface, where a bump is a dent from the
+// other side), not the front one turned about T.
+TEST(NormalMap, BackFacesAndMirroredFramesShowTheOrientedNormal) {
+    ASSERT_TRUE(context());
+    const glm::dvec3 nt = glm::normalize(glm::dvec3(0.35, -0.25, 0.9));  // tangent space
+    const glm::dvec3 c = glm::dvec3(encodeNormal8(nt)) / 255.0;
+    const glm::dvec3 decoded = decodeNormal(c, true);
+    for (bool mirrored : {false, true})
+        for (bool behind : {false, true}) {
+            TessMesh tm = test::quadMesh();
+            if (mirrored)
+                for (size_t i = 0; i < tm.P.size(); ++i) {
+                    tm.UV[i].x = 1.0f - tm.UV[i].x;
+                    tm.T[i] = {-1, 0, 0, -1};
+                }
+            auto mesh = GpuMesh::upload(tm);
+            ASSERT_TRUE(mesh.ok());
+            QuadScene q = litScene();
+            q.normalTexel = c;
+            Material mat = makeMaterial(q);
+            DrawInputs in;
+            in.mesh = &mesh.value();
+            in.material = &mat;
+            in.camera = test::lookAt({0, 0, behind ? -3.0 : 3.0}, {0, 0, 0}, 40, 64, 64);
+            RenderSettings s;
+            s.mode = RenderMode::NormalMap;
+            s.debug = DebugView::Normals;
+            OffscreenOptions o;
+            o.width = o.height = 64;
+            auto r = renderOffscreen(renderer(), in, s, o);
+            ASSERT_TRUE(r.ok()) << r.error().message;
+            glm::dvec3 front = mirrored ? glm::dvec3(-decoded.x, decoded.y, decoded.z) : decoded;
+            glm::dvec3 want = (behind ? -front : front) * 0.5 + 0.5;
+            for (int k = 0; k < 3; ++k)
+                EXPECT_NEAR(test::pixel(r->color, 32, 32, k), want[k], 2e-3)
+                    << (mirrored ? "mirrored" : "right-handed") << (behind ? ", behind" : ", in front") << ", channel " << k;
+        }
+}
+
 TEST(Textures, SrgbDecodeOnUploadAndDataMapsUntouched) {
     ASSERT_TRUE(context());
     // A linear data map keeps 8-bit values exactly; an sRGB map is decoded.
