@@ -52,6 +52,19 @@ void main() {
     ivec3 patchParam = inpt[0].v.patchParam;
     vec3 P = vec3(0), Du = vec3(0), Dv = vec3(0), n = vec3(0), nu = vec3(0), nv = vec3(0);
     OsdEvalPatchBezier(patchParam, UV, cv, P, Du, Dv, n, nu, nv);
+    // OpenSubdiv 3.5's OsdEvalPatchBezier scales the second derivatives by
+    // the patch's face level L where the chain rule needs L^2 (its first
+    // derivatives are L times the patch's own), so on a patch of level L > 1
+    // its normal derivatives are 1/L of the true ones. That is in its
+    // regular branch, recognised here by its own test; where the normal
+    // degenerates, its n_u is a ratio in which the factor cancels.
+    {
+        float L = float(OsdGetPatchFaceLevel(patchParam));
+        if (length(cross(Du, Dv)) > (length(Du) + length(Dv)) * 0.00001) {
+            nu *= L;
+            nv *= L;
+        }
+    }
 
     // UV and its derivatives, in the parameter OpenSubdiv's derivatives use
     // (the patch's local one times its face level).

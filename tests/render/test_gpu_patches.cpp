@@ -5,7 +5,10 @@
 #include "render_test_support.h"
 #include "../test_support.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <glm/trigonometric.hpp>
 
 #include "core/pipeline.h"
 #include "core/scene.h"
@@ -289,6 +292,82 @@ TEST(GpuPatches, DisplacedWithoutAHeightMapIsTheLimitSurface) {
     }
     EXPECT_EQ(sameAsFlat, none.texels.size());
     EXPECT_LT(sameAsDisplaced, none.texels.size() * 9 / 10);
+}
+
+// The displaced normal's curvature term s (h - m) n_u on patches of face
+// level > 1 (every patch of the cube cage after isolation: each of its faces
+// touches an extraordinary vertex): OpenSubdiv 3.5's OsdEvalPatchBezier
+// scales its second derivatives by the level, not its square, so its n_u is
+// 1/level of the true one (patch.tese corrects it). A smooth field with a
+// large offset against the cage's curvature: the GPU's normals, through the
+// normals view, against the CPU path's analytic ones on a dense
+// tessellation of the same surface.
+TEST(GpuPatches, DisplacedNormalsMatchTheCpuPathOnRefinedPatches) {
+    ASSERT_TRUE(context());
+    Fixture& f = fixture();  // material and lights
+    auto sd = test::makeSubdivision(test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_cube.obj"));
+    ASSERT_TRUE(sd);
+    GpuPatches g = makePatches(*sd);
+    ASSERT_TRUE(g.hasUVs());
+    constexpr int kMap = 256;
+    std::vector<float> v(kMap * kMap);
+    for (int y = 0; y < kMap; ++y)
+        for (int x = 0; x < kMap; ++x)
+            v[static_cast<size_t>(y) * kMap + x] =
+                static_cast<float>(0.5 + 0.5 * std::sin(2 * M_PI * 2 * (x + 0.5) / kMap) * std::cos(2 * M_PI * 1.5 * (y + 0.5) / kMap));
+    const HeightMap map = HeightMap::fromValues(kMap, kMap, std::move(v));
+    const double scale = 0.3, mid = 0.5;
+    auto ht = HeightTexture::create(map, scale, mid);
+    ASSERT_TRUE(ht.ok()) << ht.error().message;
+    Camera cam = Camera::frame(bounds(sd->mesh()), 40.0, 240, 240);
+    TessMesh tm = tessellate(*sd, uniformRates(*sd, 48), Displacement{&map, scale, mid});
+    auto cpuMesh = GpuMesh::upload(tm);
+    ASSERT_TRUE(cpuMesh.ok());
+    auto normals = [&](const GpuMesh* mesh, const GpuPatches* patches, Image& cover) {
+        DrawInputs in;
+        in.mesh = mesh;
+        in.patches = patches;
+        in.material = &f.assets.material;
+        in.height = &ht.value();
+        in.camera = cam;
+        RenderSettings s;  // Displaced
+        s.debug = DebugView::Normals;
+        s.tessEdgePx = 1.0f;
+        OffscreenOptions o;
+        o.width = cam.width;
+        o.height = cam.height;
+        o.samples = 1;
+        o.coverage = true;
+        auto r = renderOffscreen(renderer(), in, s, o);
+        EXPECT_TRUE(r.ok()) << r.error().message;
+        if (!r.ok()) return Image{};
+        cover = r->coverage;
+        return r->color;
+    };
+    Image cpuCover, gpuCover;
+    const Image cpu = normals(&cpuMesh.value(), nullptr, cpuCover), gpu = normals(nullptr, &g, gpuCover);
+    ASSERT_FALSE(cpu.empty() || gpu.empty());
+    std::vector<double> deg;  // angle between the two normals, per pixel
+    for (int y = 1; y + 1 < cam.height; ++y)
+        for (int x = 1; x + 1 < cam.width; ++x) {
+            bool inside = true;  // away from the outline
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    inside = inside && cpuCover.at(x + dx, y + dy, 0) > 0.999f && gpuCover.at(x + dx, y + dy, 0) > 0.999f;
+            if (!inside) continue;
+            glm::dvec3 a, b;
+            for (int c = 0; c < 3; ++c) a[c] = 2.0 * cpu.at(x, y, c) - 1.0, b[c] = 2.0 * gpu.at(x, y, c) - 1.0;
+            deg.push_back(glm::degrees(std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0))));
+        }
+    ASSERT_GT(deg.size(), 5000u);
+    // The median: the UV seams, where each side's patches take their own
+    // heights and the CPU path the primary side's, differ by tens of degrees
+    // on a few percent of the pixels either way. Measured here: 0.59 degrees
+    // with OpenSubdiv's n_u, 0.063 with the correction.
+    std::nth_element(deg.begin(), deg.begin() + deg.size() / 2, deg.end());
+    const double median = deg[deg.size() / 2];
+    EXPECT_LT(median, 0.2) << "median angle between the GPU's and the CPU's displaced normals (degrees)";
+    ::testing::Test::RecordProperty("median_deg", std::to_string(median));
 }
 
 TEST(GpuPatches, ErrorsAreMessagesNotCrashes) {
