@@ -370,6 +370,45 @@ TEST(GpuPatches, DisplacedNormalsMatchTheCpuPathOnRefinedPatches) {
     ::testing::Test::RecordProperty("median_deg", std::to_string(median));
 }
 
+// The tangent frame's handedness: a cage whose UVs run mirrored (s along
+// -u: every frame left-handed, w = -1) shows the same tangents view (t/2 +
+// 1/2, halved where w < 0) from the GPU's patches as from the CPU path, and
+// that view is the halved one.
+TEST(GpuPatches, MirroredUVsGiveLeftHandedFramesAsTheCpuPath) {
+    ASSERT_TRUE(context());
+    fixture();  // material and lights
+    ControlMesh cage = test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_cube.obj");
+    ASSERT_TRUE(cage.hasUVs());
+    for (glm::dvec2& uv : cage.uvs) uv.x = 1.0 - uv.x;
+    auto sd = test::makeSubdivision(cage);
+    ASSERT_TRUE(sd);
+    GpuPatches g = makePatches(*sd);
+    Camera cam = Camera::frame(bounds(sd->mesh()), 40.0, 160, 160);
+    TessMesh tm = tessellate(*sd, uniformRates(*sd, 32), Displacement{});
+    size_t left = 0;
+    for (const glm::vec4& t : tm.T) left += t.w < 0;
+    ASSERT_EQ(left, tm.T.size()) << "the mirrored cage's frames are all left-handed on the CPU";
+    auto m = GpuMesh::upload(tm);
+    ASSERT_TRUE(m.ok());
+    Drawn cpu = draw(&m.value(), nullptr, RenderMode::Flat, cam, 1.0f, DebugView::Tangents);
+    Drawn gpu = draw(nullptr, &g, RenderMode::Flat, cam, 1.0f, DebugView::Tangents);
+    int64_t both = 0, close = 0;
+    double brightest = 0;
+    for (size_t i = 0; i < cpu.mask.v.size(); ++i) {
+        if (!cpu.mask.v[i] || !gpu.mask.v[i]) continue;
+        ++both;
+        float worst = 0;
+        for (int c = 0; c < 3; ++c) {
+            worst = std::max(worst, std::abs(cpu.color.texels[4 * i + c] - gpu.color.texels[4 * i + c]));
+            brightest = std::max(brightest, static_cast<double>(gpu.color.texels[4 * i + c]));
+        }
+        close += worst < 0.05f;
+    }
+    ASSERT_GT(both, 3000);
+    EXPECT_GT(close * 100, both * 95) << close << " of " << both << " pixels within 0.05";
+    EXPECT_LE(brightest, 0.5 + 1e-6) << "every frame is left-handed: the view is halved everywhere";
+}
+
 TEST(GpuPatches, ErrorsAreMessagesNotCrashes) {
     ASSERT_TRUE(context());
     Fixture& f = fixture();
