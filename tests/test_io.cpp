@@ -1,13 +1,19 @@
 // OBJ / PLY / OFF reading: syntax variants, tags, and rejection of bad input.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <glm/geometric.hpp>
 
 #include "core/io_mesh.h"
+#include "core/io_write.h"
 #include "core/pipeline.h"
 #include "core/scene.h"
 
@@ -539,4 +545,43 @@ TEST(SceneFile, InsideOutClosedMeshIsSaid) {
     ASSERT_TRUE(ps.ok());
     ASSERT_EQ(ps->warnings.size(), 1u);
     EXPECT_NE(ps->warnings[0].find("inside_out_cube.obj: the closed mesh is inside out"), std::string::npos) << ps->warnings[0];
+}
+
+// A write that fails part way (here: beyond the file-size limit, EFBIG, as a
+// full disk fails) leaves the older complete file as it was and no partial
+// file beside it; a complete write replaces the file.
+TEST(Output, AFailedWriteLeavesTheOldFileAndNoPartialFile) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("subdisp_test_write_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string path = (dir / "out.ply").string();
+    ASSERT_TRUE(writeFile(path, std::string("old and complete")).ok());
+    const std::string big(1 << 20, 'x');
+    rlimit saved{};
+    ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &saved), 0);
+    rlimit small = saved;
+    small.rlim_cur = 64 * 1024;
+    auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);  // (the write then fails with EFBIG instead)
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+    Status s = writeFile(path, big);
+    setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, oldHandler);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("out.ply: write failed"), std::string::npos) << s.error().message;
+    std::ifstream in(path, std::ios::binary);
+    std::string back((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(back == "old and complete") << "the old file now has " << back.size() << " bytes";
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file() ? 1 : 0;
+    EXPECT_EQ(files, 1) << "a partial file was left in " << dir;
+    ASSERT_TRUE(writeFile(path, big).ok());
+    EXPECT_EQ(fs::file_size(path), big.size());
+    // Through a symbolic link: its target is written, the link stays.
+    const fs::path link = dir / "link.ply";
+    fs::create_symlink(path, link);
+    ASSERT_TRUE(writeFile(link.string(), std::string("via the link")).ok());
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(fs::file_size(path), 12u);
+    fs::remove_all(dir);
 }

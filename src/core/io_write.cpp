@@ -1,11 +1,15 @@
 #include "core/io_write.h"
 
+#include <atomic>
 #include <bit>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <string>
+
+#include <unistd.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -14,12 +18,53 @@
 
 namespace subdisp {
 
-Status writeFile(const std::string& path, const char* data, size_t size) {
-    std::ofstream out(path, std::ios::binary);
+namespace {
+
+// Writes straight into `target` (which the messages call `path`).
+Status writeDirect(const std::string& path, const std::string& target, const char* data, size_t size) {
+    std::ofstream out(target, std::ios::binary);
     if (!out) return makeError(path, "cannot create file (" + std::string(std::strerror(errno)) + ")");
     out.write(data, static_cast<std::streamsize>(size));
     out.close();
     if (!out) return makeError(path, "write failed (disk full?)");
+    return okStatus();
+}
+
+}  // namespace
+
+Status writeFile(const std::string& path, const char* data, size_t size) {
+    // Into a temporary file beside the destination, renamed over it once
+    // complete: a write that fails (a full disk) leaves neither a truncated
+    // file nor the loss of an older complete one. Through a symbolic link
+    // to its target; special files (/dev/stdout, a FIFO, /dev/full), and
+    // directories where no file can be created beside the destination, are
+    // written directly.
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path target = path;
+    if (fs::is_symlink(fs::symlink_status(target, ec))) target = fs::weakly_canonical(target, ec);
+    if (ec) return writeDirect(path, path, data, size);
+    const fs::file_status st = fs::status(target, ec);
+    if (fs::exists(st) && !fs::is_regular_file(st)) return writeDirect(path, target.string(), data, size);
+    static std::atomic<unsigned> serial{0};
+    fs::path tmp = target;
+    tmp += ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        if (!out) return writeDirect(path, target.string(), data, size);  // (e.g. a directory without write permission)
+        out.write(data, static_cast<std::streamsize>(size));
+        out.close();
+        if (!out) {
+            fs::remove(tmp, ec);
+            return makeError(path, "write failed (disk full?)");
+        }
+    }
+    fs::rename(tmp, target, ec);
+    if (ec) {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        return makeError(path, "cannot replace the file (" + ec.message() + ")");
+    }
     return okStatus();
 }
 

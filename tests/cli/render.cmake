@@ -35,6 +35,8 @@ subdisp_render_error(bad_out_ext "x\\.bmp: unknown picture format \\(use \\.png 
   ${SUBDISP_CLI} render --mesh ${CUBE} --out ${ROUT}/x.bmp)
 subdisp_render_error(bad_depth_ext "d\\.png: depth needs a float format"
   ${SUBDISP_CLI} render --mesh ${CUBE} --out ${ROUT}/x.png --depth ${ROUT}/d.png)
+subdisp_render_error(outputs_same_file "same\\.png: --out and --mask name the same file"
+  ${SUBDISP_CLI} render --mesh ${CUBE} --size 32x32 --out ${ROUT}/same.png --mask ${ROUT}/../render/same.png)
 subdisp_render_error(no_out "^subdisp: .*--out.*required"
   ${SUBDISP_CLI} render --mesh ${CUBE})
 

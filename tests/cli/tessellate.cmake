@@ -30,6 +30,15 @@ subdisp_cli_error(ply_binary_huge_count "binary_huge_vertex_count\\.ply: header 
 subdisp_cli_error(off_binary "binary\\.off:1: binary OFF is not supported" ${SUBDISP_CLI} tessellate --mesh ${BAD}/binary.off)
 subdisp_cli_error(unknown_format "x\\.stl: unknown mesh format .\\.stl. \\(expected \\.obj, \\.ply or \\.off\\)$" ${SUBDISP_CLI} tessellate --mesh ${BAD}/x.stl)
 subdisp_cli_error(wrong_flag "^subdisp: .*--frobnicate" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --frobnicate)
+# Two outputs, or an output and an input, that name one file: refused before
+# any work (the second write replaced the first, and the run said it had
+# written both). The input is a copy, in case the check ever fails.
+subdisp_cli_error(outputs_same_file "same_out\\.ply: --out and --stats name the same file" ${SUBDISP_CLI} tessellate
+                  --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 1 --out ${CMAKE_BINARY_DIR}/same_out.ply
+                  --stats ${CMAKE_BINARY_DIR}/./same_out.ply)
+configure_file(${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj ${CMAKE_BINARY_DIR}/out_is_input.obj COPYONLY)
+subdisp_cli_error(output_is_input "out_is_input\\.obj: --out is the mesh: writing it would replace the input" ${SUBDISP_CLI}
+                  tessellate --mesh ${CMAKE_BINARY_DIR}/out_is_input.obj --uniform 1 --out ${CMAKE_BINARY_DIR}/out_is_input.obj)
 subdisp_cli_error(bad_output_ext "x\\.stl: unknown output format" ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --out ${CMAKE_BINARY_DIR}/x.stl)
 
 add_test(NAME cli.help COMMAND ${EXPECT} 0 "--uniform" -- ${SUBDISP_CLI} tessellate --help)

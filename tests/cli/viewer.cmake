@@ -42,5 +42,10 @@ if(XVFB_EXECUTABLE)
   add_test(NAME view.stats_write_failure
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1 "^subdisp-view: /dev/full: "
                    -- ${VIEW} --scene ${VIEW_SCENE} --size 64x36 --tolerance 8 --frames 1 --stats /dev/full)
+  add_test(NAME view.outputs_same_file
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1
+                   "^subdisp-view: .*shot\\.png: --screenshot and --stats name the same file"
+                   -- ${VIEW} --scene ${VIEW_SCENE} --size 64x36 --tolerance 8 --frames 1
+                   --screenshot ${CMAKE_BINARY_DIR}/shot.png --stats ${CMAKE_BINARY_DIR}/shot.png)
 endif()
 endif()

@@ -114,6 +114,10 @@ int Viewer::setup() {
     auto built = cli::buildScene(args_.scene, args_.camera);
     if (!built) return fail(built.error().message);
     scene_ = built.value();
+    if (Status s = cli::distinctPaths({{"--screenshot", args_.screenshot}, {"--stats", args_.stats}},
+                                      cli::sceneInputs(scene_));
+        !s)
+        return fail(s.error().message);
     std::string where = scene_.path.empty() ? "subdisp-view" : scene_.path;
     if (!args_.mode.empty() || !scene_.mode.empty())
         if (!parseRenderMode(args_.mode.empty() ? scene_.mode : args_.mode, st_.mode))

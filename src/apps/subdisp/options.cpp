@@ -60,6 +60,39 @@ CLI::Validator nonEmpty() {
                           "PATH");
 }
 
+namespace {
+std::string resolvedPath(const std::string& p) {
+    std::error_code ec;
+    std::filesystem::path r = std::filesystem::weakly_canonical(p, ec);
+    if (ec) r = std::filesystem::absolute(p, ec).lexically_normal();
+    return r.string();
+}
+}  // namespace
+
+Status distinctPaths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+    std::vector<std::pair<const NamedPath*, std::string>> seen;
+    for (const NamedPath& o : outputs) {
+        if (o.path.empty()) continue;
+        const std::string r = resolvedPath(o.path);
+        for (const auto& [other, resolved] : seen)
+            if (resolved == r)
+                return makeError(o.path, other->name + " and " + o.name +
+                                             " name the same file: give each output a path of its own");
+        for (const NamedPath& in : inputs)
+            if (!in.path.empty() && resolvedPath(in.path) == r)
+                return makeError(o.path, o.name + " is " + in.name + ": writing it would replace the input");
+        seen.emplace_back(&o, r);
+    }
+    return okStatus();
+}
+
+std::vector<NamedPath> sceneInputs(const Scene& scene) {
+    return {{"the scene file", scene.path},           {"the mesh", scene.mesh},
+            {"the height map", scene.height.map},     {"the albedo map", scene.material.albedo},
+            {"the specular map", scene.material.specular}, {"the normal map", scene.material.normal},
+            {"the AO map", scene.material.ao}};
+}
+
 std::string& currentInput() {
     static std::string input;
     return input;
