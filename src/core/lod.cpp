@@ -477,6 +477,14 @@ std::string toleranceWarning(const AdaptiveResult& r, double tolerancePx) {
     return out;
 }
 
+std::string nothingInViewWarning(const AdaptiveResult& r) {
+    const int culled = r.lod.facesCulledFrustum + r.lod.facesCulledBackfacing;
+    if (r.lod.facesVisible > 0 || culled == 0) return {};
+    return "the camera sees none of the surface (" + std::to_string(r.lod.facesCulledFrustum) + " faces off screen, " +
+           std::to_string(r.lod.facesCulledBackfacing) +
+           " facing away): there is nothing to measure, so its errors of 0 px say nothing; check the camera";
+}
+
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx) {
     if (!r.lod.limited()) return {};
     // (Short of the tolerance, or of the contour's tighter one, or of the

@@ -92,6 +92,11 @@ AdaptiveResult tessellateAdaptive(const Subdivision& sd, const Displacement& dis
 // the 1 px tolerance: ..."), empty otherwise.
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx);
 
+// One line where the camera sees none of the surface (every face off screen
+// or facing away): its errors are then 0 px over nothing, which reads as a
+// perfect result. Empty otherwise.
+std::string nothingInViewWarning(const AdaptiveResult& r);
+
 // One line for a verified result whose measured error exceeds the tolerance
 // with no memory limit to explain it, saying which faces and why (the max
 // rate, no convergence, the pass limit); empty otherwise.

@@ -6,6 +6,10 @@ add_test(NAME cli.accuracy_quick
                  ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json ${CMAKE_BINARY_DIR}/cli_accuracy)
 set_tests_properties(cli.accuracy_quick PROPERTIES TIMEOUT 600)
 subdisp_cli_error(accuracy_no_input "accuracy: give --suite FILE or --scene FILE" ${SUBDISP_CLI} accuracy)
+subdisp_cli_error(accuracy_suite_with_camera_flag "--eye cannot be combined with --suite: the suite names its scenes"
+                  ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --eye 0 0 5 --target 0 0 0)
+subdisp_cli_error(accuracy_suite_with_scene "--scene cannot be combined with --suite"
+                  ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --scene ${SUBDISP_MODELS}/cube_plate.json)
 subdisp_cli_error(accuracy_missing_suite "nope\\.json: no such file" ${SUBDISP_CLI} accuracy --suite ${SUBDISP_TEST_DATA}/nope.json)
 
 # The suite file by its types: a wrong type or an unknown key (a misspelt

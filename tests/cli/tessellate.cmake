@@ -157,3 +157,9 @@ subdisp_cli_error(image_module_other_sources
 subdisp_cli_error(image_module_missing
                   "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*nonexistent/libsubdisp_image\\.so.* \\(SUBDISP_IMAGE_MODULE\\)$"
                   /usr/bin/env SUBDISP_IMAGE_MODULE=/nonexistent/libsubdisp_image.so ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --no-measure)
+# A camera that sees none of the surface: its 0 px errors are said to be
+# vacuous (they read as a perfect result, with nothing said).
+add_test(NAME cli.nothing_in_view_warns
+         COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\([0-9]+ faces off screen, 0 facing away\\): there is nothing to measure"
+                 -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --eye 0 0 3
+                 --target 0 0 6 --size 160x90)

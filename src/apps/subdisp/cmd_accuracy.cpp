@@ -208,7 +208,9 @@ Runner addAccuracy(CLI::App& app) {
         "and OpenSubdiv's Far uniform refinement + PrimvarRefiner::Limit. Also the symmetric object-space\n"
         "Hausdorff distance to a dense uniform reference (relative to the bounding-box diagonal), over the\n"
         "whole surface and over the part that lands in the image. Times are medians of --reps runs.");
-    app.add_option("--suite", a->suite, "Suite file: scenes x views (see benchmarks/accuracy_suite.json)");
+    app.add_option("--suite", a->suite,
+                   "Suite file: scenes x views (see benchmarks/accuracy_suite.json); not with --scene, --mesh or "
+                   "the camera flags but --size, which the suite names itself");
     addSceneOptions(app, a->scene);
     addCameraOptions(app, a->camera);
     app.add_option("--out", a->out, "Output directory for results.csv / results.json")->check(nonEmpty())->capture_default_str();
@@ -238,6 +240,14 @@ Runner addAccuracy(CLI::App& app) {
     return [a, &app]() -> int {
         std::vector<SceneSpec> suite;
         if (!a->suite.empty()) {
+            // The suite names its scenes and each view's camera: these flags
+            // were ignored (a view's camera won; --scene lost to the suite's
+            // paths). --size and the scene overrides (--height, --uv-scale,
+            // ...) apply to every scene of the suite.
+            for (const char* flag : {"--scene", "--mesh", "--eye", "--target", "--up", "--fov"})
+                if (app.count(flag))
+                    return fail(std::string(flag) + " cannot be combined with --suite: the suite names its scenes and "
+                                                    "their views' cameras (" + a->suite + ")");
             currentInput() = a->suite;
             auto s = readSuite(a->suite);
             if (!s) return fail(s.error().message);
@@ -370,6 +380,8 @@ Runner addAccuracy(CLI::App& app) {
                     auto t0 = Clock::now();
                     AdaptiveResult res = tessellateAdaptive(sd, disp, C, lo);
                     if (std::string w = memoryLimitWarning(res, tol); !w.empty()) warn(w);
+                    if (tol == a->tolerances.front())
+                        if (std::string w = nothingInViewWarning(res); !w.empty()) warn(spec.name + "/" + vs.name + ": " + w);
                     Row r;
                     r.method = "adaptive";
                     r.param = tol;

@@ -42,7 +42,7 @@ void progress(const std::string& line) {
 void clearProgress() { endProgress(); }
 
 void warnLodResult(const AdaptiveResult& r, double tolerancePx, const std::string& prefix) {
-    for (const std::string& w : {memoryLimitWarning(r, tolerancePx), toleranceWarning(r, tolerancePx)})
+    for (const std::string& w : {nothingInViewWarning(r), memoryLimitWarning(r, tolerancePx), toleranceWarning(r, tolerancePx)})
         if (!w.empty()) warn(prefix + w);
 }
 
