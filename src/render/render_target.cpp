@@ -45,12 +45,27 @@ Result<RenderTarget> RenderTarget::create(int width, int height, int samples) {
     rt.height_ = height;
     rt.samples_ = std::clamp(samples, 1, std::max(1, maxSamples));
     int ms = rt.samples_ > 1 ? rt.samples_ : 0;
+    // Failures name the size and the samples: at sizes the limits allow, the
+    // driver may still not have the memory (1 GB of colour, coverage and
+    // depth at 11586 x 11586 with 4 samples).
+    const std::string what = std::to_string(width) + "x" + std::to_string(height) + " with " +
+                             std::to_string(rt.samples_) + (rt.samples_ == 1 ? " sample" : " samples");
+    auto failed = [&](const std::string& why) {
+        return Error{"cannot make an offscreen image of " + what + " (" + why + "): try a smaller size or fewer samples"};
+    };
     auto c = gl::createRenderbuffer(GL_RGBA16F, width, height, ms);
-    if (!c) return c.error();
+    if (!c) return failed(c.error().message);
+    if (ms) {
+        // The driver gives the smallest count it has of at least the one asked
+        // (llvmpipe: 4 for 2 or 3); the count used is reported, not the one asked.
+        GLint got = 0;
+        glGetNamedRenderbufferParameteriv(c->id(), GL_RENDERBUFFER_SAMPLES, &got);
+        if (got > 1) rt.samples_ = got;
+    }
     auto cov = gl::createRenderbuffer(GL_R16F, width, height, ms);
-    if (!cov) return cov.error();
+    if (!cov) return failed(cov.error().message);
     auto d = gl::createRenderbuffer(GL_DEPTH_COMPONENT32F, width, height, ms);
-    if (!d) return d.error();
+    if (!d) return failed(d.error().message);
     auto fb = gl::createFramebuffer();
     if (!fb) return fb.error();
     GLuint f = fb->id();
@@ -60,14 +75,14 @@ Result<RenderTarget> RenderTarget::create(int width, int height, int samples) {
     const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glNamedFramebufferDrawBuffers(f, 2, bufs);
     GLenum st = glCheckNamedFramebufferStatus(f, GL_DRAW_FRAMEBUFFER);
-    if (st != GL_FRAMEBUFFER_COMPLETE) return Error{"offscreen framebuffer is not complete: " + statusName(st)};
+    if (st != GL_FRAMEBUFFER_COMPLETE) return failed("the framebuffer is not complete: " + statusName(st));
 
     auto ct = texture2D(GL_RGBA32F, width, height);
-    if (!ct) return ct.error();
+    if (!ct) return failed(ct.error().message);
     auto cvt = texture2D(GL_R32F, width, height);
-    if (!cvt) return cvt.error();
+    if (!cvt) return failed(cvt.error().message);
     auto dt = texture2D(GL_DEPTH_COMPONENT32F, width, height);
-    if (!dt) return dt.error();
+    if (!dt) return failed(dt.error().message);
     auto rf = gl::createFramebuffer();
     if (!rf) return rf.error();
     GLuint r = rf->id();
@@ -75,8 +90,8 @@ Result<RenderTarget> RenderTarget::create(int width, int height, int samples) {
     glNamedFramebufferTexture(r, GL_COLOR_ATTACHMENT1, cvt->id(), 0);
     glNamedFramebufferTexture(r, GL_DEPTH_ATTACHMENT, dt->id(), 0);
     st = glCheckNamedFramebufferStatus(r, GL_DRAW_FRAMEBUFFER);
-    if (st != GL_FRAMEBUFFER_COMPLETE) return Error{"resolve framebuffer is not complete: " + statusName(st)};
-    if (Status s = gl::checkErrors("creating the offscreen framebuffers"); !s) return s.error();
+    if (st != GL_FRAMEBUFFER_COMPLETE) return failed("the resolve framebuffer is not complete: " + statusName(st));
+    if (Status s = gl::checkErrors("creating the offscreen framebuffers"); !s) return failed(s.error().message);
     rt.msColor_ = std::move(c.value());
     rt.msCoverage_ = std::move(cov.value());
     rt.msDepth_ = std::move(d.value());

@@ -88,6 +88,34 @@ TEST(RenderTarget, ClearReadbackAndCoverage) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+// The samples a target reports are those the driver allocated, which may be
+// more than asked (the smallest count it has of at least that many:
+// llvmpipe gives 4 for 2 or 3), not the number asked for; a failure names
+// the size and the samples.
+TEST(RenderTarget, ReportsTheSamplesTheDriverGave) {
+    ASSERT_TRUE(context());
+    GLint maxSamples = 1;
+    glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+    for (int asked = 2; asked <= std::min(maxSamples, 8); ++asked) {
+        auto rb = gl::createRenderbuffer(GL_RGBA16F, 8, 4, asked);
+        ASSERT_TRUE(rb.ok());
+        GLint driver = 0;
+        glGetNamedRenderbufferParameteriv(rb->id(), GL_RENDERBUFFER_SAMPLES, &driver);
+        auto rt = RenderTarget::create(8, 4, asked);
+        ASSERT_TRUE(rt.ok()) << rt.error().message;
+        EXPECT_EQ(rt->samples(), driver) << "asked for " << asked;
+        EXPECT_GE(rt->samples(), asked);
+    }
+    auto one = RenderTarget::create(8, 4, 1);
+    ASSERT_TRUE(one.ok());
+    EXPECT_EQ(one->samples(), 1);
+    GLint maxSize = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxSize);
+    auto huge = RenderTarget::create(maxSize + 1, 4, 1);
+    ASSERT_FALSE(huge.ok());
+    gl::takeErrors();
+}
+
 TEST(ShaderSource, IncludesAreResolvedOnceWithLineDirectives) {
     fs::path dir = fs::path(SUBDISP_BINARY_DIR) / "tests" / "shader_src";
     fs::remove_all(dir);

@@ -188,6 +188,12 @@ int Viewer::setup() {
                     "; without a display, render pictures headless with `subdisp render --scene FILE --out "
                     "picture.png`");
     ctx_ = std::move(ctx.value());
+    if (msaa > 1) {  // (the window system gives what it has: llvmpipe at most 4, and 4 for 2 or 3)
+        GLint got = 0;
+        glGetIntegerv(GL_SAMPLES, &got);
+        if (got != msaa)
+            std::fprintf(stderr, "subdisp-view: warning: --msaa %d: the window has %d samples\n", msaa, std::max(1, got));
+    }
     auto r = Renderer::create();
     if (!r) return fail(r.error().message);
     renderer_ = std::move(r.value());

@@ -31,7 +31,8 @@ void clearProgress();
 // The warnings of an adaptive result (lod.h: a limit stopped the refinement;
 // the tolerance is not met and why), each a line with `prefix` before it.
 void warnLodResult(const AdaptiveResult& r, double tolerancePx, const std::string& prefix = {});
-// "--msaa N: this GL driver does at most M samples; ..." where M < N.
+// "--msaa N: this GL driver does at most M samples; ..." where M < N, and
+// "... has no N-sample mode; rendered with M" where it rounded up.
 void warnMsaa(int asked, int used);
 
 }  // namespace subdisp::cli

@@ -50,6 +50,9 @@ void warnMsaa(int asked, int used) {
     if (used < asked)
         warn("--msaa " + std::to_string(asked) + ": this GL driver does at most " + std::to_string(used) +
              " samples; rendered with " + std::to_string(used));
+    else if (used > asked)
+        warn("--msaa " + std::to_string(asked) + ": this GL driver has no " + std::to_string(asked) +
+             "-sample mode; rendered with " + std::to_string(used));
 }
 
 }  // namespace subdisp::cli
