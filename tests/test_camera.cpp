@@ -79,3 +79,37 @@ TEST(Camera, UpVectorOfAnySizeGivesTheSameView) {
     ASSERT_FALSE(zero.ok());
     EXPECT_NE(zero.error().message.find("up vector is zero"), std::string::npos);
 }
+
+// The clip planes enclose the box from the eye; inside a box that one tall
+// texel grew far past the surface (the cage's box +- 1e4), the near plane
+// stays nearer than the cage's box, and never farther than without it.
+TEST(Camera, NearPlaneStaysBeforeTheCageInsideAGrownBox) {
+    Bounds3 cage;
+    cage.extend({-1, -1, -0.3});
+    cage.extend({1, 1, 0.3});
+    auto grown = [&](double off) {
+        Bounds3 b = cage;
+        b.lo -= glm::dvec3(off);
+        b.hi += glm::dvec3(off);
+        return b;
+    };
+    auto cam = Camera::make({0, 0, 3.3}, {0, 0, 0}, {0, 1, 0}, 40, 160, 90);
+    ASSERT_TRUE(cam.ok());
+    for (double off : {0.05, 1.0, 10.0, 1e4}) {
+        const Bounds3 box = grown(off);
+        Camera with = cam.value(), without = cam.value();
+        with.fitClipPlanes(box, &cage);
+        without.fitClipPlanes(box);
+        // The cage's nearest point is 3 units away along the view.
+        EXPECT_LT(with.znear, 3.0) << "offset " << off;
+        EXPECT_GT(with.znear, 0.0);
+        EXPECT_LE(with.znear, without.znear) << "offset " << off;
+        EXPECT_EQ(with.zfar, without.zfar);
+        EXPECT_GT(with.zfar, 3.3 + 0.3 + off) << "offset " << off;  // the far side of the box
+        if (off < 3.0) EXPECT_EQ(with.znear, without.znear) << "eye outside the grown box: as before";
+    }
+    // Without the cage, the spike's box put the near plane beyond it.
+    Camera without = cam.value();
+    without.fitClipPlanes(grown(1e4));
+    EXPECT_GT(without.znear, 3.0);
+}

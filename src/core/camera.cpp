@@ -80,19 +80,33 @@ glm::dmat4 Camera::projection() const {
     return glm::perspective(glm::radians(fovyDeg), static_cast<double>(width) / height, znear, zfar);
 }
 
-void Camera::fitClipPlanes(const Bounds3& box) {
-    glm::dvec3 f = forward();
-    double dmin = 1e300, dmax = -1e300;
-    for (int k = 0; k < 8; ++k) {
-        glm::dvec3 q((k & 1) ? box.hi.x : box.lo.x, (k & 2) ? box.hi.y : box.lo.y, (k & 4) ? box.hi.z : box.lo.z);
-        double z = glm::dot(q - eye, f);
-        dmin = std::min(dmin, z);
-        dmax = std::max(dmax, z);
-    }
+void Camera::fitClipPlanes(const Bounds3& box, const Bounds3* core) {
+    const glm::dvec3 f = forward();
+    auto depths = [&](const Bounds3& b, double& lo, double& hi) {  // of its corners along the view
+        lo = 1e300, hi = -1e300;
+        for (int k = 0; k < 8; ++k) {
+            glm::dvec3 q((k & 1) ? b.hi.x : b.lo.x, (k & 2) ? b.hi.y : b.lo.y, (k & 4) ? b.hi.z : b.lo.z);
+            double z = glm::dot(q - eye, f);
+            lo = std::min(lo, z);
+            hi = std::max(hi, z);
+        }
+    };
+    double dmin, dmax;
+    depths(box, dmin, dmax);
     double diag = std::max(box.diagonal(), 1e-9);
     zfar = std::max(dmax, diag * 1e-3) * 1.05 + diag * 0.05;
-    // Camera inside the box: near plane a small fraction of the box size.
-    znear = dmin > diag * 1e-3 ? dmin * 0.9 : std::max(diag * 1e-4, zfar * 1e-5);
+    if (dmin > diag * 1e-3) {
+        znear = dmin * 0.9;
+        return;
+    }
+    // Camera inside the box: near plane a small fraction of the box size,
+    // and nearer than the undisplaced part where the eye is outside it.
+    znear = std::max(diag * 1e-4, zfar * 1e-5);
+    if (core && !core->empty()) {
+        double cmin, cmax;
+        depths(*core, cmin, cmax);
+        if (cmin > 0) znear = std::min(znear, std::max(cmin * 0.5, zfar * 1e-7));
+    }
 }
 
 double Camera::focalPixels() const { return height / (2.0 * std::tan(glm::radians(fovyDeg) * 0.5)); }

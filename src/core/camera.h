@@ -36,7 +36,12 @@ struct Camera {
     glm::dvec3 forward() const;     // unit view direction
 
     // Sets znear/zfar to enclose `box` (with slack) from the current eye.
-    void fitClipPlanes(const Bounds3& box);
+    // `core`, where given, is the undisplaced part inside it (the control
+    // cage's box, which `box` grows by the largest offset): with the eye
+    // inside `box` but outside `core`, the near plane stays nearer than
+    // `core`, however far one tall texel grows `box` (a 1e4-unit spike put
+    // the near plane of a small fraction of `box` beyond the whole surface).
+    void fitClipPlanes(const Bounds3& box, const Bounds3* core = nullptr);
 
     // Projects p to pixel coordinates. False when p is not in front of the
     // eye (view-space depth <= tiny), in which case px is unspecified.

@@ -118,7 +118,7 @@ Result<Camera> sceneCamera(const PreparedScene& ps) {
         if (s.width <= 0 || s.height_px <= 0) return makeError("camera", "image size is empty");
         cam = Camera::frame(ps.displacedBounds, s.camera.fov, s.width, s.height_px);
     }
-    cam.fitClipPlanes(ps.displacedBounds);
+    cam.fitClipPlanes(ps.displacedBounds, &ps.controlBounds);
     return cam;
 }
 

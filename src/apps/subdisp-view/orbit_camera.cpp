@@ -40,7 +40,7 @@ glm::dvec3 OrbitCamera::eye() const {
     return target_ + distance_ * dir;
 }
 
-Camera OrbitCamera::camera(int width, int height, const Bounds3& clipBox) const {
+Camera OrbitCamera::camera(int width, int height, const Bounds3& clipBox, const Bounds3* core) const {
     Camera c;
     c.eye = eye();
     c.target = target_;
@@ -48,7 +48,7 @@ Camera OrbitCamera::camera(int width, int height, const Bounds3& clipBox) const 
     c.fovyDeg = fovy_;
     c.width = std::max(1, width);
     c.height = std::max(1, height);
-    if (!clipBox.empty()) c.fitClipPlanes(clipBox);
+    if (!clipBox.empty()) c.fitClipPlanes(clipBox, core);
     return c;
 }
 

@@ -26,8 +26,9 @@ public:
     static OrbitCamera fromCamera(const Camera& cam);
 
     // Camera of the given pixel size, clip planes fitted to `clipBox` (when
-    // not empty). Eye, target, up and fov as the parameters say.
-    Camera camera(int width, int height, const Bounds3& clipBox = {}) const;
+    // not empty; `core`: Camera::fitClipPlanes). Eye, target, up and fov as
+    // the parameters say.
+    Camera camera(int width, int height, const Bounds3& clipBox = {}, const Bounds3* core = nullptr) const;
 
     glm::dvec3 eye() const;
     glm::dvec3 target() const { return target_; }

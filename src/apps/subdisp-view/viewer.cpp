@@ -95,7 +95,9 @@ glm::ivec2 Viewer::viewSize(glm::ivec2 fb) const {
     return v;
 }
 
-Camera Viewer::viewCamera(int width, int height) const { return orbit_.camera(width, height, clipBounds()); }
+Camera Viewer::viewCamera(int width, int height) const {
+    return orbit_.camera(width, height, clipBounds(), &ps_->controlBounds);
+}
 
 const Environment* Viewer::environment() const {
     if (!st_.environment) return nullptr;
@@ -381,7 +383,7 @@ void Viewer::frame(bool waitForWorker, bool settle) {
         glm::ivec2 v = viewSize(fb);
         frozen_ = lastRequest_ ? lastRequest_->camera : viewCamera(v.x, v.y);
         Camera c = *frozen_;
-        c.fitClipPlanes(clipBounds());
+        c.fitClipPlanes(clipBounds(), &ps_->controlBounds);
         LineSet f = frustumLines(c, c.znear, c.zfar, glm::vec4(1.0f, 0.85f, 0.2f, 1.0f));
         if (auto g = GpuLines::upload(f.points, f.colors)) frustum_ = std::move(g.value());
         else message(g.error().message, true);

@@ -226,7 +226,7 @@ Runner addSilhouette(CLI::App& app) {
             views.push_back({"grazing", orbit(base.value(), 30.0, 1.0, 8.0)});
             views.push_back({"closeup", orbit(base.value(), -20.0, 0.5)});
         }
-        for (View& v : views) v.camera.fitClipPlanes(ps.displacedBounds);
+        for (View& v : views) v.camera.fitClipPlanes(ps.displacedBounds, &ps.controlBounds);
 
         LodOptions lo = lodOptions(a->lod, ps.scene);
         LodOptions refLo = lo;
