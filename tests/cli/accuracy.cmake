@@ -42,3 +42,9 @@ add_test(NAME cli.accuracy_suite_fov_applies
                  ${SUBDISP_TEST_DATA}/suite/fov_views.json ${CMAKE_BINARY_DIR}/cli_accuracy_fov)
 subdisp_cli_error(accuracy_suite_up_without_eye "suite_up_without_eye\\.json: view 'tilted' needs both 'eye' and 'target' with its 'up'$"
                   ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_up_without_eye.json)
+# A method that --max-vertices leaves no row of is said to be left out (the
+# edge-length rows went with a transient progress line, Far's with nothing).
+add_test(NAME cli.accuracy_left_out_methods_warn
+         COMMAND ${EXPECT} 0 "warning: catmark_cube/view: far_uniform left out: its first level has about 24 vertices"
+                 -- ${SUBDISP_CLI} accuracy --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --quick --size 160x90
+                 --max-vertices 20 --hausdorff-samples 0 --out ${CMAKE_BINARY_DIR}/cli_accuracy_left_out)

@@ -216,7 +216,9 @@ Runner addAccuracy(CLI::App& app) {
     app.add_option("--out", a->out, "Output directory for results.csv / results.json")->check(nonEmpty())->capture_default_str();
     app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
     app.add_option("--reps", a->reps, "Repetitions per timing (median reported)")->check(CLI::Range(1, 100))->capture_default_str();
-    app.add_option("--max-vertices", a->maxVertices, "Stop uniform levels beyond this many vertices")
+    app.add_option("--max-vertices", a->maxVertices,
+                   "Leave out uniform levels, edge-length dicings and Far levels beyond this many vertices (with a "
+                   "warning where a method has none left)")
         ->check(finitePositive(1e12))
         ->capture_default_str();
     app.add_option("--far-max-vertices", a->farMaxVertices,
@@ -228,7 +230,9 @@ Runner addAccuracy(CLI::App& app) {
                    "Vertex budget of the dense uniform reference for the Hausdorff distance")
         ->check(finitePositive(1e12))
         ->capture_default_str();
-    app.add_option("--hausdorff-samples", a->hausdorffSamples, "Random surface samples per Hausdorff direction (0 = skip)")
+    app.add_option("--hausdorff-samples", a->hausdorffSamples, "Random surface samples per Hausdorff direction (0 = skip). The hausdorff columns are -1 "
+                   "where not measured: skipped, or a run at least half as dense as the reference (see "
+                   "--reference-vertices)")
         ->check(CLI::Range(int64_t(0), int64_t(1000000000)))
         ->capture_default_str();
     app.add_option("--tolerances", a->tolerances, "Adaptive tolerances in px")->delimiter(',')->check(finitePositive(1e6));
@@ -301,6 +305,11 @@ Runner addAccuracy(CLI::App& app) {
                 while (L < 10 && static_cast<double>(base.numFaces()) * std::pow(4.0, L + 1) * 1.1 <= a->referenceVertices) ++L;
                 clearProgress();
                 std::printf("subdisp: %s: reference = uniform L%d\n", spec.name.c_str(), L);
+                if (L == 0)
+                    warn(spec.name + ": --reference-vertices " + std::to_string(static_cast<int64_t>(a->referenceVertices)) +
+                         " allows no refinement of the " + std::to_string(base.numFaces()) +
+                         " faces: the reference is the coarsest tessellation, and the hausdorff columns will be -1 "
+                         "for every run at least half as dense");
                 ref = tessellate(base, uniformRates(base, 1 << L), disp);
                 refQuery = std::make_unique<ClosestPointQuery>(ref.P, ref.indices, center);
             }
@@ -428,8 +437,12 @@ Runner addAccuracy(CLI::App& app) {
                         mean /= std::max(1, static_cast<int>(fe.size()));
                         estimate += mean * mean;
                     }
-                    if (estimate > a->maxVertices) {
-                        step("edge-length " + std::to_string(px).substr(0, 4) + " px skipped (> --max-vertices)");
+                    if (estimate > a->maxVertices) {  // (said, not only shown in the progress line)
+                        char msg[200];
+                        std::snprintf(msg, sizeof msg, ": edge-length %g px left out: about %.3g vertices, more than --max-vertices %.3g",
+                                      px, estimate, a->maxVertices);
+                        clearProgress();
+                        warn(spec.name + "/" + vs.name + msg);
                         continue;
                     }
                     Row r;
@@ -445,9 +458,19 @@ Runner addAccuracy(CLI::App& app) {
                     finish(r, m.P, m.indices);
                 }
                 // OpenSubdiv classic: Far uniform refinement + limit.
+                const double farCap = std::min(a->maxVertices, a->farMaxVertices);
+                if (static_cast<double>(base.numFaces()) * 4.0 > farCap) {
+                    clearProgress();
+                    warn(spec.name + "/" + vs.name + ": far_uniform left out: its first level has about " +
+                         std::to_string(base.numFaces() * 4) + " vertices, more than --max-vertices / --far-max-vertices");
+                }
+                if (static_cast<double>(base.numFaces()) > a->maxVertices) {
+                    clearProgress();
+                    warn(spec.name + "/" + vs.name + ": uniform left out: its level 0 has about " +
+                         std::to_string(base.numFaces()) + " vertices, more than --max-vertices");
+                }
                 for (int L = 1; L <= 8; ++L) {
-                    if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > std::min(a->maxVertices, a->farMaxVertices))
-                        break;
+                    if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > farCap) break;
                     step("far L" + std::to_string(L));
                     auto cage = ps->patches(L);
                     if (!cage) return fail(cage.error().message);
