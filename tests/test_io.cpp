@@ -575,8 +575,10 @@ TEST(Output, AFailedWriteLeavesTheOldFileAndNoPartialFile) {
     int files = 0;
     for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file() ? 1 : 0;
     EXPECT_EQ(files, 1) << "a partial file was left in " << dir;
+    fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write);
     ASSERT_TRUE(writeFile(path, big).ok());
     EXPECT_EQ(fs::file_size(path), big.size());
+    EXPECT_EQ(fs::status(path).permissions(), fs::perms::owner_read | fs::perms::owner_write) << "the older file's mode";
     // Through a symbolic link: its target is written, the link stays.
     const fs::path link = dir / "link.ply";
     fs::create_symlink(path, link);

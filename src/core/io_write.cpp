@@ -59,6 +59,8 @@ Status writeFile(const std::string& path, const char* data, size_t size) {
             return makeError(path, "write failed (disk full?)");
         }
     }
+    if (fs::exists(st)) fs::permissions(tmp, st.permissions(), ec);  // (the older file's, not the umask's)
+    ec.clear();
     fs::rename(tmp, target, ec);
     if (ec) {
         std::error_code ignored;

@@ -230,8 +230,9 @@ Runner addAccuracy(CLI::App& app) {
                    "Vertex budget of the dense uniform reference for the Hausdorff distance")
         ->check(finitePositive(1e12))
         ->capture_default_str();
-    app.add_option("--hausdorff-samples", a->hausdorffSamples, "Random surface samples per Hausdorff direction (0 = skip). The hausdorff columns are -1 "
-                   "where not measured: skipped, or a run at least half as dense as the reference (see "
+    app.add_option("--hausdorff-samples", a->hausdorffSamples,
+                   "Random surface samples per Hausdorff direction (0 = skip). The hausdorff columns are -1 where "
+                   "not measured: skipped, or a run more than half as dense as the reference (see "
                    "--reference-vertices)")
         ->check(CLI::Range(int64_t(0), int64_t(1000000000)))
         ->capture_default_str();
