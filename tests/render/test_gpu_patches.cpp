@@ -55,14 +55,15 @@ struct Drawn {
     int64_t primitives = -1;
 };
 
+// height: the fixture's map unless given.
 Drawn draw(const GpuMesh* mesh, const GpuPatches* patches, RenderMode mode, const Camera& cam, float edgePx = 2.0f,
-           DebugView dbg = DebugView::None) {
+           DebugView dbg = DebugView::None, const HeightTexture* height = nullptr) {
     Fixture& f = fixture();
     DrawInputs in;
     in.mesh = mesh;
     in.patches = patches;
     in.material = &f.assets.material;
-    in.height = f.assets.height ? &*f.assets.height : nullptr;
+    in.height = height ? height : f.assets.height ? &*f.assets.height : nullptr;
     in.camera = cam;
     in.lights = Lights::fromScene(f.ps.scene.light);
     RenderSettings s;
@@ -323,29 +324,9 @@ TEST(GpuPatches, DisplacedNormalsMatchTheCpuPathOnRefinedPatches) {
     TessMesh tm = tessellate(*sd, uniformRates(*sd, 48), Displacement{&map, scale, mid});
     auto cpuMesh = GpuMesh::upload(tm);
     ASSERT_TRUE(cpuMesh.ok());
-    auto normals = [&](const GpuMesh* mesh, const GpuPatches* patches, Image& cover) {
-        DrawInputs in;
-        in.mesh = mesh;
-        in.patches = patches;
-        in.material = &f.assets.material;
-        in.height = &ht.value();
-        in.camera = cam;
-        RenderSettings s;  // Displaced
-        s.debug = DebugView::Normals;
-        s.tessEdgePx = 1.0f;
-        OffscreenOptions o;
-        o.width = cam.width;
-        o.height = cam.height;
-        o.samples = 1;
-        o.coverage = true;
-        auto r = renderOffscreen(renderer(), in, s, o);
-        EXPECT_TRUE(r.ok()) << r.error().message;
-        if (!r.ok()) return Image{};
-        cover = r->coverage;
-        return r->color;
-    };
-    Image cpuCover, gpuCover;
-    const Image cpu = normals(&cpuMesh.value(), nullptr, cpuCover), gpu = normals(nullptr, &g, gpuCover);
+    const Drawn cpuView = draw(&cpuMesh.value(), nullptr, RenderMode::Displaced, cam, 1.0f, DebugView::Normals, &ht.value());
+    const Drawn gpuView = draw(nullptr, &g, RenderMode::Displaced, cam, 1.0f, DebugView::Normals, &ht.value());
+    const Image &cpu = cpuView.color, &gpu = gpuView.color;
     ASSERT_FALSE(cpu.empty() || gpu.empty());
     std::vector<double> deg;  // angle between the two normals, per pixel
     for (int y = 1; y + 1 < cam.height; ++y)
@@ -353,7 +334,7 @@ TEST(GpuPatches, DisplacedNormalsMatchTheCpuPathOnRefinedPatches) {
             bool inside = true;  // away from the outline
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx)
-                    inside = inside && cpuCover.at(x + dx, y + dy, 0) > 0.999f && gpuCover.at(x + dx, y + dy, 0) > 0.999f;
+                    inside = inside && cpuView.mask.at(x + dx, y + dy) && gpuView.mask.at(x + dx, y + dy);
             if (!inside) continue;
             glm::dvec3 a, b;
             for (int c = 0; c < 3; ++c) a[c] = 2.0 * cpu.at(x, y, c) - 1.0, b[c] = 2.0 * gpu.at(x, y, c) - 1.0;

@@ -212,6 +212,25 @@ TEST(NormalMap, EncodingRoundTripOnCpu) {
     EXPECT_LT(std::abs(decodeNormal(c, true, 0.5).x), std::abs(decodeNormal(c, true, 1.0).x));
 }
 
+// The shading normal at the centre of a 64 x 64 normals view (n/2 + 1/2) of
+// the mesh in normal-map mode; false (and a failure) when it did not render.
+bool centreNormal(const GpuMesh& mesh, const Material& mat, const Camera& cam, glm::dvec3& out) {
+    DrawInputs in;
+    in.mesh = &mesh;
+    in.material = &mat;
+    in.camera = cam;
+    RenderSettings s;
+    s.mode = RenderMode::NormalMap;
+    s.debug = DebugView::Normals;
+    OffscreenOptions o;
+    o.width = o.height = 64;
+    auto r = renderOffscreen(renderer(), in, s, o);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    if (!r.ok()) return false;
+    for (int k = 0; k < 3; ++k) out[k] = test::pixel(r->color, 32, 32, k);
+    return true;
+}
+
 // The normals debug view shows the shading normal as n/2 + 1/2: on the
 // quad (T = +X, B = +Y, N = +Z) that is the decoded texel itself.
 TEST(NormalMap, RoundTripThroughTheGpu) {
@@ -225,23 +244,14 @@ TEST(NormalMap, RoundTripThroughTheGpu) {
         q.normalTexel = c;
         q.params.normalYUp = yUp;
         Material mat = makeMaterial(q);
-        DrawInputs in;
-        in.mesh = &mesh.value();
-        in.material = &mat;
-        in.camera = q.cam;
-        RenderSettings s;
-        s.mode = RenderMode::NormalMap;
-        s.debug = DebugView::Normals;
-        OffscreenOptions o;
-        o.width = o.height = 64;
-        auto r = renderOffscreen(renderer(), in, s, o);
-        ASSERT_TRUE(r.ok()) << r.error().message;
+        glm::dvec3 got;
+        ASSERT_TRUE(centreNormal(mesh.value(), mat, q.cam, got));
         glm::dvec3 want = decodeNormal(c, yUp) * 0.5 + 0.5;
         for (int c2 = 0; c2 < 3; ++c2) {
-            EXPECT_NEAR(test::pixel(r->color, 32, 32, c2), want[c2], 2e-3) << "yUp " << yUp << " channel " << c2;
+            EXPECT_NEAR(got[c2], want[c2], 2e-3) << "yUp " << yUp << " channel " << c2;
             // and close to the normal that was encoded (green mirrored for -Y)
             double orig = (c2 == 1 && !yUp ? -n[c2] : n[c2]) * 0.5 + 0.5;
-            EXPECT_NEAR(test::pixel(r->color, 32, 32, c2), orig, 2.0 / 255.0);
+            EXPECT_NEAR(got[c2], orig, 2.0 / 255.0);
         }
     }
 }
@@ -294,21 +304,12 @@ TEST(NormalMap, BackFacesAndMirroredFramesShowTheOrientedNormal) {
             QuadScene q = litScene();
             q.normalTexel = c;
             Material mat = makeMaterial(q);
-            DrawInputs in;
-            in.mesh = &mesh.value();
-            in.material = &mat;
-            in.camera = test::lookAt({0, 0, behind ? -3.0 : 3.0}, {0, 0, 0}, 40, 64, 64);
-            RenderSettings s;
-            s.mode = RenderMode::NormalMap;
-            s.debug = DebugView::Normals;
-            OffscreenOptions o;
-            o.width = o.height = 64;
-            auto r = renderOffscreen(renderer(), in, s, o);
-            ASSERT_TRUE(r.ok()) << r.error().message;
+            glm::dvec3 got;
+            ASSERT_TRUE(centreNormal(mesh.value(), mat, test::lookAt({0, 0, behind ? -3.0 : 3.0}, {0, 0, 0}, 40, 64, 64), got));
             glm::dvec3 front = mirrored ? glm::dvec3(-decoded.x, decoded.y, decoded.z) : decoded;
             glm::dvec3 want = (behind ? -front : front) * 0.5 + 0.5;
             for (int k = 0; k < 3; ++k)
-                EXPECT_NEAR(test::pixel(r->color, 32, 32, k), want[k], 2e-3)
+                EXPECT_NEAR(got[k], want[k], 2e-3)
                     << (mirrored ? "mirrored" : "right-handed") << (behind ? ", behind" : ", in front") << ", channel " << k;
         }
 }
