@@ -163,3 +163,13 @@ add_test(NAME cli.nothing_in_view_warns
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\([0-9]+ faces off screen, 0 facing away\\): there is nothing to measure"
                  -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --eye 0 0 3
                  --target 0 0 6 --size 160x90)
+# A degenerate --fov is the flag's fault, not the scene file's.
+subdisp_cli_error(fov_degenerate_flag "^subdisp: --fov 179\\.99 is degenerate \\(use 0\\.001\\.\\.179 degrees\\)$"
+                  ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --fov 179.99)
+# An output that cannot be written is refused before the work (it was found
+# after the tessellation and its measurement).
+subdisp_cli_error(stats_in_missing_directory "s\\.json: --stats: no such directory .*no_such_dir$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 1
+                  --stats ${CMAKE_BINARY_DIR}/no_such_dir/s.json)
+subdisp_cli_error(out_is_a_directory "--out is a directory$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 1 --out ${CMAKE_BINARY_DIR})

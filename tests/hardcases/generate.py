@@ -755,7 +755,7 @@ views = [
     {"name": "view_fov_180", "what": "field of view 180", "eye": [0, 0, 5], "target": [0, 0, 0], "fov": 180,
      "expect": "error", "error": r"(camera: field of view|--fov) 180(\.0+)? is outside \(0, 180\) degrees"},
     {"name": "view_fov_tiny", "what": "field of view 1e-4 degrees", "eye": [0, 0, 5], "target": [0, 0, 0],
-     "fov": 1e-4, "expect": "error", "error": r"camera: field of view 0\.0001\d* is degenerate \(use 0\.001\.\.179 degrees\)"},
+     "fov": 1e-4, "expect": "error", "error": r"(camera: field of view|--fov) 0\.0001\d* is degenerate \(use 0\.001\.\.179 degrees\)"},
 ]
 for v in views:
     v.setdefault("mesh", "pole5")

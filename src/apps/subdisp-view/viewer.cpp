@@ -116,7 +116,7 @@ int Viewer::setup() {
     auto built = cli::buildScene(args_.scene, args_.camera);
     if (!built) return fail(built.error().message);
     scene_ = built.value();
-    if (Status s = cli::distinctPaths({{"--screenshot", args_.screenshot}, {"--stats", args_.stats}},
+    if (Status s = cli::checkOutputs({{"--screenshot", args_.screenshot}, {"--stats", args_.stats}},
                                       cli::sceneInputs(scene_));
         !s)
         return fail(s.error().message);

@@ -48,7 +48,8 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
         ->delimiter(',')
         ->expected(6);
     app.add_option("--frames", a.frames,
-                   "Scripted mode: draw N frames and exit (the last one waits for the tessellation of its camera)")
+                   "Scripted mode: draw N frames and exit (the last one waits for the tessellation of its camera; "
+                   "one more with the same camera settles the panel and is the screenshot's: the stats count N + 1)")
         ->check(CLI::Range(1, 100000));
     app.add_option("--orbit", a.orbit, "Scripted mode: orbit by DEG degrees of yaw per frame")->check(cli::finiteRange(-360, 360));
     app.add_option("--zoom", a.zoom, "Scripted mode: multiply the camera distance by F per frame (> 1 moves away)")
@@ -57,7 +58,8 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
     app.add_flag("--sync", a.sync,
                  "Scripted mode: every frame waits for the tessellation of its camera (to measure each camera "
                  "step; without it the worker skips cameras that are already outdated)");
-    app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel) as PNG")
+    app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel): PNG, or the format its extension names "
+                   "(.jpg, .exr, ...)")
         ->check(cli::nonEmpty());
     app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits")
         ->check(cli::nonEmpty());

@@ -127,7 +127,7 @@ Runner addRender(CLI::App& app) {
         auto built = buildScene(a->scene, a->camera);
         if (!built) return fail(built.error().message);
         Scene scene = built.value();
-        if (Status s = distinctPaths({{"--out", a->out}, {"--depth", a->depth}, {"--mask", a->mask}, {"--stats", a->stats}},
+        if (Status s = checkOutputs({{"--out", a->out}, {"--depth", a->depth}, {"--mask", a->mask}, {"--stats", a->stats}},
                                      sceneInputs(scene));
             !s)
             return fail(s.error().message);

@@ -162,7 +162,8 @@ Runner addSilhouette(CLI::App& app) {
         "  vertices, triangles, tessellate_ms, draw_ms\n\n"
         "Views: a turntable of --views N views around the scene camera's target (same elevation and\n"
         "distance), plus a grazing view (8 degrees above the target's horizon) and a close-up (half the\n"
-        "distance); with camera flags, just that camera (unless --views is given).");
+        "distance); with camera flags, just that camera (with --views N, the camera and N - 1 more of\n"
+        "the turntable).");
     addSceneOptions(app, a->scene);
     addCameraOptions(app, a->camera);
     addLodOptions(app, a->lod);
@@ -217,7 +218,8 @@ Runner addSilhouette(CLI::App& app) {
 
         std::vector<View> views;
         if (explicitCamera) views.push_back({"camera", base.value()});
-        for (int k = 0; k < turntable; ++k) {
+        // (turn000 is the camera itself: with a camera given it is "camera", once)
+        for (int k = explicitCamera ? 1 : 0; k < turntable; ++k) {
             char name[32];
             std::snprintf(name, sizeof name, "turn%03d", static_cast<int>(std::lround(360.0 * k / turntable)));
             views.push_back({name, orbit(base.value(), 360.0 * k / turntable, 1.0)});

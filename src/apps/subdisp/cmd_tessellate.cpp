@@ -47,7 +47,7 @@ Runner addTessellate(CLI::App& app) {
                 if (app.count(flag)) warn(std::string(flag) + " applies to the adaptive rule: ignored with --uniform");
         auto scene = buildScene(a->scene, a->camera);
         if (!scene) return fail(scene.error().message);
-        if (Status s = distinctPaths({{"--out", a->out}, {"--stats", a->stats}}, sceneInputs(scene.value())); !s)
+        if (Status s = checkOutputs({{"--out", a->out}, {"--stats", a->stats}}, sceneInputs(scene.value())); !s)
             return fail(s.error().message);
         auto ps = prepareScene(scene.value());
         if (!ps) return fail(ps.error().message);

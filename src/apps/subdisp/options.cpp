@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+
+#include <unistd.h>
 
 #include "core/parse_number.h"
 
@@ -69,10 +73,31 @@ std::string resolvedPath(const std::string& p) {
 }
 }  // namespace
 
-Status distinctPaths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+namespace {
+// Where the file could be written, as far as can be told before writing it.
+Status writablePath(const NamedPath& o) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path p = o.path;
+    if (fs::is_directory(p, ec)) return makeError(o.path, o.name + " is a directory");
+    fs::path dir = p.parent_path();
+    if (dir.empty()) dir = ".";
+    if (!fs::exists(p, ec)) {
+        if (!fs::is_directory(dir, ec)) return makeError(o.path, o.name + ": no such directory " + dir.string());
+        if (::access(dir.c_str(), W_OK) != 0)
+            return makeError(o.path, o.name + ": cannot create files in " + dir.string() + " (" + std::strerror(errno) + ")");
+    } else if (::access(p.c_str(), W_OK) != 0) {
+        return makeError(o.path, o.name + ": cannot write the file (" + std::string(std::strerror(errno)) + ")");
+    }
+    return okStatus();
+}
+}  // namespace
+
+Status checkOutputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
     std::vector<std::pair<const NamedPath*, std::string>> seen;
     for (const NamedPath& o : outputs) {
         if (o.path.empty()) continue;
+        if (Status s = writablePath(o); !s) return s;
         const std::string r = resolvedPath(o.path);
         for (const auto& [other, resolved] : seen)
             if (resolved == r)
@@ -203,6 +228,8 @@ Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
     if (!(scene.camera.fov > 0.0 && scene.camera.fov < 180.0))
         return Error{std::string(c.fov ? "--fov " : "camera: field of view ") + formatNumber(scene.camera.fov) +
                      " is outside (0, 180) degrees"};
+    if (c.fov && (*c.fov < 1e-3 || *c.fov > 179.0))  // (Camera::make's limits, said of the flag, not the scene file)
+        return Error{"--fov " + formatNumber(*c.fov) + " is degenerate (use 0.001..179 degrees)"};
     if (!c.size.empty()) {
         long long w = 0, h = 0;
         if (!parseSize(c.size, w, h)) return Error{"--size '" + c.size + "' is not WxH (e.g. 1280x720)"};

@@ -58,17 +58,19 @@ CLI::Validator finiteRange(double lo, double hi);  // lo <= x <= hi
 CLI::Validator finitePositive(double hi = 1e30);   // 0 < x <= hi
 CLI::Validator nonEmpty();                        // an output path given as "" (it wrote nothing, silently)
 
-// Each output flag its own file, none of them an input: `--out x.exr --depth
-// x.exr` wrote the picture, then the depth over it, and said it had written
-// the picture. `outputs` and `inputs` are (what to call it, path) pairs;
-// empty paths are skipped. Paths are compared after resolving "..", "." and
-// symbolic links of the parts that exist.
+// The outputs, checked before any work: each output flag its own file, none
+// of them an input (`--out x.exr --depth x.exr` wrote the picture, then the
+// depth over it, and said it had written the picture), and each in an
+// existing directory that can be written, not itself a directory (a bad
+// --stats path was found after minutes of work). `outputs` and `inputs` are
+// (what to call it, path) pairs; empty paths are skipped. Paths are compared
+// after resolving "..", "." and symbolic links of the parts that exist.
 struct NamedPath {
     std::string name, path;
 };
-Status distinctPaths(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs = {});
+Status checkOutputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs = {});
 // The scene's input files (the scene file, the mesh, the height map and the
-// material maps), for distinctPaths.
+// material maps), for checkOutputs.
 std::vector<NamedPath> sceneInputs(const Scene& scene);
 
 // The input the running command reads (the mesh, else the scene or suite
