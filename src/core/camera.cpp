@@ -33,8 +33,8 @@ Result<Camera> Camera::make(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, do
         return makeError("camera", "up (" + vec(up) + ") is parallel to the view direction");
     if (!(fovyDeg > 0.0 && fovyDeg < 180.0))
         return makeError("camera", "field of view " + formatNumber(fovyDeg) + " is outside (0, 180) degrees");
-    if (fovyDeg < 1e-3 || fovyDeg > 179.0)
-        return makeError("camera", "field of view " + formatNumber(fovyDeg) + " is degenerate (use 0.001..179 degrees)");
+    if (!usableFov(fovyDeg))
+        return makeError("camera", "field of view " + formatNumber(fovyDeg) + " is degenerate (" + kFovRangeHint + ")");
     if (width <= 0 || height <= 0)
         return makeError("camera", "image size " + std::to_string(width) + "x" + std::to_string(height) + " is empty");
     if (width > 16384 || height > 16384)

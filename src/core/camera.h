@@ -22,6 +22,13 @@ struct Camera {
     int width = 1280, height = 720;
     double znear = 0.01, zfar = 100.0;  // for rendering; projection ignores them
 
+    // The fields of view make() accepts (0 < fov < 180 is the definition;
+    // nearer the ends the projection degenerates), and the hint its
+    // message gives, for whoever checks a field of view before it.
+    static constexpr double kMinFovDeg = 1e-3, kMaxFovDeg = 179.0;
+    static constexpr const char* kFovRangeHint = "use 0.001..179 degrees";
+    static bool usableFov(double deg) { return deg >= kMinFovDeg && deg <= kMaxFovDeg; }
+
     // Validates: eye != target, up not parallel to the view direction,
     // 0 < fov < 180, width, height > 0. Messages name the offending value.
     static Result<Camera> make(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, double fovyDeg, int width,

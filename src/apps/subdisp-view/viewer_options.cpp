@@ -58,7 +58,8 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
     app.add_flag("--sync", a.sync,
                  "Scripted mode: every frame waits for the tessellation of its camera (to measure each camera "
                  "step; without it the worker skips cameras that are already outdated)");
-    app.add_option("--screenshot", a.screenshot, "Scripted mode: save the last frame (with the panel): PNG, or the format its extension names "
+    app.add_option("--screenshot", a.screenshot,
+                   "Scripted mode: save the last frame (with the panel): PNG, or the format its extension names "
                    "(.jpg, .exr, ...)")
         ->check(cli::nonEmpty());
     app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits")

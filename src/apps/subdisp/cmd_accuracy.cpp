@@ -406,7 +406,12 @@ Runner addAccuracy(CLI::App& app) {
                     r.atCap = res.lod.facesAtMaxRate;
                     finish(r, m.P, m.indices);
                 }
-                // Uniform Bfr rates 2^L.
+                // Uniform Bfr rates 2^L (level 0 over the cap: none at all, said).
+                if (static_cast<double>(base.numFaces()) > a->maxVertices) {
+                    clearProgress();
+                    warn(spec.name + "/" + vs.name + ": uniform left out: its level 0 has about " +
+                         std::to_string(base.numFaces()) + " vertices, more than --max-vertices");
+                }
                 for (int L = 0; L <= 10; ++L) {
                     if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > a->maxVertices) break;
                     step("uniform L" + std::to_string(L));
@@ -464,11 +469,6 @@ Runner addAccuracy(CLI::App& app) {
                     clearProgress();
                     warn(spec.name + "/" + vs.name + ": far_uniform left out: its first level has about " +
                          std::to_string(base.numFaces() * 4) + " vertices, more than --max-vertices / --far-max-vertices");
-                }
-                if (static_cast<double>(base.numFaces()) > a->maxVertices) {
-                    clearProgress();
-                    warn(spec.name + "/" + vs.name + ": uniform left out: its level 0 has about " +
-                         std::to_string(base.numFaces()) + " vertices, more than --max-vertices");
                 }
                 for (int L = 1; L <= 8; ++L) {
                     if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > farCap) break;

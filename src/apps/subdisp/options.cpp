@@ -94,7 +94,9 @@ Status writablePath(const NamedPath& o) {
 }  // namespace
 
 Status checkOutputs(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
-    std::vector<std::pair<const NamedPath*, std::string>> seen;
+    std::vector<std::pair<const NamedPath*, std::string>> seen, in;  // (which, resolved path)
+    for (const NamedPath& i : inputs)
+        if (!i.path.empty()) in.emplace_back(&i, resolvedPath(i.path));
     for (const NamedPath& o : outputs) {
         if (o.path.empty()) continue;
         if (Status s = writablePath(o); !s) return s;
@@ -103,9 +105,8 @@ Status checkOutputs(const std::vector<NamedPath>& outputs, const std::vector<Nam
             if (resolved == r)
                 return makeError(o.path, other->name + " and " + o.name +
                                              " name the same file: give each output a path of its own");
-        for (const NamedPath& in : inputs)
-            if (!in.path.empty() && resolvedPath(in.path) == r)
-                return makeError(o.path, o.name + " is " + in.name + ": writing it would replace the input");
+        for (const auto& [input, resolved] : in)
+            if (resolved == r) return makeError(o.path, o.name + " is " + input->name + ": writing it would replace the input");
         seen.emplace_back(&o, r);
     }
     return okStatus();
@@ -228,8 +229,8 @@ Result<Scene> buildScene(const SceneArgs& s, const CameraArgs& c) {
     if (!(scene.camera.fov > 0.0 && scene.camera.fov < 180.0))
         return Error{std::string(c.fov ? "--fov " : "camera: field of view ") + formatNumber(scene.camera.fov) +
                      " is outside (0, 180) degrees"};
-    if (c.fov && (*c.fov < 1e-3 || *c.fov > 179.0))  // (Camera::make's limits, said of the flag, not the scene file)
-        return Error{"--fov " + formatNumber(*c.fov) + " is degenerate (use 0.001..179 degrees)"};
+    if (c.fov && !Camera::usableFov(*c.fov))  // (Camera::make's limits, said of the flag, not the scene file)
+        return Error{"--fov " + formatNumber(*c.fov) + " is degenerate (" + Camera::kFovRangeHint + ")"};
     if (!c.size.empty()) {
         long long w = 0, h = 0;
         if (!parseSize(c.size, w, h)) return Error{"--size '" + c.size + "' is not WxH (e.g. 1280x720)"};
