@@ -81,6 +81,9 @@ add_test(NAME cli.render_empty_view_warns
 add_test(NAME cli.silhouette_msaa_reported_as_rendered
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_msaa.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}/cube_plate.json
                  ${CMAKE_BINARY_DIR}/cli_out/silhouette_msaa)
+add_test(NAME cli.silhouette_stale_pictures_named
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_stale.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}/cube_plate.json
+                 ${CMAKE_BINARY_DIR}/cli_out/silhouette_stale)
 # A view in which the surface covers no pixel has no silhouette to compare
 # (every method scored an IoU of 1 against the empty reference).
 subdisp_render_error(silhouette_empty_view "view 'camera': the surface covers no pixel of the image, so there is no silhouette to compare"

@@ -8,12 +8,14 @@
 // common mask. Writes report.json, report.csv, one side-by-side PNG per view.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -460,6 +462,27 @@ Runner addSilhouette(CLI::App& app) {
             }
         std::printf("subdisp: wrote %s/report.json, report.csv and %zu side-by-side pictures (%.1f s)\n", a->out.c_str(),
                     views.size(), msSince(t0) / 1000.0);
+        // Pictures of an earlier run into the same directory (other views)
+        // are not this report's: say so rather than delete a user's files.
+        {
+            std::set<std::string> ours;
+            for (const View& v : views) ours.insert("side_by_side_" + v.name + ".png");
+            std::vector<std::string> stale;
+            std::error_code dec;
+            for (fs::directory_iterator it(a->out, dec), end; !dec && it != end; it.increment(dec)) {
+                const std::string name = it->path().filename().string();
+                if (name.rfind("side_by_side_", 0) == 0 && it->path().extension() == ".png" && !ours.count(name))
+                    stale.push_back(name);
+            }
+            std::sort(stale.begin(), stale.end());
+            if (!stale.empty()) {
+                std::string list;
+                for (size_t k = 0; k < stale.size() && k < 4; ++k) list += (k ? ", " : "") + stale[k];
+                if (stale.size() > 4) list += ", ...";
+                warn(a->out + ": " + std::to_string(stale.size()) + " side-by-side picture" + (stale.size() > 1 ? "s" : "") +
+                     " from an earlier run, not in this report (" + list + ")");
+            }
+        }
         return 0;
     };
 }

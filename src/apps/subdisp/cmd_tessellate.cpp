@@ -36,6 +36,9 @@ Runner addTessellate(CLI::App& app) {
     addSceneOptions(app, a->scene);
     addCameraOptions(app, a->camera);
     addLodOptions(app, a->lod);
+    app.get_option("--tolerance")
+        ->description("Maximum screen-space error in pixels between the triangles and the exact displaced surface "
+                      "(default 1); with --uniform, the threshold of the measured triangles_over_tolerance");
     app.add_option("--uniform", a->uniform,
                    "Uniform tessellation instead of adaptive: every edge and inner rate is 2^L")
         ->check(CLI::Range(0, 10));
