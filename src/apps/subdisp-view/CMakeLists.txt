@@ -22,7 +22,6 @@ add_executable(subdisp-view
   viewer.cpp
   viewer_panel.cpp
   viewer_options.cpp
-  ${SUBDISP_SOURCE_DIR}/src/apps/subdisp/options.cpp
 )
-target_link_libraries(subdisp-view PRIVATE subdisp_view_lib subdisp_render PkgConfig::IMGUI glfw
+target_link_libraries(subdisp-view PRIVATE subdisp_view_lib subdisp_cli_options subdisp_render PkgConfig::IMGUI glfw
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} subdisp_warnings)
