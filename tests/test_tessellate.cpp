@@ -434,7 +434,7 @@ TEST(Tessellator, GrowingRatesCompactTheCacheAndMatchFresh) {
         EXPECT_GE(inc.cachedPoints(), a.numVertices() / 2) << "rate " << rate;
         peak = std::max(peak, inc.cachedPoints());
     }
-    // Back to a low rate: the blocks keep their capacity, nothing is lost.
+    // Back to a low rate: nothing is lost (and the cache does not grow).
     TessRates low = uniformRates(*sd, 3);
     const TessMesh& a = inc.run(low);
     TessMesh b = tessellate(*sd, low, Displacement{});

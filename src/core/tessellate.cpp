@@ -133,9 +133,16 @@ struct Pool {
     size_t size() const { return size_; }  // items allocated
     T* at(const Block& b) { return data_ + b.off; }
     const T* at(const Block& b) const { return data_ + b.off; }
-    // Makes b hold n items; its content is kept when it already could.
+    // Makes b hold n items; its content is kept when it already could. A
+    // block placed for under a quarter of what it holds keeps only n (the
+    // rest is abandoned space for compact()), so that the pool follows the
+    // rates down as well as up: a camera that came close to every face in
+    // turn left each face's largest block in the cache.
     void place(Block& b, size_t n) {
-        if (n <= b.cap) return;
+        if (n <= b.cap) {
+            if (4 * n < b.cap) b.cap = static_cast<uint32_t>(n);
+            return;
+        }
         if (used + n > UINT32_MAX) throw std::length_error("tessellation too large: its cache would hold more than 2^32 items");
         b.off = static_cast<uint32_t>(used);
         b.cap = static_cast<uint32_t>(n);
@@ -170,6 +177,15 @@ struct Pool {
                 if (!b.cap) b.off = 0;
         used = live;
         reallocate(live);
+    }
+
+    // Frees the pool; every block given is emptied.
+    void release(std::initializer_list<std::vector<Block>*> lists) {
+        for (std::vector<Block>* v : lists) std::fill(v->begin(), v->end(), Block{});
+        used = 0;
+        std::free(data_);
+        data_ = nullptr;
+        size_ = 0;
     }
 
 private:
@@ -382,6 +398,7 @@ struct Tessellator::Impl {
     // output streams, not cached (and copied there later); the next run()
     // re-evaluates them.
     bool oneShot = false;
+    int lastBatch = -1;  // TessOptions::batch of the runs the cache holds (-1: none yet)
 
     struct Key {
         int32_t face, corner, primary, baseVertex;
@@ -699,11 +716,35 @@ void Tessellator::clearCache() {
     std::fill(I.ownerRate.begin(), I.ownerRate.end(), 0);
     std::fill(I.sideRate.begin(), I.sideRate.end(), 0);
     for (auto& fc : I.faces) fc = {};
+    I.points.release({&I.ownerPts, &I.sidePts, &I.interiorPts});
+    I.facetPool.release({&I.facetBlocks});
 }
 
 const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts, TessStats* stats) {
+    try {
+        return runOnce(rates, opts, stats);
+    } catch (const TessellationTooLarge&) {
+        throw;  // thrown before anything was placed: the cache is as it was
+    } catch (...) {
+        // Anything else (out of memory, a face Bfr cannot evaluate) may come
+        // after blocks were placed anew or counts changed, while the flags
+        // still call the old contents valid: a later run would reuse
+        // garbage. The cache and the half-written mesh are dropped instead.
+        clearCache();
+        mesh_ = {};
+        throw;
+    }
+}
+
+const TessMesh& Tessellator::runOnce(const TessRates& rates, const TessOptions& opts, TessStats* stats) {
     const auto t0 = Clock::now();
     Impl& I = *impl_;
+    // Batch and per-point evaluation agree to rounding, not to the bit: the
+    // cache holds the points of one of them.
+    if (I.lastBatch != static_cast<int>(opts.batch)) {
+        if (I.lastBatch >= 0) clearCache();
+        I.lastBatch = static_cast<int>(opts.batch);
+    }
     const Subdivision& sd = I.sd;
     const Far::TopologyLevel& L = sd.base();
     const int nF = I.nF;
@@ -824,11 +865,15 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         // much again per vertex, and the writers need their buffers.)
         // An incremental run's pools hold up to 1.5 times what is live
         // (compact() runs once a third is abandoned), points and facets.
+        // Or what the pools already hold (compacted above) when that is more.
         const uint64_t limit = opts.memoryLimitBytes ? opts.memoryLimitBytes : machineMemoryBytes() / 2;
         const double cache = I.oneShot ? 0.0 : 1.5;
-        const double need =
-            static_cast<double>(vertexBound) * (TessMesh::kBytesPerVertex + cache * sizeof(VertexData)) +
-            static_cast<double>(triangleSum) * ((1 + cache) * 3 * sizeof(uint32_t) + opts.callerBytesPerTriangle);
+        const double cachePoints = std::max(cache * static_cast<double>(vertexBound), static_cast<double>(I.points.size()));
+        const double cacheFacets =
+            std::max(cache * 3 * static_cast<double>(triangleSum), static_cast<double>(I.facetPool.size()));
+        const double need = static_cast<double>(vertexBound) * TessMesh::kBytesPerVertex +
+                            cachePoints * sizeof(VertexData) + cacheFacets * sizeof(int) +
+                            static_cast<double>(triangleSum) * (3 * sizeof(uint32_t) + opts.callerBytesPerTriangle);
         if (limit > 0 && need > static_cast<double>(limit))
             throw TessellationTooLarge("about " + std::to_string(vertexBound) + " vertices and " +
                                            std::to_string(triangleSum) + " triangles need " + gib(need) +
@@ -945,6 +990,13 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
                 if (work[f] || sideWork[f]) I.evaluator(f);
         });
     });
+    // A face that has a limit surface but that Bfr cannot evaluate (no
+    // known input: Subdivision::create refuses the faces it knows of) would
+    // leave its corners, edges and triangles unwritten: an error.
+    for (int f = 0; f < nF; ++f)
+        if ((work[f] || sideWork[f]) && I.evalBound[f] == 2)
+            throw std::runtime_error("tessellate: face " + std::to_string(f) +
+                                     ": OpenSubdiv's Bfr could not build its limit surface (please report this mesh)");
     for (int f = 0; f < nF; ++f)
         if (interiorWork[f] && I.evalBound[f] == 1) {
             Impl::FaceCache& fc = I.faces[f];
@@ -1299,6 +1351,13 @@ const TessMesh& Tessellator::run(const TessRates& rates, const TessOptions& opts
         for (Impl::FaceCache& fc : I.faces) fc.valid = false;
         I.oneShot = false;
     }
+    // The streams keep their capacity from run to run (no fresh pages for a
+    // camera move), but not four times what a view needs any more.
+    auto trim = [](auto& v) {
+        if (v.capacity() > 4 * v.size() + 4096) v.shrink_to_fit();
+    };
+    trim(out.P); trim(out.N); trim(out.T); trim(out.UV); trim(out.uvScale); trim(out.face); trim(out.param);
+    trim(out.posId); trim(out.offset); trim(out.indices);
     lap(st.msWrite);
     lastEvaluated_ = st.pointsEvaluated;
     st.milliseconds = std::chrono::duration<double, std::milli>(lastLap - t0).count();

@@ -128,7 +128,8 @@ TessMesh tessellate(const Subdivision& sd, const TessRates& rates, const Displac
 // interior points and facets at its rates) and each face's Bfr surfaces and
 // patch points, so a later run() evaluates only what the new rates change
 // -- e.g. the faces whose rates a camera move or a refinement pass altered.
-// The output is bit-identical to tessellate() with the same rates.
+// The output is bit-identical to tessellate() with the same rates (and
+// TessOptions::batch: a run with the other one starts afresh).
 // Not thread-safe; run() itself uses opts.threads workers.
 // Thrown by Tessellator::run() and tessellate() for rates whose mesh cannot
 // be indexed (more than kMaxTessVertices vertices or triangles; 32-bit
@@ -168,9 +169,13 @@ public:
     // in bytes as the budget counts them.
     size_t cachedPatterns() const;
     size_t cachedPatternBytes() const;
+    // Forgets every cached point and facet and frees their memory (the
+    // next run evaluates everything). A run that throws anything but
+    // TessellationTooLarge does the same, and leaves mesh() empty.
     void clearCache();
 
 private:
+    const TessMesh& runOnce(const TessRates& rates, const TessOptions& opts, TessStats* stats);
     friend TessMesh tessellate(const Subdivision&, const TessRates&, const Displacement&, const TessOptions&,
                                TessStats*);
     struct Impl;
