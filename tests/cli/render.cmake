@@ -81,6 +81,13 @@ add_test(NAME cli.render_empty_view_warns
 add_test(NAME cli.silhouette_msaa_reported_as_rendered
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_msaa.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}/cube_plate.json
                  ${CMAKE_BINARY_DIR}/cli_out/silhouette_msaa)
+set(ENV_INPUT_VIEWER none)  # (the viewer's --env-* part runs where it is built)
+if(TARGET subdisp-view)
+  set(ENV_INPUT_VIEWER $<TARGET_FILE:subdisp-view>)
+endif()
+add_test(NAME cli.output_is_an_environment_map
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_is_env_input.sh
+                 ${SUBDISP_CLI} ${ENV_INPUT_VIEWER} ${SUBDISP_MODELS} ${CMAKE_BINARY_DIR}/cli_out/output_is_env)
 add_test(NAME cli.silhouette_stale_pictures_named
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_stale.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}/cube_plate.json
                  ${CMAKE_BINARY_DIR}/cli_out/silhouette_stale)

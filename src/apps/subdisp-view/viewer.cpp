@@ -116,9 +116,11 @@ int Viewer::setup() {
     auto built = cli::buildScene(args_.scene, args_.camera);
     if (!built) return fail(built.error().message);
     scene_ = built.value();
-    if (Status s = cli::checkOutputs({{"--screenshot", args_.screenshot}, {"--stats", args_.stats}},
-                                      cli::sceneInputs(scene_));
-        !s)
+    std::vector<cli::NamedPath> inputs = cli::sceneInputs(scene_);
+    inputs.push_back({"the --env-sphere map", args_.envSphere});
+    inputs.push_back({"the --env-equirect map", args_.envEquirect});
+    for (const std::string& face : args_.envCube) inputs.push_back({"an --env-cube face", face});
+    if (Status s = cli::checkOutputs({{"--screenshot", args_.screenshot}, {"--stats", args_.stats}}, inputs); !s)
         return fail(s.error().message);
     std::string where = scene_.path.empty() ? "subdisp-view" : scene_.path;
     if (!args_.mode.empty() || !scene_.mode.empty())

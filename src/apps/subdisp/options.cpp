@@ -113,10 +113,14 @@ Status checkOutputs(const std::vector<NamedPath>& outputs, const std::vector<Nam
 }
 
 std::vector<NamedPath> sceneInputs(const Scene& scene) {
-    return {{"the scene file", scene.path},           {"the mesh", scene.mesh},
-            {"the height map", scene.height.map},     {"the albedo map", scene.material.albedo},
-            {"the specular map", scene.material.specular}, {"the normal map", scene.material.normal},
-            {"the AO map", scene.material.ao}};
+    std::vector<NamedPath> in{{"the scene file", scene.path},           {"the mesh", scene.mesh},
+                              {"the height map", scene.height.map},     {"the albedo map", scene.material.albedo},
+                              {"the specular map", scene.material.specular}, {"the normal map", scene.material.normal},
+                              {"the AO map", scene.material.ao},         {"the environment map", scene.environment.file}};
+    static const char* const kFace[6] = {"+X", "-X", "+Y", "-Y", "+Z", "-Z"};
+    for (int i = 0; i < 6; ++i)
+        in.push_back({std::string("the environment's ") + kFace[i] + " face", scene.environment.faces[i]});
+    return in;
 }
 
 std::string& currentInput() {
