@@ -37,6 +37,13 @@ subdisp_render_error(bad_depth_ext "d\\.png: depth needs a float format"
   ${SUBDISP_CLI} render --mesh ${CUBE} --out ${ROUT}/x.png --depth ${ROUT}/d.png)
 subdisp_render_error(outputs_same_file "same\\.png: --out and --mask name the same file"
   ${SUBDISP_CLI} render --mesh ${CUBE} --size 32x32 --out ${ROUT}/same.png --mask ${ROUT}/../render/same.png)
+# A base rate whose mesh and GPU upload need more than the memory limit is
+# refused before the work (the upload was not counted: --base-rate 4096 ran
+# to 17 GB, then failed in the GL driver).
+subdisp_render_error(base_rate_over_memory_limit
+  "catmark_cube\\.obj: --base-rate 512 is too fine: about 1579014 vertices and 3145728 triangles need 0\\.41 GiB, more than the 0\\.3 GiB of memory allowed \\(lower --base-rate or raise --memory-limit\\)$"
+  ${SUBDISP_CLI} render --scene ${SUBDISP_MODELS}/cube_plate.json --mode parallax --base-rate 512 --memory-limit 0.3
+  --size 32x18 --out ${ROUT}/base_rate.png)
 subdisp_render_error(no_out "^subdisp: .*--out.*required"
   ${SUBDISP_CLI} render --mesh ${CUBE})
 

@@ -201,7 +201,13 @@ Runner addRender(CLI::App& app) {
             TessOptions to;
             to.threads = lo.threads;
             to.memoryLimitBytes = lo.memoryLimitBytes;
-            geo.mesh = tessellate(sd, geo.rates, Displacement{}, to);
+            to.callerBytesPerTriangle = kUploadBytesPerTriangle;  // refused before the work, not at the upload
+            try {
+                geo.mesh = tessellate(sd, geo.rates, Displacement{}, to);
+            } catch (const TessellationTooLarge& e) {
+                return fail(scene.mesh + ": --base-rate " + std::to_string(*a->baseRate) + " is too fine: " + e.detail +
+                            (e.memory ? " (lower --base-rate or raise --memory-limit)" : " (lower --base-rate)"));
+            }
         }
         double tessMs = msSince(tess0);
         if (!allFinite(geo.mesh)) return fail(scene.mesh + ": tessellation produced non-finite values or a non-positive UV scale");

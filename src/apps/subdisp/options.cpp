@@ -186,8 +186,9 @@ void addLodOptions(CLI::App& app, LodArgs& a) {
                    "Contour triangles must meet tolerance x this factor (default 0.5; 1 = like the rest)")
         ->check(finiteRange(0.05, 1.0));
     app.add_option("--memory-limit", a.memoryLimitGiB,
-                   "Memory the adaptive rule's meshes and measurement may use, GiB (default: half of this "
-                   "machine's); where the next refinement would need more, it stops there with a warning")
+                   "Memory the meshes, the adaptive rule's measurement and a render's GPU upload may use, GiB "
+                   "(default: half of this machine's). Where the adaptive rule's next refinement would need more, "
+                   "it stops there with a warning; a uniform tessellation that needs more is refused")
         ->check(finiteRange(0.001, 1e6));
 }
 
