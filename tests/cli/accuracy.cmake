@@ -20,6 +20,14 @@ subdisp_cli_error(accuracy_suite_unknown_key "suite_unknown_key\\.json: unknown 
                   ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_unknown_key.json)
 subdisp_cli_error(accuracy_suite_view_number "suite_view_number\\.json: 'scenes\\[0\\]\\.views\\[0\\]' must be an object"
                   ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_view_number.json)
+# Every view's camera is checked before any work (a degenerate one was
+# found minutes in, when the suite reached it, and blamed on the scene file).
+subdisp_cli_error(accuracy_suite_view_fov_degenerate
+                  "suite_second_view_degenerate\\.json: scenes\\[1\\]\\.views\\[1\\] \\('wide'\\): camera: field of view 179\\.5 is degenerate \\(use 0\\.001\\.\\.179 degrees\\)$"
+                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_second_view_degenerate.json)
+subdisp_cli_error(accuracy_suite_view_eye_is_target
+                  "suite_eye_is_target\\.json: scenes\\[0\\]\\.views\\[1\\] \\('inside'\\): camera: eye \\(1,2,3\\) and target \\(1,2,3\\) coincide$"
+                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_eye_is_target.json)
 subdisp_cli_error(accuracy_suite_directory "^subdisp: .*bad: is a directory, not a file$" ${SUBDISP_CLI} accuracy --suite ${BAD})
 subdisp_cli_error(accuracy_tolerance_nan "^subdisp: --tolerances: 'nan' is not a finite number"
                   ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --tolerances 1,nan)

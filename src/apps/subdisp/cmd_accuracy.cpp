@@ -148,9 +148,16 @@ Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
             if (v.contains("fov")) {
                 double fov = 0;
                 if (!r.number(v, "fov", fov, vw + ".")) return *r.err;
-                if (!(fov > 0 && fov < 180)) return makeError(path, "'" + vw + ".fov' is outside (0, 180) degrees");
                 vs.fov = fov;
             }
+            // The view's camera (a framed view: its field of view) is checked
+            // here, before any work: it was found when the suite reached the
+            // view, minutes in, and blamed on the scene file.
+            const bool placed = vs.hasCamera;
+            if (auto cam = Camera::make(placed ? vs.eye : glm::dvec3(0, 0, 1), placed ? vs.target : glm::dvec3(0),
+                                        placed ? vs.up : glm::dvec3(0, 1, 0), vs.fov.value_or(40.0), 16, 16);
+                !cam)
+                return makeError(path, vw + " ('" + vs.name + "'): " + cam.error().message);
             sc.views.push_back(vs);
         }
         out.push_back(sc);
