@@ -485,6 +485,12 @@ std::string nothingInViewWarning(const AdaptiveResult& r) {
            " facing away): there is nothing to measure, so its errors of 0 px say nothing; check the camera";
 }
 
+std::string nothingMeasuredWarning(const ErrorStats& e, const TessMesh& m) {
+    if (e.samples > 0 || m.numTriangles() == 0) return {};
+    return "the camera sees none of the surface (no measured point lands in the image): its errors of 0 px say "
+           "nothing; check the camera";
+}
+
 std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx) {
     if (!r.lod.limited()) return {};
     // (Short of the tolerance, or of the contour's tighter one, or of the

@@ -96,6 +96,9 @@ std::string memoryLimitWarning(const AdaptiveResult& r, double tolerancePx);
 // or facing away): its errors are then 0 px over nothing, which reads as a
 // perfect result. Empty otherwise.
 std::string nothingInViewWarning(const AdaptiveResult& r);
+// The same for a measured tessellation that no rule culled (uniform): no
+// sample of it landed in the image. Empty otherwise.
+std::string nothingMeasuredWarning(const ErrorStats& e, const TessMesh& m);
 
 // One line for a verified result whose measured error exceeds the tolerance
 // with no memory limit to explain it, saying which faces and why (the max

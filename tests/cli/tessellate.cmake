@@ -163,6 +163,11 @@ add_test(NAME cli.nothing_in_view_warns
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\([0-9]+ faces off screen, 0 facing away\\): there is nothing to measure"
                  -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --eye 0 0 3
                  --target 0 0 6 --size 160x90)
+# The same with --uniform (no rule culls: no measured point in the image).
+add_test(NAME cli.nothing_in_view_warns_uniform
+         COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\(no measured point lands in the image\\): its errors of 0 px say nothing; check the camera$"
+                 -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 3 --eye 0 0 -3
+                 --target 0 0 -10 --size 160x90)
 # A degenerate --fov is the flag's fault, not the scene file's.
 subdisp_cli_error(fov_degenerate_flag "^subdisp: --fov 179\\.99 is degenerate \\(use 0\\.001\\.\\.179 degrees\\)$"
                   ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --fov 179.99)

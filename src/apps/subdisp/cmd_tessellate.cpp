@@ -86,6 +86,7 @@ Runner addTessellate(CLI::App& app) {
                 mo.tolerancePx = lo.tolerancePx;
                 res.error = measureError(sd, disp, cam.value(), res.mesh, res.rates, mo, &res.faceErrorPx);
                 res.lod.measureMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tm).count();
+                if (std::string w = nothingMeasuredWarning(res.error, res.mesh); !w.empty()) warn(w);
             }
         } else {
             res = tessellateAdaptive(sd, disp, cam.value(), lo);
