@@ -44,6 +44,9 @@ subdisp_cli_error(accuracy_hausdorff_samples_negative "--hausdorff-samples: Valu
 add_test(NAME cli.accuracy_plots_path_not_a_command
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_plots_path.sh ${SUBDISP_CLI}
                  ${SUBDISP_MODELS}/cube_plate.json ${CMAKE_BINARY_DIR}/cli_accuracy_plots_path)
+add_test(NAME cli.accuracy_quick_keeps_given_flags
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_quick_flags.py ${SUBDISP_CLI}
+                 ${SUBDISP_MODELS}/cube_plate.json ${CMAKE_BINARY_DIR}/cli_accuracy_quick_flags)
 # A suite view's "fov" applies to framed views too; "up" needs an eye.
 add_test(NAME cli.accuracy_suite_fov_applies
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_fov.py ${SUBDISP_CLI}

@@ -247,7 +247,9 @@ Runner addAccuracy(CLI::App& app) {
     app.add_option("--dicing", a->dicing, "Edge-length dicing rates in px (at least 0.01)")
         ->delimiter(',')
         ->check(finiteRange(0.01, 1e6));
-    app.add_flag("--quick", a->quick, "Small, fast configuration (for the test suite)");
+    app.add_flag("--quick", a->quick,
+                 "Small, fast configuration (for the test suite): 1 repetition, --tolerances 1,4, --dicing 2, at most "
+                 "2e5 vertices and reference vertices, 5000 Hausdorff samples, at most 320x180; flags given stay");
     app.add_flag("--plots", a->plots, "Also draw PNG plots with scripts/plot_accuracy.py (matplotlib)");
     return [a, &app]() -> int {
         std::vector<SceneSpec> suite;
@@ -275,9 +277,9 @@ Runner addAccuracy(CLI::App& app) {
         }
         if (a->quick) {  // what is given explicitly stays (it was replaced silently)
             if (!app.count("--reps")) a->reps = 1;
-            a->maxVertices = std::min(a->maxVertices, 2e5);
-            a->referenceVertices = std::min(a->referenceVertices, 2e5);
-            a->hausdorffSamples = std::min<int64_t>(a->hausdorffSamples, 5000);
+            if (!app.count("--max-vertices")) a->maxVertices = std::min(a->maxVertices, 2e5);
+            if (!app.count("--reference-vertices")) a->referenceVertices = std::min(a->referenceVertices, 2e5);
+            if (!app.count("--hausdorff-samples")) a->hausdorffSamples = std::min<int64_t>(a->hausdorffSamples, 5000);
             if (!app.count("--tolerances")) a->tolerances = {1, 4};
             if (!app.count("--dicing")) a->dicing = {2};
         }
@@ -293,7 +295,10 @@ Runner addAccuracy(CLI::App& app) {
             if (!spec.path.empty()) sa.scene = spec.path;
             auto scene = buildScene(sa, a->camera);
             if (!scene) return fail(scene.error().message);
-            if (a->quick) { scene->width = std::min(scene->width, 320); scene->height_px = std::min(scene->height_px, 180); }
+            if (a->quick && !app.count("--size")) {
+                scene->width = std::min(scene->width, 320);
+                scene->height_px = std::min(scene->height_px, 180);
+            }
             auto ps = prepareScene(scene.value());
             if (!ps) return fail(ps.error().message);
             const Subdivision& base = *ps->subdivision;
