@@ -18,7 +18,8 @@ constexpr int kFakeVersion = subdisp::codec::kVersion + 1;
 #else
 constexpr int kFakeVersion = subdisp::codec::kVersion;
 #endif
-const subdisp::codec::Codec kFake{kFakeVersion, subdisp::codec::thisLayout(), probe, decode, encode};
+std::string writable(const std::string&) { return "the fake image module was called"; }
+const subdisp::codec::Codec kFake{kFakeVersion, subdisp::codec::thisLayout(), probe, decode, encode, writable};
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) const subdisp::codec::Codec* subdisp_image_codec() { return &kFake; }

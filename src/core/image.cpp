@@ -306,6 +306,14 @@ Result<Image> loadImage(const std::string& path, const ImageLoadOptions& opts) {
     return img;
 }
 
+Status checkImageWritable(const std::string& path) {
+    std::string e;
+    const codec::Codec* c = imageCodec(e);
+    if (!c) return makeError(path, "cannot write image: " + e);
+    if (e = c->writable(path); !e.empty()) return makeError(path, e);
+    return okStatus();
+}
+
 Status saveImage(const Image& img, const std::string& path) {
     if (img.empty()) return makeError(path, "cannot write an empty image");
     std::string e;

@@ -69,5 +69,8 @@ Status checkImageHeader(const std::string& path);
 // Writes 8-bit PNG (or any format OIIO picks from the extension; .exr keeps
 // floats). Row 0 of `img` is the bottom row (flipped back on write).
 Status saveImage(const Image& img, const std::string& path);
+// Whether saveImage() has a writer for path's extension, checked before the
+// work that makes the image (nothing is written). The error names the file.
+Status checkImageWritable(const std::string& path);
 
 }  // namespace subdisp

@@ -22,7 +22,7 @@
 
 namespace subdisp::codec {
 
-constexpr int kVersion = 2;  // 2: the layout check (2026-12-18)
+constexpr int kVersion = 3;  // 2: the layout check (2026-12-18); 3: writable
 
 #ifndef SUBDISP_IMAGE_ABI
 #define SUBDISP_IMAGE_ABI "unknown"
@@ -55,6 +55,9 @@ struct Codec {
     // otherwise the writer has written the file itself. "" or the message.
     std::string (*encode)(const Image& img, const std::string& path, bool floatOut, std::vector<unsigned char>& bytes,
                           bool& inMemory);
+    // Whether encode() has a writer for path's extension (nothing is
+    // written). "" or the message.
+    std::string (*writable)(const std::string& path);
 };
 
 inline Layout thisLayout() {

@@ -96,7 +96,12 @@ std::string encode(const Image& img, const std::string& path, bool floatOut, std
     return {};
 }
 
-const Codec kCodec{kVersion, thisLayout(), probe, decode, encode};
+std::string writable(const std::string& path) {
+    // (OIIO picks the writer by the extension alone: nothing is opened.)
+    return OIIO::ImageOutput::create(path) ? std::string() : std::string("no image writer for this extension");
+}
+
+const Codec kCodec{kVersion, thisLayout(), probe, decode, encode, writable};
 
 }  // namespace
 }  // namespace subdisp::codec

@@ -164,12 +164,24 @@ Status writeObj(const TessMesh& m, const std::string& path) {
     return writeFile(path, buf);
 }
 
-Status writeMesh(const TessMesh& m, const std::string& path, const Subdivision* sd) {
+namespace {
+std::string lowerExtension(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".ply") return writePly(m, path, sd);
-    if (ext == ".obj") return writeObj(m, path);
+    return ext;
+}
+}  // namespace
+
+Status checkMeshFormat(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    if (ext == ".ply" || ext == ".obj") return okStatus();
     return makeError(path, "unknown output format '" + ext + "' (expected .ply or .obj)");
+}
+
+Status writeMesh(const TessMesh& m, const std::string& path, const Subdivision* sd) {
+    if (Status s = checkMeshFormat(path); !s) return s;
+    if (lowerExtension(path) == ".ply") return writePly(m, path, sd);
+    return writeObj(m, path);
 }
 
 }  // namespace subdisp

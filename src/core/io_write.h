@@ -32,5 +32,7 @@ Status writePly(const TessMesh& mesh, const std::string& path, const Subdivision
 Status writeObj(const TessMesh& mesh, const std::string& path);
 // By extension (.ply or .obj).
 Status writeMesh(const TessMesh& mesh, const std::string& path, const Subdivision* sd = nullptr);
+// Whether writeMesh() knows path's format (.ply, .obj), checked before the work.
+Status checkMeshFormat(const std::string& path);
 
 }  // namespace subdisp

@@ -149,7 +149,7 @@ add_test(NAME cli.image_module_loaded_only_for_images
 # A module of another version, or of this version built from other sources
 # (a stale copy beside a newer executable), is refused, never called.
 subdisp_cli_error(image_module_other_version
-                  "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*libfake_image_module_version\\.so: a module of version 3, this program needs 2 \\(rebuild it\\) \\(SUBDISP_IMAGE_MODULE\\)$"
+                  "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*libfake_image_module_version\\.so: a module of version [0-9]+, this program needs [0-9]+ \\(rebuild it\\) \\(SUBDISP_IMAGE_MODULE\\)$"
                   /usr/bin/env SUBDISP_IMAGE_MODULE=$<TARGET_FILE:fake_image_module_version> ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --no-measure)
 subdisp_cli_error(image_module_other_sources
                   "^subdisp: .*Rocks011_1K-JPG_Displacement\\.jpg: cannot read image: the image module \\(OpenImageIO\\) did not load: .*libfake_image_module_abi\\.so: a module built from other sources \\(rebuild it\\) \\(SUBDISP_IMAGE_MODULE\\)$"
@@ -163,6 +163,11 @@ add_test(NAME cli.nothing_in_view_warns
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\([0-9]+ faces off screen, 0 facing away\\): there is nothing to measure"
                  -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --eye 0 0 3
                  --target 0 0 6 --size 160x90)
+# The output format is checked before the work: the tessellation here would
+# be refused by the memory limit (it ran first, 10 s on the default scene).
+subdisp_cli_error(out_format_before_work "x\\.stl: unknown output format '\\.stl' \\(expected \\.ply or \\.obj\\)$"
+                  ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 10
+                  --memory-limit 0.001 --out ${CMAKE_BINARY_DIR}/cli_out/x.stl)
 # The same with --uniform (no rule culls: no measured point in the image).
 add_test(NAME cli.nothing_in_view_warns_uniform
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\(no measured point lands in the image\\): its errors of 0 px say nothing; check the camera$"

@@ -42,6 +42,13 @@ if(XVFB_EXECUTABLE)
   add_test(NAME view.stats_write_failure
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1 "^subdisp-view: /dev/full: "
                    -- ${VIEW} --scene ${VIEW_SCENE} --size 64x36 --tolerance 8 --frames 1 --stats /dev/full)
+  # The screenshot's format is checked before the mesh is read (it was found
+  # after the last frame): the mesh here would be refused.
+  add_test(NAME view.screenshot_format_before_work
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1
+                   "^subdisp-view: .*shot\\.xyz: no image writer for this extension$"
+                   -- ${VIEW} --mesh ${SUBDISP_TEST_DATA}/bad/nan_coordinate.obj --size 64x36 --frames 1
+                   --screenshot ${CMAKE_BINARY_DIR}/shot.xyz)
   add_test(NAME view.outputs_same_file
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1
                    "^subdisp-view: .*shot\\.png: --screenshot and --stats name the same file"

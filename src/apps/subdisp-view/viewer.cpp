@@ -122,6 +122,8 @@ int Viewer::setup() {
     for (const std::string& face : args_.envCube) inputs.push_back({"an --env-cube face", face});
     if (Status s = cli::checkOutputs({{"--screenshot", args_.screenshot}, {"--stats", args_.stats}}, inputs); !s)
         return fail(s.error().message);
+    if (!args_.screenshot.empty())
+        if (Status s = checkImageWritable(args_.screenshot); !s) return fail(s.error().message);
     std::string where = scene_.path.empty() ? "subdisp-view" : scene_.path;
     if (!args_.mode.empty() || !scene_.mode.empty())
         if (!parseRenderMode(args_.mode.empty() ? scene_.mode : args_.mode, st_.mode))

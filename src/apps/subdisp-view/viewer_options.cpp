@@ -59,8 +59,8 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
                  "Scripted mode: every frame waits for the tessellation of its camera (to measure each camera "
                  "step; without it the worker skips cameras that are already outdated)");
     app.add_option("--screenshot", a.screenshot,
-                   "Scripted mode: save the last frame (with the panel): PNG, or the format its extension names "
-                   "(.jpg, .exr, ...)")
+                   "Scripted mode: save the last frame (with the panel) in the format its extension names "
+                   "(.png, .jpg, .exr, ...; checked before the first frame)")
         ->check(cli::nonEmpty());
     app.add_option("--stats", a.stats, "Write the final state and timings as JSON when the viewer exits")
         ->check(cli::nonEmpty());

@@ -52,6 +52,8 @@ Runner addTessellate(CLI::App& app) {
         if (!scene) return fail(scene.error().message);
         if (Status s = checkOutputs({{"--out", a->out}, {"--stats", a->stats}}, sceneInputs(scene.value())); !s)
             return fail(s.error().message);
+        if (!a->out.empty())
+            if (Status s = checkMeshFormat(a->out); !s) return fail(s.error().message);
         auto ps = prepareScene(scene.value());
         if (!ps) return fail(ps.error().message);
         for (const auto& w : ps->warnings) warn(w);
