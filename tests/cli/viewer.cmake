@@ -49,6 +49,13 @@ if(XVFB_EXECUTABLE)
                    "^subdisp-view: .*shot\\.xyz: no image writer for this extension$"
                    -- ${VIEW} --mesh ${SUBDISP_TEST_DATA}/bad/nan_coordinate.obj --size 64x36 --frames 1
                    --screenshot ${CMAKE_BINARY_DIR}/shot.xyz)
+  # A scene's render.mode may be one of render's debug views: 'rates' is the
+  # rate overlay here, the others show displaced with a warning (the viewer
+  # refused a scene that render takes); an unknown one is an error naming
+  # the scene file once (no doubled "subdisp-view: " without a scene).
+  add_test(NAME view.scene_debug_modes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer_scene_modes.sh
+                   ${VIEW} ${SUBDISP_MODELS} ${VOUT}/scene_modes)
   add_test(NAME view.outputs_same_file
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1
                    "^subdisp-view: .*shot\\.png: --screenshot and --stats name the same file"

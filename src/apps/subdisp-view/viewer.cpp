@@ -124,13 +124,26 @@ int Viewer::setup() {
         return fail(s.error().message);
     if (!args_.screenshot.empty())
         if (Status s = checkImageWritable(args_.screenshot); !s) return fail(s.error().message);
-    std::string where = scene_.path.empty() ? "subdisp-view" : scene_.path;
-    if (!args_.mode.empty() || !scene_.mode.empty())
-        if (!parseRenderMode(args_.mode.empty() ? scene_.mode : args_.mode, st_.mode))
-            return fail(where + ": unknown render mode '" + scene_.mode + "' (displaced, parallax, normal, flat)");
+    // (fail() says "subdisp-view: "; a scene file's messages name it.)
+    const std::string where = scene_.path.empty() ? std::string() : scene_.path + ": ";
+    const bool modeFromFlag = !args_.mode.empty();
+    const std::string modeName = modeFromFlag ? args_.mode : scene_.mode;
+    if (!modeName.empty() && !parseRenderMode(modeName, st_.mode)) {
+        // A scene's render.mode may name one of render's debug views: the
+        // rate heat map is an overlay here; the others are not in the viewer.
+        DebugView dv = DebugView::None;
+        if (modeFromFlag || modeName == "none" || !parseDebugView(modeName, dv))
+            return fail((modeFromFlag ? std::string() : where) + "unknown render mode '" + modeName +
+                        "' (displaced, parallax, normal, flat)");
+        st_.mode = RenderMode::Displaced;
+        if (dv == DebugView::Rates) st_.heat = Heat::Rates;
+        else
+            std::fprintf(stderr, "subdisp-view: warning: %srender mode '%s' is one of render's debug views, not the "
+                                 "viewer's: showing displaced\n", where.c_str(), modeName.c_str());
+    }
     std::string pk = args_.parallax.empty() ? scene_.parallax : args_.parallax;
     if (!parseParallaxKind(pk, st_.parallax))
-        return fail(where + ": unknown parallax variant '" + pk + "' (offset, steep, pom)");
+        return fail(where + "unknown parallax variant '" + pk + "' (offset, steep, pom)");
     std::string nm = args_.normalMap.empty() ? scene_.normalMap : args_.normalMap;
     st_.normalMap = nm == "on" ? 1 : nm == "off" ? 2 : 0;
     st_.compare = args_.compare == "split" ? Compare::Split : args_.compare == "ab" ? Compare::AB : Compare::None;
@@ -175,7 +188,7 @@ int Viewer::setup() {
     auto cam = sceneCamera(*ps_);
     if (!cam) return fail(cam.error().message);
     if (st_.mode == RenderMode::Parallax && !ps_->height)
-        return fail(where + ": parallax mode needs a height map (give --height FILE or a scene with height.map)");
+        return fail(where + "parallax mode needs a height map (give --height FILE or a scene with height.map)");
     baseDiag_ = std::max(ps_->controlBounds.diagonal(), 1e-9);
 
     // ---- window, GL ----
@@ -888,6 +901,7 @@ bool Viewer::writeStats() {
     j["height_map"] = scene_.height.map;
     j["mode"] = renderModeName(st_.mode);
     j["compare"] = st_.compare == Compare::Split ? "split" : st_.compare == Compare::AB ? "ab" : "none";
+    j["heat"] = st_.heat == Heat::Rates ? "rates" : st_.heat == Heat::Error ? "error" : "none";
     j["frozen"] = frozen_.has_value();
     j["backend"] = st_.gpuBackend ? "gpu" : "cpu";
     j["gpu_drawn"] = gpuDrawn_;
