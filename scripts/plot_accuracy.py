@@ -42,17 +42,32 @@ def load(path):
 
 
 def vertices_at(points, target=1.0):
-    """points: [(vertices, max_error)]; vertices where the curve first reaches target."""
+    """points: [(vertices, max_error)]. The vertices where the curve first
+    reaches target, and what that number is: "at" (interpolated in log-log
+    between the runs either side), "at most" (the coarsest run, or the first
+    run with an error of 0, is already within target: fewer may do), "more
+    than" (no run reaches it)."""
     pts = sorted(points)
+    if not pts:
+        return float("nan"), "more than"
+    if pts[0][1] <= target:
+        return pts[0][0], "at most"
     for (v0, e0), (v1, e1) in zip(pts, pts[1:]):
-        if e0 <= target:
-            return v0, True
-        if e1 <= target < e0 and e1 > 0 and e0 > 0:
+        if e1 <= target < e0:
+            if e1 <= 0:
+                return v1, "at most"
             t = (math.log(e0) - math.log(target)) / (math.log(e0) - math.log(e1))
-            return math.exp(math.log(v0) + t * (math.log(v1) - math.log(v0))), True
-    if pts and pts[-1][1] <= target:
-        return pts[-1][0], True
-    return (pts[-1][0] if pts else float("nan")), False
+            return math.exp(math.log(v0) + t * (math.log(v1) - math.log(v0))), "at"
+    return pts[-1][0], "more than"
+
+
+def format_count(v, kind):
+    return {"at": f"{v:,.0f}", "at most": f"<= {v:,.0f}", "more than": f"> {v:,.0f} (not reached)"}[kind]
+
+
+def format_ratio(a, v, kind):
+    """a / (the count at 1 px), bounded the other way round from the count."""
+    return {"at": f"{a / v:.3f}", "at most": f">= {a / v:.3f}", "more than": f"< {a / v:.3f}"}[kind]
 
 
 def panels(rows, x, y, xlabel, ylabel, path, filt=lambda r: True):
@@ -118,11 +133,10 @@ def main():
         ve, ok_e = vertices_at([(r["vertices"], r["max_error_px"]) for r in rs if r["method"] == "edge_length"])
         first = next((r for r in uni if r["max_error_px"] <= 1.0), None)
 
-        def fmt(v, ok):
-            return f"{v:,.0f}" if ok else f"> {v:,.0f} (not reached)"
+        fmt = format_count
 
-        def ratio(v, ok):
-            return f"{va / v:.3f}" if ok else f"< {va / v:.3f}"
+        def ratio(v, kind):
+            return format_ratio(va, v, kind)
 
         run = (f"L{first['param']:.0f}: {first['vertices']:,.0f} ({first['max_error_px']:.2f} px; ratio "
                f"{va / first['vertices']:.3f})" if first else "none")
