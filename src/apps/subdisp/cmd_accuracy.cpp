@@ -229,8 +229,9 @@ Runner addAccuracy(CLI::App& app) {
         ->check(finitePositive(1e12))
         ->capture_default_str();
     app.add_option("--far-max-vertices", a->farMaxVertices,
-                   "Stop Far uniform + Limit levels beyond this many vertices (they are there for speed; their error "
-                   "equals uniform's)")
+                   "Stop Far uniform + Limit levels beyond this many vertices (they are there for speed). Far's "
+                   "limit masks are exact at extraordinary vertices, Bfr's surface (the reference) approximates "
+                   "it there: Far's error levels off at that difference (docs/benchmarks.md)")
         ->check(finitePositive(1e12))
         ->capture_default_str();
     app.add_option("--reference-vertices", a->referenceVertices,
