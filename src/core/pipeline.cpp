@@ -1,8 +1,47 @@
 #include "core/pipeline.h"
 
+#include <algorithm>
+#include <limits>
+
 #include "core/io_mesh.h"
 
 namespace subdisp {
+
+Status centreTexCoords(ControlMesh& mesh, const Scene& scene, std::vector<std::string>& warnings) {
+    if (!mesh.hasUVs()) return okStatus();
+    glm::dvec2 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (const glm::dvec2& uv : mesh.uvs) {
+        lo = glm::min(lo, uv);
+        hi = glm::max(hi, uv);
+    }
+    // Every map repeats (the height map where its wrap does): whole periods
+    // change no texel, and coordinates far from 0 lose the precision of
+    // float UVs on the GPU and of the texel cells (an offset of 1e6 sampled
+    // one texel of the height map, so the displacement vanished). Moved only
+    // where they are far, so ordinary tilings keep their numbers.
+    const bool repeats = scene.height.map.empty() || scene.height.wrap == Wrap::Repeat;
+    const glm::dvec2 far = glm::max(glm::abs(lo), glm::abs(hi));
+    if (repeats && std::max(far.x, far.y) > kFarTexCoord) {
+        const glm::dvec2 shift = glm::floor(0.5 * (lo + hi));
+        for (glm::dvec2& uv : mesh.uvs) uv -= shift;
+        lo -= shift;
+        hi -= shift;
+    }
+    const glm::dvec2 m = glm::max(glm::abs(lo), glm::abs(hi));
+    const double most = std::max(m.x, m.y);
+    const std::string what = scene.uvScale != glm::dvec2(1.0) || scene.uvOffset != glm::dvec2(0.0)
+                                 ? " (after the uv_transform)" : "";
+    if (most > kMaxLookupTexCoord)
+        return makeError(scene.path.empty() ? scene.mesh : scene.path,
+                         "texture coordinates reach " + formatNumber(most) + what + ", beyond the " +
+                             formatNumber(kMaxLookupTexCoord) + " that texel lookups resolve" +
+                             (repeats ? " (lower the uv_transform's scale)" : " (a clamped height map: lower the offset or the scale)"));
+    if (most > kPreciseTexCoord)
+        warnings.push_back((scene.path.empty() ? scene.mesh : scene.path) + ": texture coordinates reach " +
+                           formatNumber(most) + what + ": beyond " + formatNumber(kPreciseTexCoord) +
+                           " the GPU's float texture coordinates band the textures");
+    return okStatus();
+}
 
 Result<PreparedScene> prepareScene(const Scene& scene) {
     PreparedScene ps;
@@ -17,6 +56,7 @@ Result<PreparedScene> prepareScene(const Scene& scene) {
     ControlMesh& mesh = loaded->mesh;
     if (scene.uvScale != glm::dvec2(1.0) || scene.uvOffset != glm::dvec2(0.0))
         for (glm::dvec2& uv : mesh.uvs) uv = uv * scene.uvScale + scene.uvOffset;
+    if (Status s = centreTexCoords(mesh, scene, ps.warnings); !s) return s.error();
     // Maps need texture coordinates: without them every map was sampled at
     // one point, silently.
     for (auto [map, role] : {std::pair{&scene.material.albedo, "albedo"}, {&scene.material.specular, "specular"},

@@ -45,6 +45,13 @@ struct PreparedScene {
 // UVs when a height map is given, or a topology OpenSubdiv rejects.
 Result<PreparedScene> prepareScene(const Scene& scene);
 
+// Texture coordinates past kFarTexCoord are moved back by whole periods
+// where every map repeats; past kPreciseTexCoord a warning (float UVs band
+// on the GPU), past kMaxLookupTexCoord an error (the height map's texel cells
+// would saturate). prepareScene() calls it after the uv_transform.
+constexpr double kFarTexCoord = 64, kPreciseTexCoord = 4096, kMaxLookupTexCoord = 1e5;
+Status centreTexCoords(ControlMesh& mesh, const Scene& scene, std::vector<std::string>& warnings);
+
 // Patch level for the adaptive rule when none is asked for: the smallest
 // level (at most 3) at which the cage has >= 2048 faces, so that per-patch
 // rates can follow detail that varies inside a control face.

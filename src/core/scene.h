@@ -6,7 +6,7 @@
 //
 // {
 //   "mesh": "torus.obj", "scheme": "catmark",
-//   "uv_transform": {"scale": [5, 5], "offset": [0, 0]},   // applied to mesh UVs
+//   "uv_transform": {"scale": [5, 5], "offset": [0, 0]},   // applied to mesh UVs (then centreTexCoords, core/pipeline.h)
 //   "height": {"map": "rock_height.jpg", "scale": 0.08, "midlevel": 0.5, "wrap": "repeat",
 //              "filter": "bilinear"},
 //   "material": {"albedo": "...", "specular": "...", "specular_kind": "roughness",

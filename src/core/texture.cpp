@@ -100,7 +100,7 @@ namespace {
 // it.
 SUBDISP_ALWAYS_INLINE void texelCell(double s, int n, double& x, double& cell, double& frac) {
     x = s * n - 0.5;
-    cell = std::clamp(std::floor(x), -1e9, 1e9);
+    cell = std::clamp(std::floor(x), -2e9, 2e9);
     frac = x - std::floor(x);
 }
 }  // namespace

@@ -168,6 +168,19 @@ add_test(NAME cli.nothing_in_view_warns
 subdisp_cli_error(out_format_before_work "x\\.stl: unknown output format '\\.stl' \\(expected \\.ply or \\.obj\\)$"
                   ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --uniform 10
                   --memory-limit 0.001 --out ${CMAKE_BINARY_DIR}/cli_out/x.stl)
+# Texture coordinates far from 0: moved back by whole periods where every
+# map repeats, refused where the texel lookups would saturate, a warning
+# where float UVs band on the GPU.
+add_test(NAME cli.uv_far_offset_same_tessellation
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_uv_far_offset.sh ${SUBDISP_CLI} ${SUBDISP_TEST_DATA}
+                 ${CMAKE_BINARY_DIR}/cli_out/uv_far_offset)
+subdisp_cli_error(uv_scale_too_large "scale_too_large\\.json: texture coordinates reach 200000 \\(after the uv_transform\\), beyond the 100000 that texel lookups resolve \\(lower the uv_transform's scale\\)$"
+                  ${SUBDISP_CLI} tessellate --scene ${SUBDISP_TEST_DATA}/uv/scale_too_large.json --size 64x36 --no-measure)
+subdisp_cli_error(uv_clamped_far_offset "clamped_far_offset\\.json: texture coordinates reach 1e\\+06 \\(after the uv_transform\\), beyond the 100000 that texel lookups resolve \\(a clamped height map: lower the offset or the scale\\)$"
+                  ${SUBDISP_CLI} tessellate --scene ${SUBDISP_TEST_DATA}/uv/clamped_far_offset.json --size 64x36 --no-measure)
+add_test(NAME cli.uv_banding_warns
+         COMMAND ${EXPECT} 0 "^subdisp: warning: .*banding_scale\\.json: texture coordinates reach 8000 \\(after the uv_transform\\): beyond 4096 the GPU's float texture coordinates band the textures$"
+                 -- ${SUBDISP_CLI} tessellate --scene ${SUBDISP_TEST_DATA}/uv/banding_scale.json --size 64x36 --no-measure)
 # The same with --uniform (no rule culls: no measured point in the image).
 add_test(NAME cli.nothing_in_view_warns_uniform
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\(no measured point lands in the image\\): its errors of 0 px say nothing; check the camera$"
