@@ -46,7 +46,11 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
 // tags referencing existing vertices/faces. Called by every reader.
 // Also bounds the values: coordinates within +-kMaxCoordinate, texture
 // coordinates (after a scene's UV transform) within +-kMaxTexCoord.
-constexpr double kMaxCoordinate = 1e30, kMaxTexCoord = 1e12;
+// And the size: a bounding box's diagonal of at least kMinExtent (smaller
+// models lose the evaluation's squared thresholds to underflow, and the
+// GPU's float positions; at 1e-100 normals flipped, at 1e-40 render drew
+// nothing).
+constexpr double kMaxCoordinate = 1e30, kMaxTexCoord = 1e12, kMinExtent = 1e-20;
 Status validate(const ControlMesh& mesh);
 
 // Gives every UV value one vertex: a `vt` index used at two different

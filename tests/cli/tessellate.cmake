@@ -163,6 +163,9 @@ add_test(NAME cli.nothing_in_view_warns
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\([0-9]+ faces off screen, 0 facing away\\): there is nothing to measure"
                  -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --eye 0 0 3
                  --target 0 0 6 --size 160x90)
+# A model too small for double's squared thresholds and float positions.
+subdisp_cli_error(tiny_extent "tiny_extent\\.obj: the mesh is 1\\.41421e-22 across \\(its bounding box's diagonal\\), below the 1e-20 subdisp evaluates and draws \\(scale it up\\)$"
+                  ${SUBDISP_CLI} tessellate --mesh ${BAD}/tiny_extent.obj)
 # The output format is checked before the work: the tessellation here would
 # be refused by the memory limit (it ran first, 10 s on the default scene).
 subdisp_cli_error(out_format_before_work "x\\.stl: unknown output format '\\.stl' \\(expected \\.ply or \\.obj\\)$"
