@@ -122,6 +122,12 @@ struct Pool {
                   alignof(T) <= alignof(std::max_align_t));  // what malloc gives
     struct Block {
         uint32_t off = 0, cap = 0;
+        uint32_t need = 0;  // the items its last place() asked for (its content)
+        // What compact() keeps of it: all, or only its content where that is
+        // under a quarter (so that the pool follows the rates down as well as
+        // up: a camera that came close to every face in turn left each
+        // face's largest block in the cache).
+        uint32_t kept() const { return cap > 4 * static_cast<uint64_t>(need) ? need : cap; }
     };
     size_t used = 0;
 
@@ -133,41 +139,43 @@ struct Pool {
     size_t size() const { return size_; }  // items allocated
     T* at(const Block& b) { return data_ + b.off; }
     const T* at(const Block& b) const { return data_ + b.off; }
-    // Makes b hold n items; its content is kept when it already could. A
-    // block placed for under a quarter of what it holds keeps only n (the
-    // rest is abandoned space for compact()), so that the pool follows the
-    // rates down as well as up: a camera that came close to every face in
-    // turn left each face's largest block in the cache.
+    // Makes b hold n items; its content is kept when it already could.
     void place(Block& b, size_t n) {
         if (n <= b.cap) {
-            if (4 * n < b.cap) b.cap = static_cast<uint32_t>(n);
+            b.need = static_cast<uint32_t>(n);
             return;
         }
         if (used + n > UINT32_MAX) throw std::length_error("tessellation too large: its cache would hold more than 2^32 items");
         b.off = static_cast<uint32_t>(used);
-        b.cap = static_cast<uint32_t>(n);
+        b.cap = b.need = static_cast<uint32_t>(n);
         used += n;
     }
     void commit() {
         if (size_ < used) reallocate(used);  // exactly: no growth factor
     }
-    // Before any place() of a run: when abandoned space is more than a third
-    // of the pool, slides the live blocks (every block of the pool, in the
-    // vectors given) down over it, in address order -- a block's new offset
-    // is never above its old one, so no block is overwritten before it
-    // moves -- and gives the tail back.
+    // Before any place() of a run: when abandoned space (and the spare
+    // capacity of blocks whose content fell under a quarter of it) is more
+    // than a third of the pool, slides the live blocks (every block of the
+    // pool, in the vectors given; Block::kept() of each) down over it, in
+    // address order -- a block's new offset is never above its old one, so
+    // no block is overwritten before it moves -- and gives the tail back.
+    // (Deferred to here, not done in place(), so that a face that toggles
+    // between a fine rate and rate 1 -- culled, then in view again -- does not
+    // move its block at every run.)
     void compact(std::initializer_list<std::vector<Block>*> lists) {
         size_t live = 0;
         for (const std::vector<Block>* v : lists)
-            for (const Block& b : *v) live += b.cap;
+            for (const Block& b : *v) live += b.kept();
         if (2 * used <= 3 * live + 8192) return;
         std::vector<Block*> order;
         for (std::vector<Block>* v : lists)
             for (Block& b : *v)
-                if (b.cap) order.push_back(&b);
+                if (b.kept()) order.push_back(&b);
+                else b.cap = 0;
         std::sort(order.begin(), order.end(), [](const Block* a, const Block* b) { return a->off < b->off; });
         size_t off = 0;
         for (Block* b : order) {
+            b->cap = b->kept();
             if (b->off != off) std::memmove(data_ + off, data_ + b->off, b->cap * sizeof(T));
             b->off = static_cast<uint32_t>(off);
             off += b->cap;
