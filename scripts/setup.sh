@@ -7,7 +7,7 @@ SUBDISP_PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth gnuplot-nox python3-matplotlib python3-pil
+  xvfb xauth xdotool gnuplot-nox python3-matplotlib python3-pil
   clang libclang-rt-14-dev
 )
 

@@ -56,6 +56,10 @@ if(XVFB_EXECUTABLE)
   add_test(NAME view.scene_debug_modes
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer_scene_modes.sh
                    ${VIEW} ${SUBDISP_MODELS} ${VOUT}/scene_modes)
+  # Key taps shorter than a frame each count (xdotool, a burst of taps).
+  add_test(NAME view.key_taps_within_a_frame
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer_key_taps.sh
+                   ${VIEW} ${SUBDISP_MODELS}/opensubdiv/catmark_torus.obj ${VOUT}/key_taps)
   add_test(NAME view.outputs_same_file
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1
                    "^subdisp-view: .*shot\\.png: --screenshot and --stats name the same file"

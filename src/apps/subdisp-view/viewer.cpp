@@ -44,6 +44,15 @@ void dropCallback(GLFWwindow*, int count, const char** paths) {
         if (paths[i]) g_dropped->push_back(paths[i]);
 }
 
+// Key presses, in order, as GLFW delivers them (installed before Dear
+// ImGui's backend, which calls it first): Dear ImGui 1.86 (Debian's) sees
+// only the state at a frame's start, so a tap that went down and up within
+// one slow frame (120-250 ms on llvmpipe's GPU path) was lost.
+std::vector<int>* g_keyPresses = nullptr;
+void keyCallback(GLFWwindow*, int key, int /*scancode*/, int action, int /*mods*/) {
+    if (g_keyPresses && action == GLFW_PRESS) g_keyPresses->push_back(key);
+}
+
 bool sameCamera(const Camera& a, const Camera& b) {
     return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovyDeg == b.fovyDeg && a.width == b.width &&
            a.height == b.height;
@@ -280,6 +289,8 @@ int Viewer::setup() {
     io.IniFilename = nullptr;  // no imgui.ini in the working directory
     ImGui::StyleColorsDark();
     ImGui::GetStyle().WindowRounding = 0;
+    g_keyPresses = &keyPresses_;
+    glfwSetKeyCallback(ctx_->window(), keyCallback);  // (before the backend, which chains to it)
     if (!ImGui_ImplGlfw_InitForOpenGL(ctx_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450"))
         return fail("Dear ImGui: cannot initialise the GLFW / OpenGL 3 backends");
     g_dropped = &drops_;
@@ -364,6 +375,7 @@ int Viewer::run() {
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
     g_dropped = nullptr;
+    g_keyPresses = nullptr;
     ctx_.reset();
     return rc;
 }
@@ -475,11 +487,13 @@ bool Viewer::handleInput(double dt) {
         }
         dragging_ = orbitDrag || panDrag;
     }
+    // This frame's presses (every tap counts once, however short).
+    std::vector<int> presses;
+    presses.swap(keyPresses_);
     if (!io.WantCaptureKeyboard) {
         double step = 90.0 * std::min(dt, 0.1);  // degrees per second of key hold
         double px = 400.0 * std::min(dt, 0.1);
         auto held = [](int k) { return ImGui::IsKeyDown(k); };
-        auto pressed = [](int k) { return ImGui::IsKeyPressed(k, false); };
         if (io.KeyShift) {
             double dx = (held(GLFW_KEY_RIGHT) ? 1 : 0) - (held(GLFW_KEY_LEFT) ? 1 : 0);
             double dy = (held(GLFW_KEY_DOWN) ? 1 : 0) - (held(GLFW_KEY_UP) ? 1 : 0);
@@ -494,31 +508,34 @@ bool Viewer::handleInput(double dt) {
             orbit_.zoom(1.0 / z), moved = true;
         if (held(GLFW_KEY_S) || held(GLFW_KEY_PAGE_DOWN) || held(GLFW_KEY_MINUS) || held(GLFW_KEY_KP_SUBTRACT))
             orbit_.zoom(z), moved = true;
-        if (pressed(GLFW_KEY_R)) orbit_ = home_;
-        if (pressed(GLFW_KEY_F)) orbit_.fit(clipBounds(), static_cast<double>(v.x) / v.y);
-        if (pressed(GLFW_KEY_L)) st_.freeze = !st_.freeze;
-        if (pressed(GLFW_KEY_SPACE)) {
-            if (st_.compare != Compare::AB) st_.compare = Compare::AB;
-            else st_.abShowsParallax = !st_.abShowsParallax;
+        for (int key : presses) {  // one toggle per press, in order
+            auto pressed = [key](int k) { return key == k; };
+            if (pressed(GLFW_KEY_R)) orbit_ = home_;
+            if (pressed(GLFW_KEY_F)) orbit_.fit(clipBounds(), static_cast<double>(v.x) / v.y);
+            if (pressed(GLFW_KEY_L)) st_.freeze = !st_.freeze;
+            if (pressed(GLFW_KEY_SPACE)) {
+                if (st_.compare != Compare::AB) st_.compare = Compare::AB;
+                else st_.abShowsParallax = !st_.abShowsParallax;
+            }
+            if (pressed(GLFW_KEY_B))
+                st_.compare = st_.compare == Compare::None ? Compare::Split
+                              : st_.compare == Compare::Split ? Compare::AB
+                                                              : Compare::None;
+            if (pressed(GLFW_KEY_1)) st_.mode = RenderMode::Displaced;
+            if (pressed(GLFW_KEY_2) && heightTex_) st_.mode = RenderMode::Parallax;
+            if (pressed(GLFW_KEY_3)) st_.mode = RenderMode::NormalMap;
+            if (pressed(GLFW_KEY_4)) st_.mode = RenderMode::Flat;
+            if (pressed(GLFW_KEY_G)) st_.wireframe = !st_.wireframe;
+            if (pressed(GLFW_KEY_T)) st_.gpuBackend = !st_.gpuBackend;
+            if (pressed(GLFW_KEY_M))
+                st_.heat = st_.heat == Heat::None ? Heat::Rates : st_.heat == Heat::Rates ? Heat::Error : Heat::None;
+            if (pressed(GLFW_KEY_E)) st_.edges = !st_.edges;
+            if (pressed(GLFW_KEY_C)) st_.culledTint = !st_.culledTint;
+            if (pressed(GLFW_KEY_N)) st_.normals = !st_.normals;
+            if (pressed(GLFW_KEY_H) || pressed(GLFW_KEY_TAB)) st_.showPanel = !st_.showPanel;
+            if (pressed(GLFW_KEY_P) || pressed(GLFW_KEY_F12)) screenshotRequested_ = true;
+            if (pressed(GLFW_KEY_ESCAPE) || pressed(GLFW_KEY_Q)) glfwSetWindowShouldClose(ctx_->window(), GLFW_TRUE);
         }
-        if (pressed(GLFW_KEY_B))
-            st_.compare = st_.compare == Compare::None ? Compare::Split
-                          : st_.compare == Compare::Split ? Compare::AB
-                                                          : Compare::None;
-        if (pressed(GLFW_KEY_1)) st_.mode = RenderMode::Displaced;
-        if (pressed(GLFW_KEY_2) && heightTex_) st_.mode = RenderMode::Parallax;
-        if (pressed(GLFW_KEY_3)) st_.mode = RenderMode::NormalMap;
-        if (pressed(GLFW_KEY_4)) st_.mode = RenderMode::Flat;
-        if (pressed(GLFW_KEY_G)) st_.wireframe = !st_.wireframe;
-        if (pressed(GLFW_KEY_T)) st_.gpuBackend = !st_.gpuBackend;
-        if (pressed(GLFW_KEY_M))
-            st_.heat = st_.heat == Heat::None ? Heat::Rates : st_.heat == Heat::Rates ? Heat::Error : Heat::None;
-        if (pressed(GLFW_KEY_E)) st_.edges = !st_.edges;
-        if (pressed(GLFW_KEY_C)) st_.culledTint = !st_.culledTint;
-        if (pressed(GLFW_KEY_N)) st_.normals = !st_.normals;
-        if (pressed(GLFW_KEY_H) || pressed(GLFW_KEY_TAB)) st_.showPanel = !st_.showPanel;
-        if (pressed(GLFW_KEY_P) || pressed(GLFW_KEY_F12)) screenshotRequested_ = true;
-        if (pressed(GLFW_KEY_ESCAPE) || pressed(GLFW_KEY_Q)) glfwSetWindowShouldClose(ctx_->window(), GLFW_TRUE);
     }
     return moved || dragging_;
 }
