@@ -20,8 +20,15 @@ for i in $(seq 300); do
 done
 [ -n "$win" ] || { echo "no viewer window"; exit 1; }
 sleep 2  # (its first frames)
-xdotool windowfocus --sync "$win" 2>/dev/null || true
-xdotool key --window "$win" --delay 1 b b b b q
+# Sent once: a send that fails (a window id found may be gone by the time
+# it is used: X BadWindow) delivers nothing, and the search is repeated.
+sent=
+for i in $(seq 20); do
+    win=$(xdotool search --onlyvisible --name '^subdisp-view' 2>/dev/null | head -n 1 || true)
+    if [ -n "$win" ] && xdotool key --window "$win" --delay 1 b b b b q 2>/dev/null; then sent=1; break; fi
+    sleep 0.5
+done
+[ -n "$sent" ] || { echo "could not send the keys"; exit 1; }
 for i in $(seq 300); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
 if kill -0 $pid 2>/dev/null; then echo "q did not close the viewer"; exit 1; fi
 wait $pid || { echo "the viewer failed"; cat "$out/stderr"; exit 1; }

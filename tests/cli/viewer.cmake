@@ -60,6 +60,10 @@ if(XVFB_EXECUTABLE)
   add_test(NAME view.key_taps_within_a_frame
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer_key_taps.sh
                    ${VIEW} ${SUBDISP_MODELS}/opensubdiv/catmark_torus.obj ${VOUT}/key_taps)
+  # An idle window draws nothing (it redrew every 0.5 s: half a core).
+  add_test(NAME view.idle_draws_nothing
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer_idle.sh
+                   ${VIEW} ${SUBDISP_MODELS}/opensubdiv/catmark_torus.obj ${VOUT}/idle)
   add_test(NAME view.outputs_same_file
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1
                    "^subdisp-view: .*shot\\.png: --screenshot and --stats name the same file"

@@ -52,6 +52,12 @@ std::vector<int>* g_keyPresses = nullptr;
 void keyCallback(GLFWwindow*, int key, int /*scancode*/, int action, int /*mods*/) {
     if (g_keyPresses && action == GLFW_PRESS) g_keyPresses->push_back(key);
 }
+// The window needs its contents again (exposed, resized): an idle frame is
+// drawn, not skipped.
+bool* g_refresh = nullptr;
+void refreshCallback(GLFWwindow*) {
+    if (g_refresh) *g_refresh = true;
+}
 
 bool sameCamera(const Camera& a, const Camera& b) {
     return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovyDeg == b.fovyDeg && a.width == b.width &&
@@ -291,6 +297,8 @@ int Viewer::setup() {
     ImGui::GetStyle().WindowRounding = 0;
     g_keyPresses = &keyPresses_;
     glfwSetKeyCallback(ctx_->window(), keyCallback);  // (before the backend, which chains to it)
+    g_refresh = &refreshRequested_;
+    glfwSetWindowRefreshCallback(ctx_->window(), refreshCallback);
     if (!ImGui_ImplGlfw_InitForOpenGL(ctx_->window(), true) || !ImGui_ImplOpenGL3_Init("#version 450"))
         return fail("Dear ImGui: cannot initialise the GLFW / OpenGL 3 backends");
     g_dropped = &drops_;
@@ -376,6 +384,7 @@ int Viewer::run() {
     ImGui::DestroyContext();
     g_dropped = nullptr;
     g_keyPresses = nullptr;
+    g_refresh = nullptr;
     ctx_.reset();
     return rc;
 }
@@ -386,6 +395,7 @@ void Viewer::frame(bool waitForWorker, bool settle) {
     // LOD worker needs. A finished tessellation wakes us within 0.1 s.
     if (quietFrames_ >= 3 && !scriptMode()) glfwWaitEventsTimeout(worker_->busy() ? 0.1 : 0.5);
     else glfwPollEvents();
+    const bool keysPressed = !keyPresses_.empty();
     bool changed = !drops_.empty();
     std::vector<std::string> dropped;
     dropped.swap(drops_);
@@ -436,6 +446,20 @@ void Viewer::frame(bool waitForWorker, bool settle) {
     changed = changed || interacting || ImGui::IsAnyItemActive() || screenshotRequested_ || fb != prevFb_;
     quietFrames_ = changed ? 0 : quietFrames_ + 1;
     prevFb_ = fb;
+    // Idle: nothing changed for a few frames, no key, no mouse movement or
+    // button (the panel's hover and clicks), no tessellation on its way, the
+    // window not exposed: the frame is not drawn (the last one stays on
+    // screen). A redraw every 0.5 s took half a core on llvmpipe.
+    const ImGuiIO& io = ImGui::GetIO();
+    const bool mouseActive = io.MouseDelta.x != 0 || io.MouseDelta.y != 0 || io.MouseWheel != 0 ||
+                             ImGui::IsAnyMouseDown();
+    if (!scriptMode() && quietFrames_ > 3 && !keysPressed && !mouseActive && !refreshRequested_ &&
+        !worker_->busy()) {
+        ImGui::EndFrame();
+        ++idleSkipped_;
+        return;
+    }
+    refreshRequested_ = false;
 
     if (Status s = drawScene(fb); !s) message(s.error().message, true);
     if (st_.showPanel) {
@@ -912,6 +936,7 @@ bool Viewer::writeStats() {
     j["panel"] = {panelRect_[0], panelRect_[1], panelRect_[2], panelRect_[3]};
     j["hud"] = {hudRect_[0], hudRect_[1], hudRect_[2], hudRect_[3]};
     j["frames"] = frameIndex_;
+    j["idle_frames_skipped"] = idleSkipped_;
     j["gl_renderer"] = ctx_ ? ctx_->info().renderer : "";
     j["scene"] = scene_.path;
     j["mesh"] = scene_.mesh;

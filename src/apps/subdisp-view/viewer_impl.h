@@ -153,6 +153,8 @@ public:
     std::deque<std::pair<std::string, bool>> messages_;  // text, is error
     std::vector<std::string> drops_;
     std::vector<int> keyPresses_;  // GLFW keys pressed since the last frame (keyCallback)
+    bool refreshRequested_ = false;  // the window was exposed (refreshCallback)
+    uint64_t idleSkipped_ = 0;       // idle wake-ups that drew nothing
     std::optional<Scene> pendingLoad_;             // the scene the loads submitted so far will give
     int patchLevel_ = 0, patches_ = 0;
     float panelRect_[4] = {0, 0, 0, 0};            // x, y, w, h (pixels, top-left origin)
