@@ -15,6 +15,10 @@ TEST(SceneEdit, ClassifiesByExtension) {
     EXPECT_EQ(classifyDrop("s.json"), DropKind::Scene);
     EXPECT_EQ(classifyDrop("notes.txt"), DropKind::Unknown);
     EXPECT_EQ(classifyDrop("noext"), DropKind::Unknown);
+    // Only the formats readMesh() reads (.stl and .om were called meshes,
+    // then refused by the reader).
+    EXPECT_EQ(classifyDrop("part.stl"), DropKind::Unknown);
+    EXPECT_EQ(classifyDrop("part.om"), DropKind::Unknown);
 }
 
 TEST(SceneEdit, MeshDropKeepsEverythingElse) {
@@ -55,7 +59,8 @@ TEST(SceneEdit, ErrorsNameTheFile) {
     EXPECT_EQ(missing.error().message, "/nonexistent/x.obj: no such file");
     auto unknown = sceneWithDrop(Scene{}, SUBDISP_MODELS "/LICENSES.md", Bounds3{});
     ASSERT_FALSE(unknown.ok());
-    EXPECT_NE(unknown.error().message.find("LICENSES.md: not a mesh"), std::string::npos);
+    EXPECT_NE(unknown.error().message.find("LICENSES.md: not a mesh (.obj .ply .off), an image"), std::string::npos)
+        << unknown.error().message;
     auto scene = sceneWithDrop(Scene{}, SUBDISP_MODELS "/default_scene.json", Bounds3{});
     ASSERT_TRUE(scene.ok()) << scene.error().message;
     EXPECT_NE(scene->mesh.find("catmark_torus.obj"), std::string::npos);

@@ -9,7 +9,7 @@ namespace subdisp::view {
 DropKind classifyDrop(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    for (const char* e : {".obj", ".ply", ".off", ".om", ".stl"})
+    for (const char* e : {".obj", ".ply", ".off"})  // what readMesh() reads
         if (ext == e) return DropKind::Mesh;
     for (const char* e : {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".exr", ".hdr", ".pfm", ".tga", ".bmp"})
         if (ext == e) return DropKind::Image;
@@ -41,7 +41,7 @@ Result<Scene> sceneWithDrop(const Scene& current, const std::string& path, const
         case DropKind::Scene: return loadScene(full);
         case DropKind::Unknown: break;
     }
-    return makeError(path, "not a mesh (.obj .ply .off .om .stl), an image or a scene (.json)");
+    return makeError(path, "not a mesh (.obj .ply .off), an image or a scene (.json)");
 }
 
 }  // namespace subdisp::view
