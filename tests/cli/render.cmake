@@ -95,6 +95,10 @@ endif()
 add_test(NAME cli.output_is_an_environment_map
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_output_is_env_input.sh
                  ${SUBDISP_CLI} ${ENV_INPUT_VIEWER} ${SUBDISP_MODELS} ${CMAKE_BINARY_DIR}/cli_out/output_is_env)
+add_test(NAME cli.silhouette_duplicate_method_once
+         COMMAND ${EXPECT} 0 "^subdisp: warning: --methods names 'normal' more than once: it is compared once$"
+                 -- ${SUBDISP_CLI} silhouette --scene ${SUBDISP_MODELS}/cube_plate.json --size 64x36 --views 1
+                 --no-extra-views --methods normal,normal --reference-factor 2 --out ${CMAKE_BINARY_DIR}/cli_out/sil_dup)
 add_test(NAME cli.silhouette_stale_pictures_named
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_stale.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}/cube_plate.json
                  ${CMAKE_BINARY_DIR}/cli_out/silhouette_stale)

@@ -240,6 +240,10 @@ Runner addSilhouette(CLI::App& app) {
 
         std::vector<Method> methods;
         for (const std::string& m : a->methods) {
+            if (std::any_of(methods.begin(), methods.end(), [&](const Method& k) { return k.name == m; })) {
+                warn("--methods names '" + m + "' more than once: it is compared once");
+                continue;
+            }
             if (m == "displaced") methods.push_back({m, RenderMode::Displaced, ParallaxKind::Occlusion, true});
             if (m == "pom") methods.push_back({m, RenderMode::Parallax, ParallaxKind::Occlusion, false});
             if (m == "steep") methods.push_back({m, RenderMode::Parallax, ParallaxKind::Steep, false});
