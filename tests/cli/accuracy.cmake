@@ -28,6 +28,12 @@ subdisp_cli_error(accuracy_suite_view_fov_degenerate
 subdisp_cli_error(accuracy_suite_view_eye_is_target
                   "suite_eye_is_target\\.json: scenes\\[0\\]\\.views\\[1\\] \\('inside'\\): camera: eye \\(1,2,3\\) and target \\(1,2,3\\) coincide$"
                   ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_eye_is_target.json)
+subdisp_cli_error(accuracy_suite_duplicate_view
+                  "suite_duplicate_view\\.json: scenes\\[0\\]\\.views\\[1\\]: scene 'cube_plate' has two views named 'a'"
+                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_duplicate_view.json)
+subdisp_cli_error(accuracy_suite_duplicate_scene
+                  "suite_duplicate_scene\\.json: scenes\\[1\\]: two scenes are named 'cube_plate'"
+                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_duplicate_scene.json)
 subdisp_cli_error(accuracy_suite_directory "^subdisp: .*bad: is a directory, not a file$" ${SUBDISP_CLI} accuracy --suite ${BAD})
 subdisp_cli_error(accuracy_tolerance_nan "^subdisp: --tolerances: 'nan' is not a finite number"
                   ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --tolerances 1,nan)

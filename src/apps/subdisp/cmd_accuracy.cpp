@@ -158,8 +158,16 @@ Result<std::vector<SceneSpec>> readSuite(const std::string& path) {
                                         placed ? vs.up : glm::dvec3(0, 1, 0), vs.fov.value_or(40.0), 16, 16);
                 !cam)
                 return makeError(path, vw + " ('" + vs.name + "'): " + cam.error().message);
+            for (const ViewSpec& other : sc.views)
+                if (other.name == vs.name)
+                    return makeError(path, vw + ": scene '" + sc.name + "' has two views named '" + vs.name +
+                                               "' (their rows could not be told apart)");
             sc.views.push_back(vs);
         }
+        for (const SceneSpec& other : out)
+            if (other.name == sc.name)
+                return makeError(path, where + ": two scenes are named '" + sc.name +
+                                           "' (their rows could not be told apart; give each a 'name')");
         out.push_back(sc);
     }
     return out;
