@@ -28,10 +28,14 @@ print("silhouette gpu ok: iou", round(gpu["iou"], 5), "triangles", gpu["triangle
       "| cpu displaced", round(disp["iou"], 5), "| normal map", round(normal["iou"], 5))
 PY
 # subdisp render --backend gpu: the stdout line counts the GPU's triangles.
-line=$("$bin" render --scene "$scene" --size 96x54 --msaa 1 --backend gpu --out "$out/gpu.png")
+line=$("$bin" render --scene "$scene" --size 96x54 --msaa 1 --backend gpu --out "$out/gpu.png" --stats "$out/gpu.json")
 echo "$line"
 echo "$line" | grep -qE '^render displaced 96x54 msaa 1: [1-9][0-9]* triangles, .*\(gpu backend' \
     || { echo "unexpected stdout: $line"; exit 1; }
+# Its --stats: the GPU's triangles, and no vertex count (it said 0).
+/usr/bin/python3 -c "
+import json, sys; j = json.load(open(sys.argv[1]))
+assert j['backend'] == 'gpu' and j['vertices'] is None and j['triangles'] > 0, j" "$out/gpu.json"
 test -s "$out/gpu.png"
 if "$bin" render --scene "$scene" --size 96x54 --backend gpu --wireframe --out "$out/x.png" 2> "$out/err.txt"; then
     echo "--backend gpu --wireframe should fail"; exit 1

@@ -288,7 +288,10 @@ Runner addRender(CLI::App& app) {
             j["msaa"] = images->samples;
             j["patch_level"] = sd.patchLevel();
             j["backend"] = a->backend;
-            j["vertices"] = geo.mesh.numVertices();  // 0 for the gpu backend (not counted)
+            // (The gpu backend tessellates while drawing: no vertex count, and
+            // its triangles are the primitives the GPU generated.)
+            if (gpu) j["vertices"] = nullptr;
+            else j["vertices"] = geo.mesh.numVertices();
             j["triangles"] = triangles;
             j["tessellate_ms"] = tessMs;
             j["draw_ms"] = images->drawMs;
