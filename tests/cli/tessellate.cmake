@@ -166,6 +166,10 @@ add_test(NAME cli.nothing_in_view_warns
 # A model too small for double's squared thresholds and float positions.
 subdisp_cli_error(tiny_extent "tiny_extent\\.obj: the mesh is 1\\.41421e-22 across \\(its bounding box's diagonal\\), below the 1e-20 subdisp evaluates and draws \\(scale it up\\)$"
                   ${SUBDISP_CLI} tessellate --mesh ${BAD}/tiny_extent.obj)
+# Over the memory limit at the rule's first rates: the hint names the limit
+# (it said "lower the rates", which the user does not set).
+subdisp_cli_error(memory_limit_first_rates "catmark_torus\\.obj: tessellation too large: about [0-9]+ vertices and [0-9]+ triangles need [0-9.]+ GiB, more than the 0\\.001 GiB of memory allowed \\(raise --memory-limit, or use a coarser --tolerance, --uniform level or --max-rate\\)$"
+                  ${SUBDISP_CLI} tessellate --scene ${SUBDISP_MODELS}/default_scene.json --memory-limit 0.001)
 # The output format is checked before the work: the tessellation here would
 # be refused by the memory limit (it ran first, 10 s on the default scene).
 subdisp_cli_error(out_format_before_work "x\\.stl: unknown output format '\\.stl' \\(expected \\.ply or \\.obj\\)$"

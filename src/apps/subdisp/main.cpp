@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "core/tessellate.h"
 #include "options.h"
 
 namespace subdisp::cli {
@@ -88,6 +89,12 @@ int main(int argc, char** argv) {
             auto prefix = [&command] { return (currentInput().empty() ? command : currentInput()) + ": "; };
             try {
                 return run();
+            } catch (const subdisp::TessellationTooLarge& e) {
+                // (Its own hint, "lower the rates", is no advice where the
+                // rates are the rule's or already 1.)
+                return fail(prefix() + "tessellation too large: " + e.detail +
+                            (e.memory ? " (raise --memory-limit, or use a coarser --tolerance, --uniform level or --max-rate)"
+                                      : " (use a coarser --tolerance, --uniform level or --max-rate)"));
             } catch (const std::bad_alloc&) {
                 return fail(prefix() + "out of memory (the input or its settings need more than this machine has; "
                                      "try a coarser --tolerance, --uniform or --max-rate)");
