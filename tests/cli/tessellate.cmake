@@ -188,6 +188,11 @@ subdisp_cli_error(uv_clamped_far_offset "clamped_far_offset\\.json: texture coor
 add_test(NAME cli.uv_banding_warns
          COMMAND ${EXPECT} 0 "^subdisp: warning: .*banding_scale\\.json: texture coordinates reach 8000 \\(after the uv_transform\\): beyond 4096 the GPU's float texture coordinates band the textures$"
                  -- ${SUBDISP_CLI} tessellate --scene ${SUBDISP_TEST_DATA}/uv/banding_scale.json --size 64x36 --no-measure)
+# Everything dropped: the summary says the mesh is empty, not "watertight".
+add_test(NAME cli.all_dropped_is_empty
+         COMMAND ${EXPECT} 0 ": adaptive, 0 vertices, 0 triangles, 0 boundary edges \\(empty\\),"
+                 -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --cull drop
+                 --eye 0,0,-3 --target 0,0,-10 --size 160x90)
 # The same with --uniform (no rule culls: no measured point in the image).
 add_test(NAME cli.nothing_in_view_warns_uniform
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\(no measured point lands in the image\\): its errors of 0 px say nothing; check the camera$"

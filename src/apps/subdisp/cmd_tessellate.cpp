@@ -178,7 +178,8 @@ Runner addTessellate(CLI::App& app) {
         }
         std::printf("%s: %s, %zu vertices, %zu triangles, %lld boundary edges (%s)", ps->scene.mesh.c_str(),
                     uniform ? ("uniform L" + std::to_string(a->uniform)).c_str() : "adaptive", tm.numVertices(),
-                    tm.numTriangles(), static_cast<long long>(boundary), watertight ? "watertight" : "open");
+                    tm.numTriangles(), static_cast<long long>(boundary),
+                    tm.numTriangles() == 0 ? "empty" : watertight ? "watertight" : "open");
         if (overShared) std::printf(", %lld edges of more than 2 triangles", static_cast<long long>(overShared));
         if (lo.measure)
             std::printf(", max error %.3f px (mean %.3f, p99 %.3f, seams %.3f)", res.error.maxPx, res.error.meanPx,
