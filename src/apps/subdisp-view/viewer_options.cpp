@@ -30,14 +30,14 @@ void addViewerOptions(CLI::App& app, ViewerArgs& a) {
     app.add_option("--msaa", a.msaa,
                    "Window multisampling samples (default 1 = off: llvmpipe draws 4x about 5x slower; the scene's "
                    "render.msaa is for subdisp render)")
-        ->check(CLI::Range(1, 16));
+        ->check(CLI::Range(1, 64));  // (as render; the driver may give fewer: a warning)
     app.add_option("--backend", a.backend,
                    "Displaced surface: cpu (the adaptive tessellation, error-bounded; default) or gpu (OpenSubdiv "
                    "patches tessellated and displaced in the tessellation shaders; T toggles)")
         ->check(CLI::IsMember({"cpu", "gpu"}));
     app.add_option("--gpu-edge-px", a.gpuEdgePx,
                    "gpu backend: target length of the tessellated edges in pixels (default 2)")
-        ->check(cli::finiteRange(0.25, 64.0));
+        ->check(cli::finiteRange(0.25, 256.0));  // (as render and silhouette)
     app.add_flag("--freeze", a.freeze, "Freeze the LOD at the initial camera (the view can move; the frustum is drawn)");
     app.add_flag("--no-preview", a.noPreview,
                  "While the camera moves, still run the full error measurement (default: an unmeasured estimate "
