@@ -178,6 +178,16 @@ Result<Scene> loadScene(const std::string& path) {
         r.number(rr, "tolerance", s.tolerance, "render.");
         if (!(s.tolerance > 0)) r.fail("'render.tolerance' must be > 0 pixels");
         r.string(rr, "mode", s.mode, "render.");
+        // render's --mode names (the shading modes, then the debug views):
+        // checked here so that every command refuses a misspelt one (only
+        // render did; tessellate took "bogus").
+        {
+            static const char* const kModes[] = {"displaced", "parallax", "normal", "flat",
+                                                 "normals", "tangents", "uv", "rates"};
+            if (!s.mode.empty() && std::find(std::begin(kModes), std::end(kModes), s.mode) == std::end(kModes))
+                r.fail("'render.mode' is '" + s.mode +
+                       "'; it must be displaced, parallax, normal, flat or a debug view (normals, tangents, uv, rates)");
+        }
         r.integer(rr, "msaa", s.msaa, "render.", 1, 64);  // the limits of --msaa and --max-rate
         r.integer(rr, "max_rate", s.maxRate, "render.", 1, 4096);
         r.string(rr, "parallax", s.parallax, "render.");

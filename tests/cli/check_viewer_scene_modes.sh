@@ -14,7 +14,7 @@ import json, sys; j = json.load(open(sys.argv[1])); assert (j['mode'], j['heat']
 grep -qxF "subdisp-view: warning: $out/normals.json: render mode 'normals' is one of render's debug views, not the viewer's: showing displaced" "$out/normals.err" \
     || { echo "normals: stderr"; cat "$out/normals.err"; exit 1; }
 [ "$(run bogus)" = 1 ] || { echo "bogus: exit"; exit 1; }
-grep -qxF "subdisp-view: $out/bogus.json: unknown render mode 'bogus' (displaced, parallax, normal, flat)" "$out/bogus.err" \
+grep -qxF "subdisp-view: $out/bogus.json: 'render.mode' is 'bogus'; it must be displaced, parallax, normal, flat or a debug view (normals, tangents, uv, rates)" "$out/bogus.err" \
     || { echo "bogus: stderr"; cat "$out/bogus.err"; exit 1; }
 set +e; "$view" --mesh "$models/opensubdiv/catmark_cube.obj" --mode parallax --frames 1 2>"$out/noscene.err" >/dev/null; set -e
 grep -qxF "subdisp-view: parallax mode needs a height map (give --height FILE or a scene with height.map)" "$out/noscene.err" \

@@ -193,6 +193,9 @@ add_test(NAME cli.all_dropped_is_empty
          COMMAND ${EXPECT} 0 ": adaptive, 0 vertices, 0 triangles, 0 boundary edges \\(empty\\),"
                  -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --cull drop
                  --eye 0,0,-3 --target 0,0,-10 --size 160x90)
+# A misspelt render.mode is refused by every command (only render did).
+subdisp_cli_error(scene_render_mode_bogus "scene_render_mode_bogus\\.json: 'render\\.mode' is 'bogus'; it must be displaced, parallax, normal, flat or a debug view \\(normals, tangents, uv, rates\\)$"
+                  ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_render_mode_bogus.json)
 # The same with --uniform (no rule culls: no measured point in the image).
 add_test(NAME cli.nothing_in_view_warns_uniform
          COMMAND ${EXPECT} 0 "^subdisp: warning: the camera sees none of the surface \\(no measured point lands in the image\\): its errors of 0 px say nothing; check the camera$"
