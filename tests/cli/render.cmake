@@ -99,6 +99,10 @@ add_test(NAME cli.silhouette_duplicate_method_once
          COMMAND ${EXPECT} 0 "^subdisp: warning: --methods names 'normal' more than once: it is compared once$"
                  -- ${SUBDISP_CLI} silhouette --scene ${SUBDISP_MODELS}/cube_plate.json --size 64x36 --views 1
                  --no-extra-views --methods normal,normal --reference-factor 2 --out ${CMAKE_BINARY_DIR}/cli_out/sil_dup)
+# Flags the mode or backend does not use are said to be ignored.
+add_test(NAME cli.render_unused_flags_warn
+         COMMAND ${EXPECT} 0 "subdisp: warning: --base-rate applies to the undisplaced modes \\(parallax, normal, flat\\): ignored in displaced mode"
+                 -- ${SUBDISP_CLI} render --mesh ${CUBE} --size 32x18 --base-rate 4 --out ${ROUT}/unused_flags.png)
 add_test(NAME cli.silhouette_stale_pictures_named
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_silhouette_stale.sh ${SUBDISP_CLI} ${SUBDISP_MODELS}/cube_plate.json
                  ${CMAKE_BINARY_DIR}/cli_out/silhouette_stale)

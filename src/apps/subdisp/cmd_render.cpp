@@ -115,7 +115,7 @@ Runner addRender(CLI::App& app) {
         ->check(finiteRange(0.25, 256.0))
         ->capture_default_str();
 
-    return [a]() -> int {
+    return [a, &app]() -> int {
         auto total0 = std::chrono::steady_clock::now();
         // ---- settings --------------------------------------------------
         std::string outExt = extensionOf(a->out);
@@ -155,6 +155,12 @@ Runner addRender(CLI::App& app) {
         }
         int msaa = a->msaa ? *a->msaa : std::max(1, scene.msaa);
         const bool gpu = a->backend == "gpu";
+        // Flags this mode or backend does not use: said, not silently ignored.
+        if (a->baseRate && rs.mode == RenderMode::Displaced)
+            warn("--base-rate applies to the undisplaced modes (parallax, normal, flat): ignored in displaced mode");
+        if (!a->parallax.empty() && rs.mode != RenderMode::Parallax)
+            warn("--parallax applies to parallax mode: ignored in " + std::string(renderModeName(rs.mode)) + " mode");
+        if (app.count("--gpu-edge-px") && !gpu) warn("--gpu-edge-px applies to --backend gpu: ignored on the cpu backend");
         if (gpu && (rs.wireframe || rs.debug == DebugView::Rates))
             return fail("--backend gpu: no wireframe or rates view (the triangles are the GPU's)");
         rs.tessEdgePx = static_cast<float>(a->gpuEdgePx);
