@@ -28,10 +28,12 @@ void* operator new(std::size_t n) {
     throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) { return ::operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+// (Not inlined: GCC would see free() of what operator new returned, not
+// knowing this operator new is malloc, and warn -Wmismatched-new-delete.)
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete[](void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace subdisp;
 
@@ -100,7 +102,9 @@ TEST(TessellatorFailure, AnAllocationThatThrowsMidRunLeavesNoStaleCache) {
             ++threw;
         }
         g_allocsLeft = -1;
-        if (!completed) EXPECT_EQ(0, t.mesh().numVertices()) << "k " << k << ": the failed run's mesh is left";
+        if (!completed) {
+            EXPECT_EQ(0, t.mesh().numVertices()) << "k " << k << ": the failed run's mesh is left";
+        }
         expectSameBits(t.run(low, opts), freshLow, "low after a failure at allocation " + std::to_string(k));
         EXPECT_TRUE(allFinite(t.mesh())) << k;
         expectSameBits(t.run(high, opts), freshHigh, "high after a failure at allocation " + std::to_string(k));
