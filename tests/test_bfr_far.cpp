@@ -39,7 +39,7 @@ using test::V3;
 // Far's adaptive patches for a mesh, in double, with UVs when it has them.
 class FarPatches {
 public:
-    explicit FarPatches(const ControlMesh& mesh) : mesh_(mesh) {
+    explicit FarPatches(const ControlMesh& mesh) {
         auto rr = createRefiner(mesh);
         EXPECT_TRUE(rr.ok());
         if (!rr.ok()) return;
@@ -141,7 +141,6 @@ public:
     }
 
 private:
-    const ControlMesh& mesh_;
     std::unique_ptr<Far::TopologyRefiner> refiner_;
     std::unique_ptr<Far::PatchTable> table_;
     std::unique_ptr<Far::PatchMap> map_;

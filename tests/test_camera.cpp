@@ -106,7 +106,9 @@ TEST(Camera, NearPlaneStaysBeforeTheCageInsideAGrownBox) {
         EXPECT_LE(with.znear, without.znear) << "offset " << off;
         EXPECT_EQ(with.zfar, without.zfar);
         EXPECT_GT(with.zfar, 3.3 + 0.3 + off) << "offset " << off;  // the far side of the box
-        if (off < 3.0) EXPECT_EQ(with.znear, without.znear) << "eye outside the grown box: as before";
+        if (off < 3.0) {
+            EXPECT_EQ(with.znear, without.znear) << "eye outside the grown box: as before";
+        }
     }
     // Without the cage, the spike's box put the near plane beyond it.
     Camera without = cam.value();

@@ -565,7 +565,7 @@ TEST(Batch, RowCacheNeverServesTheOtherPathsRows) {
         us[k] = (k + 0.5) / n;
         vs[k] = 0.375;  // one row
     }
-    auto same = [n](const LimitBatch& a, const LimitBatch& b) {
+    auto same = [](const LimitBatch& a, const LimitBatch& b) {
         for (int c = 0; c < 3; ++c)
             for (int k = 0; k < n; ++k) {
                 const double x[] = {a.P[c][k], a.Du[c][k], a.Dv[c][k], a.Duu[c][k], a.Duv[c][k], a.Dvv[c][k]};

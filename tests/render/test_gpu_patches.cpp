@@ -305,7 +305,7 @@ TEST(GpuPatches, DisplacedWithoutAHeightMapIsTheLimitSurface) {
 // tessellation of the same surface.
 TEST(GpuPatches, DisplacedNormalsMatchTheCpuPathOnRefinedPatches) {
     ASSERT_TRUE(context());
-    Fixture& f = fixture();  // material and lights
+    fixture();  // (makes the material and lights that draw() uses)
     auto sd = test::makeSubdivision(test::loadMesh(SUBDISP_MODELS "/opensubdiv/catmark_cube.obj"));
     ASSERT_TRUE(sd);
     GpuPatches g = makePatches(*sd);
