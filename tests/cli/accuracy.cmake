@@ -12,28 +12,25 @@ subdisp_cli_error(accuracy_suite_with_scene "--scene cannot be combined with --s
                   ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --scene ${SUBDISP_MODELS}/cube_plate.json)
 subdisp_cli_error(accuracy_missing_suite "nope\\.json: no such file" ${SUBDISP_CLI} accuracy --suite ${SUBDISP_TEST_DATA}/nope.json)
 
-# The suite file by its types: a wrong type or an unknown key (a misspelt
-# "eyes" would silently give the default camera) is one line, exit code 1.
-subdisp_cli_error(accuracy_suite_fov_string "suite_fov_string\\.json: 'scenes\\[0\\]\\.views\\[0\\]\\.fov' must be a number"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_fov_string.json)
-subdisp_cli_error(accuracy_suite_unknown_key "suite_unknown_key\\.json: unknown key 'scenes\\[0\\]\\.views\\[0\\]\\.eyes'"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_unknown_key.json)
-subdisp_cli_error(accuracy_suite_view_number "suite_view_number\\.json: 'scenes\\[0\\]\\.views\\[0\\]' must be an object"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_view_number.json)
+# A bad suite file (tests/data/bad/suite_NAME.json) is one line naming it,
+# exit code 1 (the test is cli.accuracy_suite_NAME).
+function(subdisp_suite_error name regex)
+  subdisp_cli_error(accuracy_suite_${name} "suite_${name}\\.json: ${regex}"
+                    ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_${name}.json)
+endfunction()
+# By its types: a wrong type or an unknown key (a misspelt "eyes" would
+# silently give the default camera).
+subdisp_suite_error(fov_string "'scenes\\[0\\]\\.views\\[0\\]\\.fov' must be a number")
+subdisp_suite_error(unknown_key "unknown key 'scenes\\[0\\]\\.views\\[0\\]\\.eyes'")
+subdisp_suite_error(view_number "'scenes\\[0\\]\\.views\\[0\\]' must be an object")
 # Every view's camera is checked before any work (a degenerate one was
 # found minutes in, when the suite reached it, and blamed on the scene file).
-subdisp_cli_error(accuracy_suite_view_fov_degenerate
-                  "suite_second_view_degenerate\\.json: scenes\\[1\\]\\.views\\[1\\] \\('wide'\\): camera: field of view 179\\.5 is degenerate \\(use 0\\.001\\.\\.179 degrees\\)$"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_second_view_degenerate.json)
-subdisp_cli_error(accuracy_suite_view_eye_is_target
-                  "suite_eye_is_target\\.json: scenes\\[0\\]\\.views\\[1\\] \\('inside'\\): camera: eye \\(1,2,3\\) and target \\(1,2,3\\) coincide$"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_eye_is_target.json)
-subdisp_cli_error(accuracy_suite_duplicate_view
-                  "suite_duplicate_view\\.json: scenes\\[0\\]\\.views\\[1\\]: scene 'cube_plate' has two views named 'a'"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_duplicate_view.json)
-subdisp_cli_error(accuracy_suite_duplicate_scene
-                  "suite_duplicate_scene\\.json: scenes\\[1\\]: two scenes are named 'cube_plate'"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_duplicate_scene.json)
+subdisp_suite_error(second_view_degenerate
+  "scenes\\[1\\]\\.views\\[1\\] \\('wide'\\): camera: field of view 179\\.5 is degenerate \\(use 0\\.001\\.\\.179 degrees\\)$")
+subdisp_suite_error(eye_is_target "scenes\\[0\\]\\.views\\[1\\] \\('inside'\\): camera: eye \\(1,2,3\\) and target \\(1,2,3\\) coincide$")
+# Names that would make rows that cannot be told apart.
+subdisp_suite_error(duplicate_view "scenes\\[0\\]\\.views\\[1\\]: scene 'cube_plate' has two views named 'a'")
+subdisp_suite_error(duplicate_scene "scenes\\[1\\]: two scenes are named 'cube_plate'")
 subdisp_cli_error(accuracy_suite_directory "^subdisp: .*bad: is a directory, not a file$" ${SUBDISP_CLI} accuracy --suite ${BAD})
 subdisp_cli_error(accuracy_tolerance_nan "^subdisp: --tolerances: 'nan' is not a finite number"
                   ${SUBDISP_CLI} accuracy --suite ${SUBDISP_SOURCE_DIR}/benchmarks/quick_suite.json --tolerances 1,nan)
@@ -60,8 +57,7 @@ add_test(NAME cli.accuracy_quick_keeps_given_flags
 add_test(NAME cli.accuracy_suite_fov_applies
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_fov.py ${SUBDISP_CLI}
                  ${SUBDISP_TEST_DATA}/suite/fov_views.json ${CMAKE_BINARY_DIR}/cli_accuracy_fov)
-subdisp_cli_error(accuracy_suite_up_without_eye "suite_up_without_eye\\.json: view 'tilted' needs both 'eye' and 'target' with its 'up'$"
-                  ${SUBDISP_CLI} accuracy --suite ${BAD}/suite_up_without_eye.json)
+subdisp_suite_error(up_without_eye "view 'tilted' needs both 'eye' and 'target' with its 'up'$")
 # A method that --max-vertices leaves no row of is said to be left out (the
 # edge-length rows went with a transient progress line, Far's with nothing).
 add_test(NAME cli.accuracy_left_out_methods_warn
