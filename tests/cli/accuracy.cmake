@@ -50,6 +50,9 @@ add_test(NAME cli.accuracy_plots_path_not_a_command
 add_test(NAME cli.accuracy_summary_counts_at_1px
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_plot_accuracy_counts.py
                  ${SUBDISP_SOURCE_DIR}/scripts/plot_accuracy.py)
+add_test(NAME cli.accuracy_failure_keeps_finished_views
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_partial.sh ${SUBDISP_CLI} ${SUBDISP_TEST_DATA}
+                 ${CMAKE_BINARY_DIR}/cli_accuracy_partial)
 add_test(NAME cli.accuracy_quick_keeps_given_flags
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_accuracy_quick_flags.py ${SUBDISP_CLI}
                  ${SUBDISP_MODELS}/cube_plate.json ${CMAKE_BINARY_DIR}/cli_accuracy_quick_flags)

@@ -228,7 +228,9 @@ Runner addAccuracy(CLI::App& app) {
                    "the camera flags but --size, which the suite names itself");
     addSceneOptions(app, a->scene);
     addCameraOptions(app, a->camera);
-    app.add_option("--out", a->out, "Output directory for results.csv / results.json")->check(nonEmpty())->capture_default_str();
+    app.add_option("--out", a->out,
+                   "Output directory for results.csv / results.json (rewritten after every view: a run that fails "
+                   "part way keeps the views it finished)")->check(nonEmpty())->capture_default_str();
     app.add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
     app.add_option("--reps", a->reps, "Repetitions per timing (median reported)")->check(CLI::Range(1, 100))->capture_default_str();
     app.add_option("--max-vertices", a->maxVertices,
@@ -298,8 +300,33 @@ Runner addAccuracy(CLI::App& app) {
         std::vector<Row> rows;
         int threads = a->threads;
         size_t totalViews = 0, doneViews = 0;
+        // ---- write results (after every view too: a run that fails part
+        // way keeps the views it finished) ----
+        const std::string csvPath = (fs::path(a->out) / "results.csv").string();
+        const std::string jsonPath = (fs::path(a->out) / "results.json").string();
+        auto writeResults = [&]() -> Status {
+            std::string csv;
+            csv += "scene,view,method,param,vertices,triangles,tess_ms,rule_ms,threads,mesh_mb,peak_rss_mb,max_error_px,"
+                   "mean_error_px,p99_error_px,seam_max_error_px,hausdorff_rel,hausdorff_in_view_rel,faces_culled,"
+                   "faces_at_max_rate\n";
+            json all = json::array();
+            for (const Row& r : rows) {
+                char numbers[512];
+                std::snprintf(numbers, sizeof numbers,
+                              "%g,%zu,%zu,%.3f,%.3f,%d,%.3f,%.1f,%.5f,%.5f,%.5f,%.5f,%.3e,%.3e,%d,%d\n", r.param,
+                              r.vertices, r.triangles, r.tessMs, r.ruleMs, threads, r.meshMb, r.rssMb, r.err.maxPx,
+                              r.err.meanPx, r.err.p99Px, r.err.seamMaxPx, r.hausdorff, r.hausdorffInView, r.culled,
+                              r.atCap);
+                csv += csvField(r.scene) + "," + csvField(r.view) + "," + r.method + "," + numbers;
+                all.push_back(rowJson(r, threads));
+            }
+            if (Status s = writeFile(csvPath, csv); !s) return s;
+            return writeFile(jsonPath, json{{"threads", threads}, {"reps", a->reps}, {"rows", all}}.dump(1) + "\n");
+        };
         for (auto& s : suite) totalViews += s.views.size();
         for (const SceneSpec& spec : suite) {
+            if (!rows.empty())  // the scenes so far
+                if (Status s = writeResults(); !s) return fail(s.error().message);
             SceneArgs sa = a->scene;
             if (!spec.path.empty()) sa.scene = spec.path;
             auto scene = buildScene(sa, a->camera);
@@ -337,6 +364,8 @@ Runner addAccuracy(CLI::App& app) {
             }
 
             for (const ViewSpec& vs : spec.views) {
+                if (!rows.empty())  // the views so far
+                    if (Status s = writeResults(); !s) return fail(s.error().message);
                 ++doneViews;
                 Scene sv = ps->scene;
                 if (vs.hasCamera) {
@@ -518,26 +547,7 @@ Runner addAccuracy(CLI::App& app) {
         }
         clearProgress();
 
-        // ---- write results ----
-        const std::string csvPath = (fs::path(a->out) / "results.csv").string();
-        std::string csv;
-        csv += "scene,view,method,param,vertices,triangles,tess_ms,rule_ms,threads,mesh_mb,peak_rss_mb,max_error_px,"
-               "mean_error_px,p99_error_px,seam_max_error_px,hausdorff_rel,hausdorff_in_view_rel,faces_culled,"
-               "faces_at_max_rate\n";
-        json all = json::array();
-        for (const Row& r : rows) {
-            char numbers[512];
-            std::snprintf(numbers, sizeof numbers,
-                          "%g,%zu,%zu,%.3f,%.3f,%d,%.3f,%.1f,%.5f,%.5f,%.5f,%.5f,%.3e,%.3e,%d,%d\n", r.param,
-                          r.vertices, r.triangles, r.tessMs, r.ruleMs, threads, r.meshMb, r.rssMb, r.err.maxPx,
-                          r.err.meanPx, r.err.p99Px, r.err.seamMaxPx, r.hausdorff, r.hausdorffInView, r.culled, r.atCap);
-            csv += csvField(r.scene) + "," + csvField(r.view) + "," + r.method + "," + numbers;
-            all.push_back(rowJson(r, threads));
-        }
-        if (Status s = writeFile(csvPath, csv); !s) return fail(s.error().message);
-        const std::string jsonPath = (fs::path(a->out) / "results.json").string();
-        if (Status s = writeFile(jsonPath, json{{"threads", threads}, {"reps", a->reps}, {"rows", all}}.dump(1) + "\n"); !s)
-            return fail(s.error().message);
+        if (Status s = writeResults(); !s) return fail(s.error().message);
         std::printf("subdisp: wrote %s and %s (%zu rows)\n", csvPath.c_str(), jsonPath.c_str(), rows.size());
         if (a->plots) {
             fs::path script = fs::path(SUBDISP_SOURCE_DIR_STR) / "scripts" / "plot_accuracy.py";
