@@ -64,6 +64,10 @@ if(XVFB_EXECUTABLE)
   add_test(NAME view.idle_draws_nothing
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_viewer_idle.sh
                    ${VIEW} ${SUBDISP_MODELS}/opensubdiv/catmark_torus.obj ${VOUT}/idle)
+  # The two interactive runs (xdotool, minutes of a private Xvfb) take turns:
+  # in one CI run the second of two started together could not open its
+  # display (":1"), once.
+  set_tests_properties(view.key_taps_within_a_frame view.idle_draws_nothing PROPERTIES RESOURCE_LOCK interactive_xvfb)
   add_test(NAME view.outputs_same_file
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/with_xvfb.sh ${EXPECT} 1
                    "^subdisp-view: .*shot\\.png: --screenshot and --stats name the same file"
