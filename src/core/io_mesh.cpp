@@ -43,6 +43,12 @@ int splitSharedUVs(ControlMesh& m) {
     return static_cast<int>(m.uvs.size() - before);
 }
 
+std::string lowerExtension(const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+    return e;
+}
+
 Status validate(const ControlMesh& m) {
     const std::string& file = m.sourcePath;
     auto lineOf = [&](size_t f) { return f < m.faceLines.size() ? m.faceLines[f] : 0; };
@@ -202,12 +208,6 @@ public:
     size_t n_faces() const override { return m.faceSizes.size(); }
     size_t n_edges() const override { return 0; }
 };
-
-std::string lowerExt(const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-    return e;
-}
 
 // OpenMesh's PLY and OFF readers trust the header (a count of 1e9 reserves
 // gigabytes), stop silently at a face line with extra or missing indices,
@@ -792,7 +792,7 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
     out.mesh.scheme = opts.scheme;
     out.mesh.sourcePath = path;
     out.mesh.boundary = BoundaryInterp::EdgeAndCorner;
-    if (lowerExt(path) == ".off") {
+    if (lowerExtension(path) == ".off") {
         if (Status st = readOffFile(path, out.mesh); !st) return st.error();
         if (!out.mesh.uvs.empty()) out.mesh.faceUVs = out.mesh.faceVerts;  // STOFF: per-vertex UVs
     } else if (Status st = readPly(path, out.mesh); !st) {
@@ -806,7 +806,7 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
 }
 
 Result<LoadedMesh> readMesh(const std::string& path, const MeshReadOptions& opts) {
-    std::string ext = lowerExt(path);
+    std::string ext = lowerExtension(path);
     if (Status s = checkInputFile(path); !s) return s.error();
     if (ext == ".obj") return readObj(path, opts);
     if (ext == ".ply" || ext == ".off") return readOpenMesh(path, opts);

@@ -14,6 +14,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/io_mesh.h"
 #include "core/no_init.h"
 
 namespace subdisp {
@@ -163,14 +164,6 @@ Status writeObj(const TessMesh& m, const std::string& path) {
     }
     return writeFile(path, buf);
 }
-
-namespace {
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-}  // namespace
 
 Status checkMeshFormat(const std::string& path) {
     const std::string ext = lowerExtension(path);
