@@ -319,8 +319,7 @@ Status saveImage(const Image& img, const std::string& path) {
     std::string e;
     const codec::Codec* c = imageCodec(e);
     if (!c) return makeError(path, "cannot write image: " + e);
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));  // x.Exr is an EXR
+    const std::string ext = lowerExtension(path);  // x.Exr is an EXR
     const bool floatOut = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
     Image flipped;  // rows top first, as files store them
     flipped.width = img.width;

@@ -43,12 +43,6 @@ int splitSharedUVs(ControlMesh& m) {
     return static_cast<int>(m.uvs.size() - before);
 }
 
-std::string lowerExtension(const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-    return e;
-}
-
 Status validate(const ControlMesh& m) {
     const std::string& file = m.sourcePath;
     auto lineOf = [&](size_t f) { return f < m.faceLines.size() ? m.faceLines[f] : 0; };

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/input_file.h"  // lowerExtension
 #include "core/mesh.h"
 #include "core/result.h"
 
@@ -52,9 +53,6 @@ Result<LoadedMesh> readOpenMesh(const std::string& path, const MeshReadOptions& 
 // nothing).
 constexpr double kMaxCoordinate = 1e30, kMaxTexCoord = 1e12, kMinExtent = 1e-20;
 Status validate(const ControlMesh& mesh);
-// A path's extension in lower case (".PLY" -> ".ply"), as the readers and
-// writers choose a format by it.
-std::string lowerExtension(const std::string& path);
 
 // Gives every UV value one vertex: a `vt` index used at two different
 // vertices (exporters share equal UVs that way) becomes one value per vertex,

@@ -1,14 +1,13 @@
 #include "scene_edit.h"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
+
+#include "core/input_file.h"
 
 namespace subdisp::view {
 
 DropKind classifyDrop(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    const std::string ext = lowerExtension(path);
     for (const char* e : {".obj", ".ply", ".off"})  // what readMesh() reads
         if (ext == e) return DropKind::Mesh;
     for (const char* e : {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".exr", ".hdr", ".pfm", ".tga", ".bmp"})

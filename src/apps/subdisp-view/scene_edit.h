@@ -14,7 +14,8 @@ namespace subdisp::view {
 
 enum class DropKind { Mesh, Image, Scene, Unknown };
 
-// By extension, case-insensitive: .obj .ply .off .om .stl -> Mesh; .png .jpg
+// By extension, case-insensitive: .obj .ply .off -> Mesh (what readMesh
+// reads; .stl and .om are Unknown); .png .jpg
 // .jpeg .tif .tiff .exr .hdr .pfm .tga .bmp -> Image; .json -> Scene.
 DropKind classifyDrop(const std::string& path);
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "core/input_file.h"
 #include "core/io_write.h"
 #include "core/lod.h"
 #include "core/pipeline.h"
@@ -35,13 +36,6 @@ struct RenderArgs {
     std::string backend = "cpu";
     double gpuEdgePx = 2.0;
 };
-
-std::string lower(std::string s) {
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
-std::string extensionOf(const std::string& path) { return lower(std::filesystem::path(path).extension().string()); }
 
 // The mode names of --mode: the four shading modes, then the debug views
 // (drawn on the displaced tessellation).
@@ -118,12 +112,12 @@ Runner addRender(CLI::App& app) {
     return [a, &app]() -> int {
         auto total0 = std::chrono::steady_clock::now();
         // ---- settings --------------------------------------------------
-        std::string outExt = extensionOf(a->out);
+        std::string outExt = lowerExtension(a->out);
         if (outExt != ".png" && outExt != ".exr")
             return fail(a->out + ": unknown picture format (use .png or .exr)");
-        if (!a->depth.empty() && extensionOf(a->depth) != ".exr")
+        if (!a->depth.empty() && lowerExtension(a->depth) != ".exr")
             return fail(a->depth + ": depth needs a float format (use .exr)");
-        if (!a->mask.empty() && extensionOf(a->mask) != ".png") return fail(a->mask + ": the mask is written as .png");
+        if (!a->mask.empty() && lowerExtension(a->mask) != ".png") return fail(a->mask + ": the mask is written as .png");
         auto built = buildScene(a->scene, a->camera);
         if (!built) return fail(built.error().message);
         Scene scene = built.value();
