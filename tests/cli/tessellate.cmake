@@ -193,6 +193,11 @@ add_test(NAME cli.all_dropped_is_empty
          COMMAND ${EXPECT} 0 ": adaptive, 0 vertices, 0 triangles, 0 boundary edges \\(empty\\),"
                  -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --cull drop
                  --eye 0,0,-3 --target 0,0,-10 --size 160x90)
+# ... and so does the JSON: an empty mesh is not "watertight" (it said true).
+add_test(NAME cli.all_dropped_json_not_watertight
+         COMMAND ${EXPECT} 0 "\"watertight\": false"
+                 -- ${SUBDISP_CLI} tessellate --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --cull drop
+                 --eye 0,0,-3 --target 0,0,-10 --size 160x90 --no-measure --stats /dev/stdout)
 # A misspelt render.mode is refused by every command (only render did).
 subdisp_cli_error(scene_render_mode_bogus "scene_render_mode_bogus\\.json: 'render\\.mode' is 'bogus'; it must be displaced, parallax, normal, flat or a debug view \\(normals, tangents, uv, rates\\)$"
                   ${SUBDISP_CLI} tessellate --scene ${BAD}/scene_render_mode_bogus.json)

@@ -101,7 +101,9 @@ Runner addTessellate(CLI::App& app) {
         // Watertight: no crack (no edge of one triangle). Edges of more than
         // two triangles are counted apart: a non-manifold cage makes them
         // (and a valence-2 corner's doubled ear did: docs/hard_cases.md).
-        const bool watertight = boundary == 0;
+        // An empty mesh (every face culled or dropped) is not called
+        // watertight: it has no surface to be closed.
+        const bool watertight = boundary == 0 && tm.numTriangles() > 0;
         bool finite = allFinite(tm);
         if (!finite) return fail(ps->scene.mesh + ": tessellation produced non-finite values or a non-positive UV scale (please report this input)");
         if (!a->out.empty()) {
