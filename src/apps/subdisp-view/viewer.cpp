@@ -464,7 +464,7 @@ void Viewer::frame(bool waitForWorker, bool settle) {
     if (Status s = drawScene(fb); !s) message(s.error().message, true);
     if (st_.showPanel) {
         drawPanel();
-        drawHud();
+        hudInPanel_ = !drawHud();
     }
     drawLabels();
     ImGui::Render();
@@ -935,6 +935,7 @@ bool Viewer::writeStats() {
     j["panel_visible"] = st_.showPanel;
     j["panel"] = {panelRect_[0], panelRect_[1], panelRect_[2], panelRect_[3]};
     j["hud"] = {hudRect_[0], hudRect_[1], hudRect_[2], hudRect_[3]};
+    j["hud_in_panel"] = hudInPanel_;
     j["frames"] = frameIndex_;
     j["idle_frames_skipped"] = idleSkipped_;
     j["gl_renderer"] = ctx_ ? ctx_->info().renderer : "";

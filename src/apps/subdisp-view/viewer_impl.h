@@ -93,7 +93,8 @@ public:
 
     // viewer_panel.cpp
     void drawPanel();
-    void drawHud();
+    bool drawHud();
+    void drawHudLines();
     void drawLabels();
 
 private:
@@ -158,7 +159,8 @@ public:
     std::optional<Scene> pendingLoad_;             // the scene the loads submitted so far will give
     int patchLevel_ = 0, patches_ = 0;
     float panelRect_[4] = {0, 0, 0, 0};            // x, y, w, h (pixels, top-left origin)
-    float hudRect_[4] = {0, 0, 0, 0};
+    float hudRect_[4] = {0, 0, 0, 0};             // zero while the HUD is in the panel
+    bool hudInPanel_ = false;                      // the last frame found no room beside the panel
     // Timing.
     std::array<GLuint, 4> queries_{};
     uint64_t frameIndex_ = 0;

@@ -37,6 +37,11 @@ void Viewer::drawPanel() {
     panelRect_[0] = p.x, panelRect_[1] = p.y, panelRect_[2] = sz.x, panelRect_[3] = sz.y;
     ImGui::PushItemWidth(-110);
 
+    if (hudInPanel_ && ImGui::CollapsingHeader("Stats", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::PushTextWrapPos(0);  // the panel's width
+        drawHudLines();
+        ImGui::PopTextWrapPos();
+    }
     if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::Text("mesh   %s", fileName(scene_.mesh).c_str());
         ImGui::Text("height %s", fileName(scene_.height.map).c_str());
@@ -208,15 +213,40 @@ void Viewer::drawPanel() {
     ImGui::End();
 }
 
-void Viewer::drawHud() {
+// The HUD goes beside the panel, on the side with more room, its lines
+// wrapped to that room; where neither side has kHudMinWidth pixels (a small
+// window), it is drawn inside the panel, as its first section, instead of
+// over it. Returns false in that case.
+bool Viewer::drawHud() {
+    constexpr float kMargin = 6, kHudMinWidth = 150;
     ImGuiIO& io = ImGui::GetIO();
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 6, 6), ImGuiCond_Always, ImVec2(1, 0));
+    const float panelLeft = panelRect_[0], panelRight = panelRect_[0] + panelRect_[2];
+    const float roomRight = io.DisplaySize.x - kMargin - std::max(panelRight + kMargin, kMargin);
+    const float roomLeft = std::min(panelLeft, io.DisplaySize.x) - 2 * kMargin;
+    const float room = std::max(roomRight, roomLeft);
+    if (room < kHudMinWidth) {
+        hudRect_[0] = hudRect_[1] = hudRect_[2] = hudRect_[3] = 0;
+        return false;
+    }
+    if (roomRight >= roomLeft)
+        ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - kMargin, kMargin), ImGuiCond_Always, ImVec2(1, 0));
+    else
+        ImGui::SetNextWindowPos(ImVec2(kMargin, kMargin), ImGuiCond_Always, ImVec2(0, 0));
+    ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(room, io.DisplaySize.y));
     ImGui::SetNextWindowBgAlpha(0.6f);
     ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                              ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     ImGui::Begin("HUD", nullptr, flags);
+    ImGui::PushTextWrapPos(room - ImGui::GetStyle().WindowPadding.x);
+    drawHudLines();
+    ImGui::PopTextWrapPos();
     ImVec2 p = ImGui::GetWindowPos(), sz = ImGui::GetWindowSize();
     hudRect_[0] = p.x, hudRect_[1] = p.y, hudRect_[2] = sz.x, hudRect_[3] = sz.y;
+    ImGui::End();
+    return true;
+}
+
+void Viewer::drawHudLines() {
     const bool split = st_.compare != Compare::None;
     const bool parallaxShown = st_.compare == Compare::None ? st_.mode != RenderMode::Displaced
                                                             : st_.compare == Compare::AB && st_.abShowsParallax;
@@ -263,7 +293,6 @@ void Viewer::drawHud() {
     ImGui::TextDisabled("%s", ctx_->info().renderer.c_str());
     if (worker_->busy()) ImGui::TextColored(ImVec4(0.4f, 0.9f, 1.0f, 1.0f), "tessellating...");
     if (frozen_) ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.2f, 1.0f), "LOD frozen (L)");
-    ImGui::End();
 }
 
 // Which side is which (split and A/B), drawn even with the panel hidden.
