@@ -210,6 +210,52 @@ TEST(Subdivision, RefinedCageMapsBackToTheSameSurface) {
     }
 }
 
+// The approximation level: out of range is an error, a refined cage keeps its
+// base's unless told otherwise, and raising it moves the two cages' surfaces
+// together around extraordinary vertices (each is Bfr's approximation of
+// the same limit, of different depth: at a high level both are the limit).
+TEST(Subdivision, HigherApproximationLevelsMeetOnTheLimit) {
+    ControlMesh m = test::loadMesh(SUBDISP_MODELS "/spot/spot_control_mesh.obj");
+    for (int bad : {-1, Subdivision::kApproxLevelMax + 1}) {
+        auto r = Subdivision::create(m, nullptr, bad);
+        ASSERT_FALSE(r.ok()) << bad;
+        EXPECT_NE(r.error().message.find("approximation level " + std::to_string(bad) + " is out of range (0..10)"),
+                  std::string::npos)
+            << r.error().message;
+    }
+    auto worstAt = [&](int approx) {
+        auto base = Subdivision::create(m, nullptr, approx);
+        EXPECT_TRUE(base.ok());
+        auto ref = Subdivision::refined(*base.value(), 1);
+        EXPECT_TRUE(ref.ok());
+        const Subdivision& B = *base.value();
+        const Subdivision& R = *ref.value();
+        EXPECT_EQ(B.approxLevelSmooth(), approx);
+        EXPECT_EQ(R.approxLevelSmooth(), approx);  // inherited
+        FaceEvaluator er(R), eb(B);
+        double worst = 0;
+        for (int f = 0; f < R.numFaces(); ++f) {
+            if (!er.bind(f) || !eb.bind(R.baseFaceOf(f))) continue;
+            for (double u : {0.05, 0.3, 0.5})
+                for (double v : {0.05, 0.3, 0.5}) {
+                    LimitSample a, b;
+                    er.evaluate(u, v, a, false);
+                    glm::dvec2 bu = R.toBaseParam(f, {u, v});
+                    eb.evaluate(bu.x, bu.y, b, false);
+                    worst = std::max(worst, glm::length(a.P - b.P));
+                }
+        }
+        return worst / bounds(m).diagonal();
+    };
+    const double w4 = worstAt(Subdivision::kApproxLevelSmooth), w8 = worstAt(Subdivision::kApproxLevelExact);
+    std::printf("refined vs base cage, worst distance / diagonal: level 4 %.3g, level 8 %.3g\n", w4, w8);
+    EXPECT_GT(w4, 1e-6);      // the approximation shows at the tessellator's level
+    EXPECT_LT(w8, w4 / 10);   // and is gone at the reference's
+    auto over = Subdivision::refined(*test::makeSubdivision(m), 1, 6);
+    ASSERT_TRUE(over.ok());
+    EXPECT_EQ(over.value()->approxLevelSmooth(), 6);  // given explicitly
+}
+
 // The batch kernels (FaceEvaluator::evaluateBatch, and evaluatePositionBatch
 // for the error measurement) against Bfr's general evaluation, every
 // derivative, with the points in the orders a

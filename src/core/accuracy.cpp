@@ -413,7 +413,8 @@ ErrorStats summarize(const std::vector<FaceError>& faces, const std::vector<uint
 }
 
 ErrorStats measureError(const Subdivision& sd, const Displacement& disp, const Camera& cam, const TessMesh& mesh,
-                        const TessRates& rates, const MeasureOptions& opts, std::vector<float>* faceMaxPx) {
+                        const TessRates& rates, const MeasureOptions& opts, std::vector<float>* faceMaxPx,
+                        const std::vector<uint8_t>& faceMask) {
     std::vector<FaceError> faces;
     std::vector<uint32_t> off = faceEdgeOffsets(sd);
     std::vector<float> edges;
@@ -424,7 +425,7 @@ ErrorStats measureError(const Subdivision& sd, const Displacement& disp, const C
         faceMaxPx->assign(sd.numFaces(), 0.f);
         for (int f = 0; f < sd.numFaces(); ++f) (*faceMaxPx)[f] = faces[f].maxPx;
     }
-    return summarize(faces, {}, &samples);
+    return summarize(faces, faceMask, &samples);
 }
 
 ErrorStats measureTriangles(const Subdivision& sd, const Displacement& disp, const Camera& cam,

@@ -87,10 +87,12 @@ std::vector<uint32_t> faceEdgeOffsets(const Subdivision& sd);
 ErrorStats summarize(const std::vector<FaceError>& faces, const std::vector<uint8_t>& faceMask,
                      const std::vector<std::vector<float>>* faceSamples);
 
-// Whole-mesh convenience: measure everything, summarize.
+// Whole-mesh convenience: measure everything, summarize (the faces with a
+// non-zero faceMask entry where one is given, as the adaptive rule sums its
+// visible faces).
 ErrorStats measureError(const Subdivision& sd, const Displacement& disp, const Camera& cam, const TessMesh& mesh,
                         const TessRates& rates, const MeasureOptions& opts = {},
-                        std::vector<float>* faceMaxPx = nullptr);
+                        std::vector<float>* faceMaxPx = nullptr, const std::vector<uint8_t>& faceMask = {});
 
 // Any triangle mesh whose triangles each lie in one base face: the
 // triangle's corners are at cornerParam[3t..3t+2] of face triFace[t] of `sd`

@@ -173,8 +173,13 @@ std::vector<int> bfrUnsafeFaces(const Far::TopologyLevel& L) {
     return out;
 }
 
-Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& input, std::vector<std::string>* warnings) {
+Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& input, std::vector<std::string>* warnings,
+                                                         int approxLevelSmooth) {
+    if (approxLevelSmooth < 0 || approxLevelSmooth > kApproxLevelMax)
+        return makeError(input.sourcePath, "approximation level " + std::to_string(approxLevelSmooth) +
+                                               " is out of range (0.." + std::to_string(kApproxLevelMax) + ")");
     std::unique_ptr<Subdivision> sd(new Subdivision());
+    sd->approxLevel_ = approxLevelSmooth;
     sd->mesh_ = input;
     splitSharedUVs(sd->mesh_);
     const ControlMesh& mesh = sd->mesh_;
@@ -188,7 +193,7 @@ Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& inpu
     // limit positions at refined vertices by up to 1.7e-3 of the diagonal on
     // the cube; 4 makes them agree with Far's exact limit masks to 1e-15 and
     // normals to 2e-3 (tests/test_subdivision.cpp), for a few more patch points.
-    fo.SetApproxLevelSmooth(kApproxLevelSmooth);
+    fo.SetApproxLevelSmooth(approxLevelSmooth);
     sd->factory_ = std::make_unique<Factory>(*sd->refiner_, fo);
 
     const Far::TopologyLevel& L = sd->base();
@@ -294,7 +299,7 @@ glm::dvec2 localCorner(int n, int i) {
 
 }  // namespace
 
-Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& base, int level) {
+Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& base, int level, int approxLevelSmooth) {
     if (level <= 0) return makeError(base.mesh().sourcePath, "refined(): level must be >= 1");
     const ControlMesh& bm = base.mesh();
     auto rr = createRefiner(bm);
@@ -444,7 +449,7 @@ Result<std::unique_ptr<Subdivision>> Subdivision::refined(const Subdivision& bas
         float sh = Lk.GetVertexSharpness(v);
         if (sh > 0) m.corners.push_back({v, sh});
     }
-    auto sd = create(m, nullptr);
+    auto sd = create(m, nullptr, approxLevelSmooth >= 0 ? approxLevelSmooth : base.approxLevelSmooth());
     if (!sd) return sd.error();
     sd.value()->patchMap_.level = level;
     sd.value()->patchMap_.baseFace = std::move(faceBase);

@@ -64,17 +64,29 @@ struct PatchMap {
 
 class Subdivision {
 public:
-    static constexpr int kApproxLevelSmooth = 4;  // Bfr approximation level near extraordinary vertices
+    // Bfr's approximation level near extraordinary vertices: below it Bfr's
+    // patches approximate the limit surface (docs/benchmarks.md, "What
+    // exact means"). kApproxLevelSmooth is the tessellator's; the accuracy
+    // benchmark measures every method (Far's exact limit masks included)
+    // against a surface at kApproxLevelExact, where the approximation is
+    // below what it can measure (level 6 already gave level 8's errors).
+    static constexpr int kApproxLevelSmooth = 4;
+    static constexpr int kApproxLevelExact = 8;
+    static constexpr int kApproxLevelMax = 10;
     // A valence or face size past this is warned about (create()): its
     // patches are slow to set up.
     static constexpr int kSlowValence = 512;
     static Result<std::unique_ptr<Subdivision>> create(const ControlMesh& mesh,
-                                                       std::vector<std::string>* warnings = nullptr);
+                                                       std::vector<std::string>* warnings = nullptr,
+                                                       int approxLevelSmooth = kApproxLevelSmooth);
     // The same limit surface over a cage refined `level` times (Far uniform
     // refinement: positions, UVs, crease and corner sharpness decayed per
     // level, holes). Its faces are smaller patches, so per-face rates adapt
-    // at a finer granularity. baseFaceOf/toBaseParam map results back.
-    static Result<std::unique_ptr<Subdivision>> refined(const Subdivision& base, int level);
+    // at a finer granularity. baseFaceOf/toBaseParam map results back. The
+    // approximation level is base's unless one is given (>= 0).
+    static Result<std::unique_ptr<Subdivision>> refined(const Subdivision& base, int level,
+                                                        int approxLevelSmooth = -1);
+    int approxLevelSmooth() const { return approxLevel_; }
 
     int patchLevel() const { return patchMap_.level; }
     // Whether FaceEvaluator may use subdisp's own regular-patch kernels
@@ -121,6 +133,7 @@ private:
     TopologySummary summary_;
     PatchMap patchMap_;
     int baseFaces_ = 0;
+    int approxLevel_ = kApproxLevelSmooth;
     bool fastEvaluation_ = true;
     bool fitRegular_ = true;
 };

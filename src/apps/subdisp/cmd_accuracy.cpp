@@ -70,6 +70,7 @@ struct AccuracyArgs {
     double farMaxVertices = 2e6;
     double referenceVertices = 8e6;
     int64_t hausdorffSamples = 200000;
+    int referenceApproxLevel = Subdivision::kApproxLevelExact;
     std::vector<double> tolerances{0.25, 0.5, 1, 2, 4, 8};
     std::vector<double> dicing{0.5, 1, 2, 4};
 };
@@ -239,10 +240,16 @@ Runner addAccuracy(CLI::App& app) {
         ->check(finitePositive(1e12))
         ->capture_default_str();
     app.add_option("--far-max-vertices", a->farMaxVertices,
-                   "Stop Far uniform + Limit levels beyond this many vertices (they are there for speed). Far's "
-                   "limit masks are exact at extraordinary vertices, Bfr's surface (the reference) approximates "
-                   "it there: Far's error levels off at that difference (docs/benchmarks.md)")
+                   "Stop Far uniform + Limit levels beyond this many vertices (they are there for speed)")
         ->check(finitePositive(1e12))
+        ->capture_default_str();
+    app.add_option("--reference-approx-level", a->referenceApproxLevel,
+                   "Bfr approximation level near extraordinary vertices of the surface every method's error is "
+                   "measured against (and the Hausdorff reference's). The default is the exact limit as far as "
+                   "can be measured; " + std::to_string(Subdivision::kApproxLevelSmooth) +
+                       " is the tessellator's own surface, where the Bfr methods' approximation there does not "
+                       "show (docs/benchmarks.md, \"What exact means\")")
+        ->check(CLI::Range(0, Subdivision::kApproxLevelMax))
         ->capture_default_str();
     app.add_option("--reference-vertices", a->referenceVertices,
                    "Vertex budget of the dense uniform reference for the Hausdorff distance")
@@ -343,6 +350,31 @@ Runner addAccuracy(CLI::App& app) {
             auto patches = ps->patches(level);
             if (!patches) return fail(patches.error().message);
             const Subdivision& sd = *patches.value();
+            // The surface every method is measured against: the same cage
+            // and faces at the reference's approximation level (the same
+            // Subdivisions where that is the tessellator's own). The fixed
+            // rules (uniform, edge-length) tessellate it too, so their
+            // errors are their rates' and not Bfr's approximation on the
+            // base cage (up to 0.7 px at 1280x720 next to the cube's
+            // corners); the adaptive rule keeps the tessellator's level, on
+            // its refined cage, and is measured against it.
+            std::unique_ptr<Subdivision> exactBaseOwned, exactSdOwned;
+            const Subdivision* exactBase = &base;
+            const Subdivision* exactSd = &sd;
+            if (a->referenceApproxLevel != base.approxLevelSmooth()) {
+                auto eb = Subdivision::create(base.mesh(), nullptr, a->referenceApproxLevel);
+                if (!eb) return fail(eb.error().message);
+                exactBaseOwned = std::move(eb.value());
+                exactBase = exactBaseOwned.get();
+                if (level > 0) {
+                    auto es = Subdivision::refined(*exactBase, level);
+                    if (!es) return fail(es.error().message);
+                    exactSdOwned = std::move(es.value());
+                    exactSd = exactSdOwned.get();
+                } else {
+                    exactSd = exactBase;
+                }
+            }
             const double diag = ps->displacedBounds.diagonal();
             const glm::dvec3 center = ps->displacedBounds.center();
 
@@ -359,7 +391,7 @@ Runner addAccuracy(CLI::App& app) {
                          " allows no refinement of the " + std::to_string(base.numFaces()) +
                          " faces: the reference is the coarsest tessellation, and the hausdorff columns will be -1 "
                          "for every run at least half as dense");
-                ref = tessellate(base, uniformRates(base, 1 << L), disp);
+                ref = tessellate(*exactBase, uniformRates(*exactBase, 1 << L), disp);
                 refQuery = std::make_unique<ClosestPointQuery>(ref.P, ref.indices, center);
             }
 
@@ -451,7 +483,14 @@ Runner addAccuracy(CLI::App& app) {
                     r.vertices = m.numVertices();
                     r.triangles = m.numTriangles();
                     r.meshMb = meshBytes(m) / 1048576.0;
-                    r.err = res.error;
+                    // Measured again, against the reference surface (the
+                    // rule's own measurement is against the tessellator's).
+                    // Its visible faces, as the rule sums them.
+                    std::vector<uint8_t> visible(res.faceCulled.size());
+                    for (size_t f = 0; f < visible.size(); ++f)
+                        visible[f] = res.faceCulled[f] == 0 && sd.faceHasLimit(static_cast<int>(f));
+                    mo.tolerancePx = tol;
+                    r.err = measureError(*exactSd, disp, C, m, res.rates, mo, nullptr, visible);
                     r.culled = res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing;
                     r.atCap = res.lod.facesAtMaxRate;
                     finish(r, m.P, m.indices);
@@ -465,17 +504,17 @@ Runner addAccuracy(CLI::App& app) {
                 for (int L = 0; L <= 10; ++L) {
                     if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > a->maxVertices) break;
                     step("uniform L" + std::to_string(L));
-                    TessRates rates = uniformRates(base, 1 << L);
+                    TessRates rates = uniformRates(*exactBase, 1 << L);
                     Row r;
                     r.method = "uniform";
                     r.param = L;
                     TessMesh m;
-                    r.tessMs = timeTess(base, rates, m);
+                    r.tessMs = timeTess(*exactBase, rates, m);
                     r.vertices = m.numVertices();
                     r.triangles = m.numTriangles();
                     r.meshMb = meshBytes(m) / 1048576.0;
-                    mo.tolerancePx = 1.0;
-                    r.err = measureError(base, disp, C, m, rates, mo);
+                    mo.tolerancePx = 1.0;  // (the over-tolerance counts of the fixed rules are at 1 px)
+                    r.err = measureError(*exactBase, disp, C, m, rates, mo);
                     finish(r, m.P, m.indices);
                 }
                 // Edge-length dicing on the undisplaced limit, per control face.
@@ -484,7 +523,7 @@ Runner addAccuracy(CLI::App& app) {
                     auto t0 = Clock::now();
                     // The same cap as the adaptive rule's, in base-edge segments:
                     // its patches are base faces split 2^level times per edge.
-                    TessRates rates = edgeLengthRates(base, C, px, ps->scene.maxRate << level);
+                    TessRates rates = edgeLengthRates(*exactBase, C, px, ps->scene.maxRate << level);
                     double estimate = 0;  // vertices, from the mean edge rate of each face
                     for (int f = 0; f < base.numFaces(); ++f) {
                         auto fe = base.base().GetFaceEdges(f);
@@ -506,11 +545,12 @@ Runner addAccuracy(CLI::App& app) {
                     r.param = px;
                     r.ruleMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
                     TessMesh m;
-                    r.tessMs = timeTess(base, rates, m);
+                    r.tessMs = timeTess(*exactBase, rates, m);
                     r.vertices = m.numVertices();
                     r.triangles = m.numTriangles();
                     r.meshMb = meshBytes(m) / 1048576.0;
-                    r.err = measureError(base, disp, C, m, rates, mo);
+                    mo.tolerancePx = 1.0;
+                    r.err = measureError(*exactBase, disp, C, m, rates, mo);
                     finish(r, m.P, m.indices);
                 }
                 // OpenSubdiv classic: Far uniform refinement + limit.
@@ -538,7 +578,8 @@ Runner addAccuracy(CLI::App& app) {
                     r.vertices = fm.P.size();
                     r.triangles = fm.indices.size() / 3;
                     r.meshMb = (fm.P.size() * 24 + fm.indices.size() * 4) / 1048576.0;
-                    r.err = measureTriangles(base, disp, C, fm.P, fm.indices, fm.triFace, fm.cornerParam, fm.triSeam, mo);
+                    mo.tolerancePx = 1.0;
+                    r.err = measureTriangles(*exactBase, disp, C, fm.P, fm.indices, fm.triFace, fm.cornerParam, fm.triSeam, mo);
                     finish(r, fm.P, fm.indices);
                     // The refined cages are only needed for the parameter map.
                     if (L >= 2 && L != level) ps->refinedCages[L - 1].reset();
