@@ -5,7 +5,7 @@
 #     and LOD settings (the model is there, where the renderer puts it), its
 #     coverage is neither empty nor full, and the panel/HUD change the pixels
 #     inside their rectangles and nowhere else; the HUD is beside the panel,
-#     and inside it in a window too narrow for both;
+#     and inside it in a window too narrow for both or too short for it;
 #  3. frozen LOD: one tessellation for the whole orbit (camera moves do not
 #     re-dice; the unfrozen run does), and the dicing frustum is drawn;
 #  4. dropped files: a bad mesh and a missing file give messages in the UI
@@ -37,6 +37,9 @@ print(f(c['eye']), f(c['target']), f(c['up']), repr(c['fov']))" "$1")
 "$view" "${common[@]}" --frames 6 --orbit 5 --no-panel --screenshot "$out/plain.png" --stats "$out/plain.json"
 # A window too narrow for the HUD beside the panel: the HUD goes into it.
 "$view" --scene "$scene" --size 320x240 --tolerance 4 --max-rate 16 --msaa 1 --frames 3 --screenshot "$out/narrow.png" --stats "$out/narrow.json"
+# ... and one wide enough but too short for the wrapped HUD (it was cut off,
+# "LOD frozen" with it).
+"$view" --scene "$scene" --size 460x240 --tolerance 4 --max-rate 16 --msaa 1 --frames 4 --freeze --screenshot "$out/short.png" --stats "$out/short.json"
 render_as "$out/plain.json" \
   --out "$out/ref.png" --mask "$out/ref_mask.png" > /dev/null
 "$view" "${common[@]}" --frames 6 --orbit 10 --freeze --no-panel --screenshot "$out/frozen.png" --stats "$out/frozen.json"
@@ -96,9 +99,10 @@ assert pr[2] > 100 and pr[3] > 100 and hr[2] > 50, (pr, hr)
 # part at 480x270), and inside the window.
 def overlap(a, b): return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
 assert not s["hud_in_panel"] and not overlap(pr, hr), (pr, hr)
-assert hr[0] >= 0 and hr[1] >= 0 and hr[0] + hr[2] <= W and hr[1] + hr[3] <= H, hr
-n = stats("narrow")
-assert n["hud_in_panel"] and n["hud"] == [0, 0, 0, 0] and n["panel"][2] > 100, (n["hud_in_panel"], n["hud"], n["panel"])
+assert hr[0] >= 6 and hr[1] >= 6 and hr[0] + hr[2] <= W - 6 and hr[1] + hr[3] <= H - 6, hr
+for name in ("narrow", "short"):
+    n = stats(name)
+    assert n["hud_in_panel"] and n["hud"] == [0, 0, 0, 0] and n["panel"][2] > 100, (name, n["hud_in_panel"], n["hud"], n["panel"])
 changed_in = [max(abs(a - b) for a, b in zip(rgb(panel, x, y), rgb(plain, x, y))) > 8
               for x, y in px if inside(pr, x, y)]
 changed_out = [max(abs(a - b) for a, b in zip(rgb(panel, x, y), rgb(plain, x, y))) > 2

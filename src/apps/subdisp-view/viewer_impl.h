@@ -161,6 +161,7 @@ public:
     float panelRect_[4] = {0, 0, 0, 0};            // x, y, w, h (pixels, top-left origin)
     float hudRect_[4] = {0, 0, 0, 0};             // zero while the HUD is in the panel
     bool hudInPanel_ = false;                      // the last frame found no room beside the panel
+    float hudNoFit_[2] = {-1, -1};                 // room and height where the wrapped HUD was too tall
     // Timing.
     std::array<GLuint, 4> queries_{};
     uint64_t frameIndex_ = 0;

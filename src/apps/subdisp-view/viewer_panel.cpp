@@ -1,4 +1,5 @@
-// The Dear ImGui panel (left) and HUD (top right) of the viewer.
+// The Dear ImGui panel (left) and HUD (beside it, or inside it in a small
+// window) of the viewer.
 #include <cmath>
 #include <filesystem>
 
@@ -214,9 +215,11 @@ void Viewer::drawPanel() {
 }
 
 // The HUD goes beside the panel, on the side with more room, its lines
-// wrapped to that room; where neither side has kHudMinWidth pixels (a small
-// window), it is drawn inside the panel, as its first section, instead of
-// over it. Returns false in that case.
+// wrapped to that room; where neither side has kHudMinWidth pixels, or the
+// wrapped lines are taller than the window (a small window), it is drawn
+// inside the panel, as its first section, instead of over it or cut off.
+// Returns false in that case. A HUD found too tall stays in the panel until
+// the window grows past the size where it did not fit (no flicker).
 bool Viewer::drawHud() {
     constexpr float kMargin = 6, kHudMinWidth = 150;
     ImGuiIO& io = ImGui::GetIO();
@@ -224,7 +227,9 @@ bool Viewer::drawHud() {
     const float roomRight = io.DisplaySize.x - kMargin - std::max(panelRight + kMargin, kMargin);
     const float roomLeft = std::min(panelLeft, io.DisplaySize.x) - 2 * kMargin;
     const float room = std::max(roomRight, roomLeft);
-    if (room < kHudMinWidth) {
+    const float maxHeight = io.DisplaySize.y - 2 * kMargin;
+    const bool tooTallBefore = room <= hudNoFit_[0] + 0.5f && maxHeight <= hudNoFit_[1] + 0.5f;
+    if (room < kHudMinWidth || tooTallBefore) {
         hudRect_[0] = hudRect_[1] = hudRect_[2] = hudRect_[3] = 0;
         return false;
     }
@@ -232,17 +237,25 @@ bool Viewer::drawHud() {
         ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - kMargin, kMargin), ImGuiCond_Always, ImVec2(1, 0));
     else
         ImGui::SetNextWindowPos(ImVec2(kMargin, kMargin), ImGuiCond_Always, ImVec2(0, 0));
-    ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(room, io.DisplaySize.y));
+    ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(room, maxHeight));
     ImGui::SetNextWindowBgAlpha(0.6f);
     ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                              ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
     ImGui::Begin("HUD", nullptr, flags);
-    ImGui::PushTextWrapPos(room - ImGui::GetStyle().WindowPadding.x);
+    const ImGuiStyle& style = ImGui::GetStyle();
+    ImGui::PushTextWrapPos(room - style.WindowPadding.x);
     drawHudLines();
     ImGui::PopTextWrapPos();
+    // What the lines need (the cursor is one item spacing past the last).
+    const float needed = ImGui::GetCursorPosY() - style.ItemSpacing.y + style.WindowPadding.y;
     ImVec2 p = ImGui::GetWindowPos(), sz = ImGui::GetWindowSize();
     hudRect_[0] = p.x, hudRect_[1] = p.y, hudRect_[2] = sz.x, hudRect_[3] = sz.y;
     ImGui::End();
+    if (needed > maxHeight + 0.5f) {  // cut off: into the panel from the next frame
+        hudNoFit_[0] = room, hudNoFit_[1] = maxHeight;
+        hudRect_[0] = hudRect_[1] = hudRect_[2] = hudRect_[3] = 0;
+        return false;
+    }
     return true;
 }
 
