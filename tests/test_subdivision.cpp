@@ -236,8 +236,10 @@ TEST(Subdivision, HigherApproximationLevelsMeetOnTheLimit) {
         double worst = 0;
         for (int f = 0; f < R.numFaces(); ++f) {
             if (!er.bind(f) || !eb.bind(R.baseFaceOf(f))) continue;
-            for (double u : {0.05, 0.3, 0.5})
-                for (double v : {0.05, 0.3, 0.5}) {
+            // (1e-3 of a refined face is inside the region Bfr approximates
+            // at level 8, about 2^-8 of a base face next to the vertex.)
+            for (double u : {1e-3, 0.05, 0.3, 0.5})
+                for (double v : {1e-3, 0.05, 0.3, 0.5}) {
                     LimitSample a, b;
                     er.evaluate(u, v, a, false);
                     glm::dvec2 bu = R.toBaseParam(f, {u, v});
@@ -247,10 +249,18 @@ TEST(Subdivision, HigherApproximationLevelsMeetOnTheLimit) {
         }
         return worst / bounds(m).diagonal();
     };
-    const double w4 = worstAt(Subdivision::kApproxLevelSmooth), w8 = worstAt(Subdivision::kApproxLevelExact);
-    std::printf("refined vs base cage, worst distance / diagonal: level 4 %.3g, level 8 %.3g\n", w4, w8);
-    EXPECT_GT(w4, 1e-6);      // the approximation shows at the tessellator's level
-    EXPECT_LT(w8, w4 / 10);   // and is gone at the reference's
+    const double w4 = worstAt(Subdivision::kApproxLevelSmooth), w6 = worstAt(6),
+                 wExact = worstAt(Subdivision::kApproxLevelExact);
+    std::printf("refined vs base cage, worst distance / diagonal: level 4 %.3g, 6 %.3g, %d %.3g\n", w4, w6,
+                Subdivision::kApproxLevelExact, wExact);
+    // Measured: 6.7e-4 at level 4, 2.3e-5 at 6, 7.3e-7 at 10 (the worst
+    // point 1e-3 from an extraordinary vertex). Before create() raised the
+    // sharp level with the smooth one, 8 and 10 gave 6's 2.3e-5: Bfr
+    // refines to the sharp level (6) first and uses the smooth level only
+    // below it.
+    EXPECT_GT(w4, 1e-4);        // the approximation shows at the tessellator's level
+    EXPECT_LT(w6, w4 / 10);
+    EXPECT_LT(wExact, w6 / 10);  // and goes at the reference's (it stopped at 6)
     auto over = Subdivision::refined(*test::makeSubdivision(m), 1, 6);
     ASSERT_TRUE(over.ok());
     EXPECT_EQ(over.value()->approxLevelSmooth(), 6);  // given explicitly

@@ -194,6 +194,11 @@ Result<std::unique_ptr<Subdivision>> Subdivision::create(const ControlMesh& inpu
     // the cube; 4 makes them agree with Far's exact limit masks to 1e-15 and
     // normals to 2e-3 (tests/test_subdivision.cpp), for a few more patch points.
     fo.SetApproxLevelSmooth(approxLevelSmooth);
+    // Bfr refines irregular faces to the sharp level first and uses the
+    // smooth level only below it (Far's primary and secondary levels), so a
+    // smooth level above the sharp one (6 by default) acts as 6: it raises
+    // both.
+    fo.SetApproxLevelSharp(std::max(fo.GetApproxLevelSharp(), approxLevelSmooth));
     sd->factory_ = std::make_unique<Factory>(*sd->refiner_, fo);
 
     const Far::TopologyLevel& L = sd->base();

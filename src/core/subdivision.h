@@ -68,10 +68,10 @@ public:
     // patches approximate the limit surface (docs/benchmarks.md, "What
     // exact means"). kApproxLevelSmooth is the tessellator's; the accuracy
     // benchmark measures every method (Far's exact limit masks included)
-    // against a surface at kApproxLevelExact, where the approximation is
-    // below what it can measure (level 6 already gave level 8's errors).
+    // against a surface at kApproxLevelExact, the most Bfr allows (a level
+    // above Bfr's sharp level, 6, raises that too: create()).
     static constexpr int kApproxLevelSmooth = 4;
-    static constexpr int kApproxLevelExact = 8;
+    static constexpr int kApproxLevelExact = 10;
     static constexpr int kApproxLevelMax = 10;
     // A valence or face size past this is warned about (create()): its
     // patches are slow to set up.

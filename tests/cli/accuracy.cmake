@@ -76,3 +76,9 @@ add_test(NAME cli.accuracy_exact_reference
                  ${SUBDISP_MODELS}/cube_plate.json ${CMAKE_BINARY_DIR}/cli_accuracy_reference)
 subdisp_cli_error(accuracy_reference_level_range "^subdisp: --reference-approx-level: Value 11 not in range 0 to 10 \\(see --help\\)$"
                   ${SUBDISP_CLI} accuracy --scene ${SUBDISP_MODELS}/cube_plate.json --reference-approx-level 11)
+# A reference coarser than the tessellator's own surface is warned about.
+add_test(NAME cli.accuracy_reference_level_low_warns
+         COMMAND ${EXPECT} 0 "^subdisp: warning: --reference-approx-level 2 is below the tessellator's own level \\(4\\): the reference is further from the limit"
+                 -- ${SUBDISP_CLI} accuracy --scene ${SUBDISP_MODELS}/cube_plate.json --quick --tolerances 4 --dicing 8
+                 --max-vertices 500 --far-max-vertices 500 --hausdorff-samples 0 --reference-approx-level 2
+                 --out ${CMAKE_BINARY_DIR}/cli_accuracy_reference_low)

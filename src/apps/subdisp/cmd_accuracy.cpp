@@ -245,8 +245,8 @@ Runner addAccuracy(CLI::App& app) {
         ->capture_default_str();
     app.add_option("--reference-approx-level", a->referenceApproxLevel,
                    "Bfr approximation level near extraordinary vertices of the surface every method's error is "
-                   "measured against (and the Hausdorff reference's). The default is the exact limit as far as "
-                   "can be measured; " + std::to_string(Subdivision::kApproxLevelSmooth) +
+                   "measured against (and the Hausdorff reference's). The default, the most Bfr allows, is the limit "
+                   "to within 1e-6 of the diagonal next to an extraordinary vertex; " + std::to_string(Subdivision::kApproxLevelSmooth) +
                        " is the tessellator's own surface, where the Bfr methods' approximation there does not "
                        "show (docs/benchmarks.md, \"What exact means\")")
         ->check(CLI::Range(0, Subdivision::kApproxLevelMax))
@@ -293,6 +293,11 @@ Runner addAccuracy(CLI::App& app) {
             sc.views.push_back(v);
             suite.push_back(sc);
         }
+        if (a->referenceApproxLevel < Subdivision::kApproxLevelSmooth)
+            warn("--reference-approx-level " + std::to_string(a->referenceApproxLevel) +
+                 " is below the tessellator's own level (" + std::to_string(Subdivision::kApproxLevelSmooth) +
+                 "): the reference is further from the limit than the surfaces it measures, and the errors "
+                 "include its own");
         if (a->quick) {  // what is given explicitly stays (it was replaced silently)
             if (!app.count("--reps")) a->reps = 1;
             if (!app.count("--max-vertices")) a->maxVertices = std::min(a->maxVertices, 2e5);
@@ -353,11 +358,12 @@ Runner addAccuracy(CLI::App& app) {
             // The surface every method is measured against: the same cage
             // and faces at the reference's approximation level (the same
             // Subdivisions where that is the tessellator's own). The fixed
-            // rules (uniform, edge-length) tessellate it too, so their
-            // errors are their rates' and not Bfr's approximation on the
-            // base cage (up to 0.7 px at 1280x720 next to the cube's
-            // corners); the adaptive rule keeps the tessellator's level, on
-            // its refined cage, and is measured against it.
+            // rules (uniform, edge-length) tessellate it too for their
+            // measured meshes, so their errors are their rates' and not
+            // Bfr's approximation on the base cage (up to 0.7 px at 1280x720
+            // next to the cube's corners), while their times are the
+            // tessellator's; the adaptive rule keeps the tessellator's
+            // level, on its refined cage, and is measured against it.
             std::unique_ptr<Subdivision> exactBaseOwned, exactSdOwned;
             const Subdivision* exactBase = &base;
             const Subdivision* exactSd = &sd;
@@ -459,6 +465,20 @@ Runner addAccuracy(CLI::App& app) {
                     }
                     return median(t);
                 };
+                // The fixed rules are timed on the tessellator's surface (what
+                // `subdisp tessellate --uniform` runs) and measured on the
+                // reference's: the same rates, so the same vertices and
+                // triangles, tessellated once more where the two differ.
+                auto timeThenReference = [&](const TessRates& rates, TessMesh& outMesh) {
+                    const double ms = timeTess(base, rates, outMesh);
+                    if (exactBase != &base) {
+                        TessOptions to;
+                        to.threads = threads;
+                        outMesh = TessMesh{};  // (not two meshes at once: uniform L8 of spot is 1.3 GB)
+                        outMesh = tessellate(*exactBase, rates, disp, to);
+                    }
+                    return ms;
+                };
                 MeasureOptions mo;
                 mo.threads = threads;
 
@@ -504,12 +524,12 @@ Runner addAccuracy(CLI::App& app) {
                 for (int L = 0; L <= 10; ++L) {
                     if (static_cast<double>(base.numFaces()) * std::pow(4.0, L) > a->maxVertices) break;
                     step("uniform L" + std::to_string(L));
-                    TessRates rates = uniformRates(*exactBase, 1 << L);
+                    TessRates rates = uniformRates(base, 1 << L);
                     Row r;
                     r.method = "uniform";
                     r.param = L;
                     TessMesh m;
-                    r.tessMs = timeTess(*exactBase, rates, m);
+                    r.tessMs = timeThenReference(rates, m);
                     r.vertices = m.numVertices();
                     r.triangles = m.numTriangles();
                     r.meshMb = meshBytes(m) / 1048576.0;
@@ -523,7 +543,7 @@ Runner addAccuracy(CLI::App& app) {
                     auto t0 = Clock::now();
                     // The same cap as the adaptive rule's, in base-edge segments:
                     // its patches are base faces split 2^level times per edge.
-                    TessRates rates = edgeLengthRates(*exactBase, C, px, ps->scene.maxRate << level);
+                    TessRates rates = edgeLengthRates(base, C, px, ps->scene.maxRate << level);
                     double estimate = 0;  // vertices, from the mean edge rate of each face
                     for (int f = 0; f < base.numFaces(); ++f) {
                         auto fe = base.base().GetFaceEdges(f);
@@ -545,7 +565,7 @@ Runner addAccuracy(CLI::App& app) {
                     r.param = px;
                     r.ruleMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
                     TessMesh m;
-                    r.tessMs = timeTess(*exactBase, rates, m);
+                    r.tessMs = timeThenReference(rates, m);
                     r.vertices = m.numVertices();
                     r.triangles = m.numTriangles();
                     r.meshMb = meshBytes(m) / 1048576.0;
