@@ -67,7 +67,7 @@ add_test(NAME cli.accuracy_left_out_methods_warn
          COMMAND ${EXPECT} 0 "warning: catmark_cube/view: far_uniform left out: its first level has about 24 vertices"
                  -- ${SUBDISP_CLI} accuracy --mesh ${SUBDISP_MODELS}/opensubdiv/catmark_cube.obj --quick --size 160x90
                  --max-vertices 20 --hausdorff-samples 0 --out ${CMAKE_BINARY_DIR}/cli_accuracy_left_out)
-# Every method against the exact limit (--reference-approx-level 8, the
+# Every method against the exact limit (--reference-approx-level 10, the
 # default) and against Bfr's level-4 surface: Far converges on the first and
 # levels off on the second, uniform Bfr the other way round; the adaptive
 # rule's refined cage gives the same errors on both.

@@ -5,7 +5,7 @@ Bfr's surface near an extraordinary vertex is a patch approximation to
 Subdivision::kApproxLevelSmooth (4); Far's limit masks are exact. On the
 cube (eight valence-3 vertices, one base face per patch) with the height
 scaled to nothing, measured against Bfr's level-4 surface (the old reference)
-Far's error levels off; against the default reference (level 8) it
+Far's error levels off; against the default reference (level 10) it
 converges. Uniform Bfr tessellates the reference's surface and converges on
 both. The adaptive rule works on a refined cage at the tessellator's level,
 where the approximation is too small to show: its errors are the same
