@@ -20,8 +20,6 @@
 #include <OpenMesh/Core/IO/reader/OFFReader.hh>
 #include <OpenMesh/Core/IO/reader/PLYReader.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-#include <glm/common.hpp>
-#include <glm/geometric.hpp>
 
 namespace subdisp {
 
@@ -60,12 +58,7 @@ Status validate(const ControlMesh& m) {
             return makeError(file, "vertex " + std::to_string(v) + " (0-based) has a coordinate beyond +-1e30");
     }
     if (!m.positions.empty()) {
-        glm::dvec3 lo = m.positions[0], hi = m.positions[0];
-        for (const glm::dvec3& p : m.positions) {
-            lo = glm::min(lo, p);
-            hi = glm::max(hi, p);
-        }
-        const double diag = glm::length(hi - lo);
+        const double diag = bounds(m).diagonal();
         if (!(diag >= kMinExtent))
             return makeError(file, "the mesh is " + formatNumber(diag) + " across (its bounding box's diagonal), below the " +
                                        formatNumber(kMinExtent) + " subdisp evaluates and draws (scale it up)");

@@ -503,14 +503,17 @@ Runner addAccuracy(CLI::App& app) {
                     r.vertices = m.numVertices();
                     r.triangles = m.numTriangles();
                     r.meshMb = meshBytes(m) / 1048576.0;
-                    // Measured again, against the reference surface (the
-                    // rule's own measurement is against the tessellator's).
-                    // Its visible faces, as the rule sums them.
-                    std::vector<uint8_t> visible(res.faceCulled.size());
-                    for (size_t f = 0; f < visible.size(); ++f)
-                        visible[f] = res.faceCulled[f] == 0 && sd.faceHasLimit(static_cast<int>(f));
-                    mo.tolerancePx = tol;
-                    r.err = measureError(*exactSd, disp, C, m, res.rates, mo, nullptr, visible);
+                    // The rule's own measurement is against the tessellator's
+                    // surface: where the reference is another, measured again
+                    // against it, over the visible faces, as the rule sums them.
+                    r.err = res.error;
+                    if (exactSd != &sd) {
+                        std::vector<uint8_t> visible(res.faceCulled.size());
+                        for (size_t f = 0; f < visible.size(); ++f)
+                            visible[f] = res.faceCulled[f] == 0 && sd.faceHasLimit(static_cast<int>(f));
+                        mo.tolerancePx = tol;
+                        r.err = measureError(*exactSd, disp, C, m, res.rates, mo, nullptr, visible);
+                    }
                     r.culled = res.lod.facesCulledFrustum + res.lod.facesCulledBackfacing;
                     r.atCap = res.lod.facesAtMaxRate;
                     finish(r, m.P, m.indices);
